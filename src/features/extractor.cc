@@ -118,7 +118,8 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(opt
   if (!line_detectors_.empty()) line_descriptor_ = CreateLineDescriptor(options_.line_descriptor, options_);
 }
 
-FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms) {
+FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms,
+                                        KeypointSizer* sizer) {
   if (gray.empty() || gray.type() != CV_8UC1) {
     throw InvalidInput("FeatureExtractor::Extract: expected a non-empty CV_8UC1 image, got " +
                        DescribeImage(gray));
@@ -130,7 +131,7 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   const FrameImages images(gray, options_.orb.scale_factor, options_.orb.levels);
   times["images"] = images_watch.ElapsedMs();
   frame.points.resize(detectors_.size());
-  RunPointStages(images, &frame.points, &times);
+  RunPointStages(images, sizer, &frame.points, &times);
   frame.lines.reserve(line_detectors_.size());
   for (const auto& detector : line_detectors_) {
     LineFeatures lines;
@@ -150,22 +151,36 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   return frame;
 }
 
-void FeatureExtractor::RunPointStages(const FrameImages& images, std::vector<PointFeatures>* points,
-                                      std::map<std::string, double>* times) {
+void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* sizer,
+                                      std::vector<PointFeatures>* points, std::map<std::string, double>* times) {
   std::vector<std::map<std::string, double>> stage_times(detectors_.size());
-  ForEachStage(detectors_.size(), options_.parallel,
-               [&](size_t i) { RunPointStage(i, images, &(*points)[i], &stage_times[i]); });
+  if (sizer) {
+    // The sizer needs every set's detections (GFTT sizes come from oFAST's): two parallel phases.
+    ForEachStage(detectors_.size(), options_.parallel,
+                 [&](size_t i) { DetectPoints(i, images, &(*points)[i], &stage_times[i]); });
+    const Stopwatch watch;
+    sizer->AssignSizes(images, points);
+    // Keypoints moved to another pyramid level are re-oriented there (the sizer clears their angle).
+    for (auto& set : *points) internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
+    (*times)["sizes"] = watch.ElapsedMs();
+    ForEachStage(detectors_.size(), options_.parallel,
+                 [&](size_t i) { DescribePoints(i, images, &(*points)[i], &stage_times[i]); });
+  } else {
+    ForEachStage(detectors_.size(), options_.parallel, [&](size_t i) {
+      DetectPoints(i, images, &(*points)[i], &stage_times[i]);
+      DescribePoints(i, images, &(*points)[i], &stage_times[i]);
+    });
+  }
   for (const auto& t : stage_times) {
     for (const auto& [stage, ms] : t) (*times)[stage] += ms;
   }
 }
 
-void FeatureExtractor::RunPointStage(size_t i, const FrameImages& images, PointFeatures* out,
-                                     std::map<std::string, double>* times) {
+void FeatureExtractor::DetectPoints(size_t i, const FrameImages& images, PointFeatures* out,
+                                    std::map<std::string, double>* times) {
   FeatureDetector& detector = *detectors_[i];
-  DescriptorExtractor& descriptor = *descriptors_[i];
   out->detector = detector.Name();
-  Stopwatch watch;
+  const Stopwatch watch;
   const int budget = detector.MaxFeatures();
   const GridOptions& grid = options_.grid;
   const int candidates = grid.enabled ? static_cast<int>(std::ceil(grid.candidate_factor * budget)) : budget;
@@ -177,8 +192,32 @@ void FeatureExtractor::RunPointStage(size_t i, const FrameImages& images, PointF
   }
   internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &out->keypoints);
   (*times)["detect." + out->detector] += watch.ElapsedMs();
-  watch.Restart();
+}
+
+void FeatureExtractor::DescribePoints(size_t i, const FrameImages& images, PointFeatures* out,
+                                      std::map<std::string, double>* times) {
+  DescriptorExtractor& descriptor = *descriptors_[i];
+  const Stopwatch watch;
+  if (!out->size_fallback.empty()) {
+    // rBRIEF drops keypoints too close to their level's border; drop them here with their flags.
+    // cv::ORB rounds level coordinates on the far side (measured: y = 258.9 dropped in a 278-row
+    // level with border 19), hence one pixel more than edge_threshold.
+    size_t kept = 0;
+    for (size_t k = 0; k < out->keypoints.size(); ++k) {
+      if (!images.InsideLevel(out->keypoints[k].pt, out->keypoints[k].octave, options_.orb.edge_threshold + 1)) continue;
+      out->keypoints[kept] = out->keypoints[k];
+      out->size_fallback[kept++] = out->size_fallback[k];
+    }
+    out->keypoints.resize(kept);
+    out->size_fallback.resize(kept);
+  }
+  const size_t before = out->keypoints.size();
   descriptor.Compute(images, &out->keypoints, &out->descriptors);
+  if (!out->size_fallback.empty() && out->keypoints.size() != before) {
+    // The descriptor dropped keypoints it could not describe; the per-keypoint flags no longer line up.
+    throw InvalidInput("FeatureExtractor: descriptor '" + descriptor.Name() + "' dropped keypoints of '" +
+                       out->detector + "' whose sizes were assigned (the sizer must keep octaves describable)");
+  }
   (*times)["describe." + descriptor.Name()] += watch.ElapsedMs();
 }
 

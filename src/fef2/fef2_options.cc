@@ -19,6 +19,8 @@ void Fef2Options::Visit(OptionVisitor& v) {
           Range::AtLeast(1));
   v.Field("size_default_px", &size_default_px, "GFTT size without any oFAST reference [px]",
           Range::Positive());
+  v.Field("approximate_gftt_sizes", &approximate_gftt_sizes, "GFTT size (descriptor patch) from oFAST sizes");
+  v.Field("map_fallback_sizes", &map_fallback_sizes, "GFTT features with fallback sizes become keyframe points");
   v.Field("use_line_clusters", &use_line_clusters, "inter-class collaboration with LSD clusters");
   v.Field("baseline_drop_shortest", &baseline_drop_shortest,
           "share of shortest segments that are no baselines", Range{0.0, 1.0, false});

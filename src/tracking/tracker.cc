@@ -10,6 +10,7 @@
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/core/timing.h"
+#include "mmvo/fef2/gftt_sizer.h"
 #include "mmvo/tracking/cme.h"
 #include "mmvo/tracking/match_scorer.h"
 #include "mmvo/tracking/motion_model.h"
@@ -26,16 +27,33 @@ TrackerOptions WithImageSize(TrackerOptions o, const PinholeCamera& camera) {
   return o;
 }
 
+bool UsesGfttSizes(const TrackerOptions& o) {
+  const auto& d = o.features.detectors;
+  return o.scoring.method == "fef2" && o.scoring.fef2.approximate_gftt_sizes &&
+         std::find(d.begin(), d.end(), "gftt") != d.end() && std::find(d.begin(), d.end(), "orb") != d.end();
+}
+
 }  // namespace
 
+// Extraction state: what Prepare touches (and nothing else does).
+struct Tracker::Extraction {
+  Extraction(const TrackerOptions& o, const PinholeCamera& c)
+      : camera(c), extractor(o.features) {
+    if (UsesGfttSizes(o)) sizer = std::make_unique<GfttSizer>(o.scoring.fef2, o.features.orb);
+  }
+  PinholeCamera camera;
+  FeatureExtractor extractor;
+  std::unique_ptr<GfttSizer> sizer;  // FEF²'s GFTT sizes; carries the previous frame's oFAST size
+};
+
+// Tracking state: what Track(PreparedFrame) touches.
 struct Tracker::State {
   State(const TrackerOptions& o, const PinholeCamera& c)
-      : options(WithImageSize(o, c)), camera(c), extractor(o.features), scorer(CreateScorer(options.scoring)),
+      : options(WithImageSize(o, c)), camera(c), scorer(CreateScorer(options.scoring)),
         selector(CreateKeyframeSelector(o.keyframe)), log(Logger("tracker")) {}
 
   TrackerOptions options;
   PinholeCamera camera;
-  FeatureExtractor extractor;
   std::unique_ptr<MatchScorer> scorer;
   std::unique_ptr<KeyframeSelector> selector;
   std::shared_ptr<spdlog::logger> log;
@@ -62,6 +80,7 @@ struct Tracker::State {
 
 Tracker::Tracker(const TrackerOptions& options, const PinholeCamera& camera) {
   options.Validate();
+  extraction_ = std::make_unique<Extraction>(options, camera);
   state_ = std::make_unique<State>(options, camera);
 }
 
@@ -73,6 +92,7 @@ void Tracker::Reset() {
   state_->candidates.clear();
   state_->last_tracked.reset();
   state_->origin_id = -1;
+  if (extraction_->sizer) extraction_->sizer->Reset();
 }
 
 void Tracker::State::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
@@ -151,6 +171,18 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     pixels.emplace_back(px.x, px.y);
   }
   r->num_correspondences = static_cast<int>(points.size());
+  std::vector<LineCorrespondence> lines;
+  if (options.cme.enabled) {
+    for (size_t l = 0; l < matches.lines.size() && l < keyframe->lines_kf.size(); ++l) {
+      for (const FeatureMatch& m : matches.lines[l]) {
+        const Segment3& seg = keyframe->lines_kf[l][m.source];
+        if (!seg.valid) continue;
+        const auto& kl = features.lines[l].keylines[m.target];
+        lines.push_back({seg.start, seg.end, Vec2(kl.startPointX, kl.startPointY), Vec2(kl.endPointX, kl.endPointY)});
+      }
+    }
+  }
+  r->num_line_correspondences = static_cast<int>(lines.size());
   const Isometry3 T_origin_pred = motion.Predict(frame.timestamp_s);
   const Isometry3 T_cam_kf_prior = (keyframe->T_origin_kf.inverse() * T_origin_pred).inverse();
   Isometry3 T_cam_kf;
@@ -161,6 +193,7 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     CmeInput input;
     input.points_source = std::move(points);
     input.pixels_target = std::move(pixels);
+    input.lines = std::move(lines);
     CmeReport cme;
     ok = EstimatePoseCme(options.cme, options.pnp, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
     r->inlier_rmse_px = cme.success ? cme.point_rmse_px : pnp.inlier_rmse_px;
@@ -186,35 +219,47 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   }
 }
 
-FrameResult Tracker::Track(const RgbdFrame& frame) {
-  State& s = *state_;
+FrameResult Tracker::Track(const RgbdFrame& frame) { return Track(Prepare(frame)); }
+
+PreparedFrame Tracker::Prepare(const RgbdFrame& frame) {
+  Extraction& e = *extraction_;
   if (frame.color.type() != CV_8UC3) throw InvalidInput("Tracker::Track: colour image must be CV_8UC3 (BGR)");
   // A frame without depth (empty depth_raw) is tracked but cannot become a keyframe.
   if (!frame.depth_raw.empty() && frame.depth_raw.type() != CV_16UC1) {
     throw InvalidInput("Tracker::Track: depth image must be CV_16UC1");
   }
   if ((!frame.depth_raw.empty() && frame.color.size() != frame.depth_raw.size()) ||
-      frame.color.cols != s.camera.width() || frame.color.rows != s.camera.height()) {
+      frame.color.cols != e.camera.width() || frame.color.rows != e.camera.height()) {
     throw InvalidInput("Tracker::Track: frame " + std::to_string(frame.index) + " is " +
                        std::to_string(frame.color.cols) + "x" + std::to_string(frame.color.rows) +
-                       ", the camera is " + std::to_string(s.camera.width()) + "x" +
-                       std::to_string(s.camera.height()));
+                       ", the camera is " + std::to_string(e.camera.width()) + "x" +
+                       std::to_string(e.camera.height()));
   }
+  PreparedFrame p;
+  p.frame = frame;
+  const Stopwatch sw;
+  cv::Mat gray;
+  cv::cvtColor(frame.color, gray, cv::COLOR_BGR2GRAY);
+  p.features = e.extractor.Extract(gray, &p.stage_ms, e.sizer.get());
+  p.stage_ms["extraction"] = sw.ElapsedMs();
+  return p;
+}
+
+FrameResult Tracker::Track(PreparedFrame prepared) {
+  State& s = *state_;
+  const RgbdFrame& frame = prepared.frame;
+  FrameFeatures& features = prepared.features;
   Stopwatch total;
   FrameResult r;
   r.frame_index = frame.index;
   r.timestamp_s = frame.timestamp_s;
-
-  Stopwatch sw;
-  cv::Mat gray;
-  cv::cvtColor(frame.color, gray, cv::COLOR_BGR2GRAY);
-  std::map<std::string, double> extraction_ms;
-  FrameFeatures features = s.extractor.Extract(gray, &extraction_ms);
-  r.stage_ms.insert(extraction_ms.begin(), extraction_ms.end());
-  r.stage_ms["extraction"] = sw.ElapsedMs();
+  r.stage_ms = prepared.stage_ms;
   r.num_features = features.NumPoints();
   r.num_lines = features.NumLines();
-  for (const auto& set : features.points) r.features_by_detector[set.detector] += static_cast<int>(set.keypoints.size());
+  for (const auto& set : features.points) {
+    r.features_by_detector[set.detector] += static_cast<int>(set.keypoints.size());
+    r.num_size_fallbacks += static_cast<int>(std::count(set.size_fallback.begin(), set.size_fallback.end(), 1));
+  }
   for (const auto& set : features.lines) r.features_by_detector[set.detector] += static_cast<int>(set.keylines.size());
 
   if (s.keyframe) {
@@ -245,14 +290,17 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
     }
   }
 
-  sw.Restart();
+  Stopwatch sw;
   if (!s.keyframe || r.state == TrackingState::kTracking) {
     KeyframeCandidate current;
     current.frame_index = frame.index;
     current.timestamp_s = frame.timestamp_s;
     current.T_origin_cam = r.T_origin_cam;
     current.correspondences = r.num_correspondences;
-    current.points = BackProjectFeatures(features, frame, s.camera, s.options.depth, &current.num_valid_points);
+    current.points = BackProjectFeatures(features, frame, s.camera, s.options.depth,
+                                         s.options.scoring.fef2.map_fallback_sizes, &current.num_valid_points);
+    int num_lines3 = 0;
+    if (s.options.cme.enabled) current.lines = BackProjectLines(features, frame, s.camera, s.options.depth, &num_lines3);
     current.features = std::move(features);
     if (!s.keyframe) {
       // Start (or restart after a loss) a coordinate origin at this frame, if it can anchor one.
@@ -270,7 +318,8 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   }
   r.stage_ms["keyframe"] = sw.ElapsedMs();
   if (r.HasPose()) s.motion.Add(frame.timestamp_s, r.T_origin_cam);
-  r.stage_ms["total"] = total.ElapsedMs();
+  // End to end, extraction included (measured in Prepare, possibly on another thread).
+  r.stage_ms["total"] = total.ElapsedMs() + r.stage_ms["extraction"];
   return r;
 }
 

@@ -11,11 +11,23 @@ void DepthOptions::Visit(OptionVisitor& v) {
   v.Field("min_depth_m", &min_depth_m, "nearest usable depth [m]", Range::NonNegative());
   v.Field("max_depth_m", &max_depth_m, "farthest usable depth [m]", Range::Positive());
   v.Field("max_relative_spread", &max_relative_spread, "3x3 depth spread / depth limit", Range::Positive());
+  v.Field("line_samples", &line_samples, "depth samples along a line segment", Range::Closed(2, 100));
+  v.Field("line_min_samples", &line_min_samples, "samples with depth a 3D segment needs", Range::AtLeast(2));
+  v.Field("line_edge_offset_px", &line_edge_offset_px, "side offset tried at depth edges [px]",
+          Range::NonNegative());
+  v.Field("line_max_offset_m", &line_max_offset_m, "sample distance from the 3D line, constant part [m]",
+          Range::NonNegative());
+  v.Field("line_max_offset_ratio", &line_max_offset_ratio, "sample distance from the 3D line per metre depth",
+          Range::NonNegative());
 }
 
 void DepthOptions::Validate() const {
   DepthOptions copy = *this;
   CheckRanges(VisitOf(&copy), "tracker.depth");
+  if (line_min_samples > line_samples) {
+    throw ConfigError("tracker.depth.line_min_samples (" + std::to_string(line_min_samples) +
+                      ") exceeds tracker.depth.line_samples (" + std::to_string(line_samples) + ")");
+  }
   if (min_depth_m >= max_depth_m) throw ConfigError("tracker.depth: min_depth_m must be < max_depth_m");
 }
 

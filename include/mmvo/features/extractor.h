@@ -63,6 +63,17 @@ struct FeatureOptions {
   void Validate() const;
 };
 
+// A step between detection and description over all point sets of a frame: FEF²'s GFTT size
+// approximation plugs in here (features does not depend on fef2). It may change keypoints' size and
+// octave (the octave picks the pyramid level rBRIEF samples, so it must satisfy
+// FrameImages::InsideLevel with orb.edge_threshold) and fill PointFeatures::size_fallback; it must
+// not add, remove or move keypoints.
+class KeypointSizer {
+ public:
+  virtual ~KeypointSizer() = default;
+  virtual void AssignSizes(const FrameImages& images, std::vector<PointFeatures>* points) = 0;
+};
+
 // Thread safety: Extract() is not re-entrant on one instance (the stages keep scratch state);
 // use one extractor per thread. Distinct instances are independent.
 class FeatureExtractor {
@@ -74,7 +85,10 @@ class FeatureExtractor {
   // grid selection and orientation), "describe.<descriptor>" (summed over the detectors it
   // described) and "extraction" (the wall time of the whole call). With `parallel`, the detect and
   // describe times are each thread's own, so they may add up to more than "extraction".
-  FrameFeatures Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms = nullptr);
+  // With a `sizer`, detection of all point sets finishes first, then the sizer runs ("sizes" in
+  // stage_ms), then description.
+  FrameFeatures Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms = nullptr,
+                        KeypointSizer* sizer = nullptr);
 
   const FeatureOptions& options() const { return options_; }
 
@@ -84,11 +98,12 @@ class FeatureExtractor {
   std::vector<std::unique_ptr<DescriptorExtractor>> descriptors_;  // one per point detector
 
   // All point detectors (in parallel if configured); PointFeatures in configuration order.
-  void RunPointStages(const FrameImages& images, std::vector<PointFeatures>* points,
+  void RunPointStages(const FrameImages& images, KeypointSizer* sizer, std::vector<PointFeatures>* points,
                       std::map<std::string, double>* times);
-  // Detect, select, orient and describe with detector i; adds its times to *times.
-  void RunPointStage(size_t i, const FrameImages& images, PointFeatures* out,
-                     std::map<std::string, double>* times);
+  // Detect, select and orient with detector i; adds its time to *times.
+  void DetectPoints(size_t i, const FrameImages& images, PointFeatures* out, std::map<std::string, double>* times);
+  // Describe point set i; adds its time to *times.
+  void DescribePoints(size_t i, const FrameImages& images, PointFeatures* out, std::map<std::string, double>* times);
   std::vector<std::unique_ptr<LineDetector>> line_detectors_;
   std::unique_ptr<LineDescriptorExtractor> line_descriptor_;
 };

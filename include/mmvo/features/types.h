@@ -15,6 +15,9 @@ struct PointFeatures {
   std::string detector;                 // registry name, e.g. "orb"
   std::vector<cv::KeyPoint> keypoints;  // pt [px], size [px], angle [deg], response, octave set
   cv::Mat descriptors;                  // CV_8U, one row per keypoint (32 bytes for rBRIEF)
+  // Per keypoint, 1 when its size is a fallback estimate (FEF²'s GFTT size approximation without
+  // enough oFAST features nearby): not suited for mapping. Empty: every size is measured.
+  std::vector<unsigned char> size_fallback;
 };
 
 // One line detector's segments on one frame (e.g. `lsd`), consumed by line matching and FEF²'s

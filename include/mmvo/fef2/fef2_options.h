@@ -26,6 +26,11 @@ struct Fef2Options {
   int size_min_orb = 1;
   // Size when neither this frame nor any previous one had oFAST features [px].
   double size_default_px = 31.0;
+  // Off: GFTT keeps its fixed gftt.size_px (the MF configuration's behaviour).
+  bool approximate_gftt_sizes = true;
+  // GFTT features whose size is a fallback are "not suited for mapping": false keeps them out of
+  // the keyframe's 3D points (they still match as the current frame's observations).
+  bool map_fallback_sizes = false;
 
   // Inter-class collaboration (IRCC): point clusters around LSD baselines.
   bool use_line_clusters = true;         // IRCC on (needs a line detector)

@@ -9,7 +9,11 @@
 //   }
 //
 // Thread-safety: a Tracker is not re-entrant; feed frames from one thread in timestamp order.
-// Given the same options and frames, the output is deterministic.
+// Given the same options and frames, the output is deterministic. Track(frame) is
+// Track(Prepare(frame)); Prepare touches only the extraction state and Track(PreparedFrame) only
+// the tracking state, so a pipelined caller may run Prepare(frame k+1) on one thread while
+// Track(prepared frame k) runs on another — as long as each of the two is called in frame order —
+// and gets exactly the sequential result.
 #pragma once
 
 #include <map>
@@ -32,6 +36,14 @@ struct DepthOptions {
   double min_depth_m = 0.3;            // closer measurements are ignored [m]
   double max_depth_m = 6.0;            // farther measurements are ignored [m]
   double max_relative_spread = 0.05;   // 3x3 depth spread / depth above this: an edge, ignored
+  // Line segments (3D endpoints for CME's line term): depth sampled at line_samples points along
+  // the segment, at least line_min_samples of them valid and within line_max_offset_m +
+  // line_max_offset_ratio * depth of one 3D line.
+  int line_samples = 9;
+  int line_min_samples = 4;
+  double line_edge_offset_px = 2.0;    // at a depth edge, depth is also looked up this far to each side [px]
+  double line_max_offset_m = 0.02;     // [m]
+  double line_max_offset_ratio = 0.02; // [m per m of depth]
 
   void Visit(OptionVisitor& v);
   void Validate() const;
@@ -83,12 +95,21 @@ struct FrameResult {
   int num_matches = 0;                  // keyframe -> frame point matches
   int num_lines = 0;                    // line segments extracted on this frame
   int num_line_matches = 0;             // keyframe -> frame line matches
+  int num_line_correspondences = 0;     // line matches with a 3D keyframe segment, handed to CME
+  int num_size_fallbacks = 0;           // GFTT features whose FEF² size is a fallback (not for mapping)
   int num_correspondences = 0;          // matches with keyframe depth, handed to PnP
   int num_inliers = 0;                  // PnP inliers
   double inlier_rmse_px = 0.0;
   std::map<std::string, double> stage_ms;  // per-stage wall time, "total" included
 
   bool HasPose() const { return origin_id >= 0; }
+};
+
+// A frame after feature extraction (Tracker::Prepare).
+struct PreparedFrame {
+  RgbdFrame frame;
+  FrameFeatures features;
+  std::map<std::string, double> stage_ms;  // extraction stages
 };
 
 class Tracker {
@@ -102,11 +123,17 @@ class Tracker {
   // frame is tracked against the keyframe but cannot become one). Throws InvalidInput for frames of
   // the wrong type or size.
   FrameResult Track(const RgbdFrame& frame);
+  // The two halves of Track(frame), see the thread-safety note above. Prepare validates the frame
+  // (same InvalidInput cases) and extracts its features.
+  PreparedFrame Prepare(const RgbdFrame& frame);
+  FrameResult Track(PreparedFrame prepared);
   // Forgets keyframe, origin and motion history (the origin counter keeps counting).
   void Reset();
 
  private:
+  struct Extraction;
   struct State;
+  std::unique_ptr<Extraction> extraction_;
   std::unique_ptr<State> state_;
 };
 
