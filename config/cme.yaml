@@ -29,12 +29,14 @@ tracker:
     min_inliers: 15
   cme:
     enabled: true
-    mode: joint
+    mode: joint               # lines take part in choosing the inliers (measured better than sequential)
+    line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
+    octave_sigmas: true       # point residuals in units of their pyramid level's pixel
   keyframe:
     selector: simple
     simple:
       min_inliers: 100
-      min_inlier_ratio: 0.5
+      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
   depth:
     min_depth_m: 0.3
     max_depth_m: 6.0

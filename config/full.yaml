@@ -27,18 +27,26 @@ tracker:
       use_line_clusters: true
       keep_share: 0.5
       keep_min: 100
+      # Measured (docs/BENCHMARKS.md): handing PnP only the best half loses accuracy on every
+      # sequence; the best half as RANSAC's sampling set keeps FEF²'s ranking where it helps.
+      selection: sampling
+      # The thesis's GFTT size approximation costs accuracy here (fr1/rpy 0.0486 against 0.0442 m/s
+      # RPE with full): off, GFTT keeps its fixed size; selectable for the thesis's behaviour.
+      approximate_gftt_sizes: false
   pnp:
     max_iterations: 300
     max_reprojection_px: 3.0
     min_inliers: 15
   cme:
     enabled: true
-    mode: joint
+    mode: joint               # lines take part in choosing the inliers (measured better than sequential)
+    line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
+    octave_sigmas: true       # point residuals in units of their pyramid level's pixel
   keyframe:
     selector: simple
     simple:
       min_inliers: 100
-      min_inlier_ratio: 0.5
+      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
   depth:
     min_depth_m: 0.3
     max_depth_m: 6.0

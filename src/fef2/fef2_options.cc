@@ -33,6 +33,7 @@ void Fef2Options::Visit(OptionVisitor& v) {
   v.Field("rank_by", &rank_by, "whose S_f ranks a match", {"target", "source"});
   v.Field("keep_share", &keep_share, "share of best-scored matches handed to motion estimation",
           Range{0.0, 1.0, true});
+  v.Field("selection", &selection, "best share as the PnP input or as its sampling set", {"subset", "sampling"});
   v.Field("keep_min", &keep_min, "minimum matches handed to motion estimation", Range::AtLeast(0));
 }
 

@@ -73,7 +73,15 @@ std::vector<ScoredMatch> Fef2Scorer::Score(const FrameFeatures& source, const Fr
       kept.push_back({static_cast<int>(s), m, s_iacc + IrccScore(v, s_iacc, options_)});
     }
   }
-  std::vector<ScoredMatch> out = SelectBest(std::move(kept), options_);
+  std::vector<ScoredMatch> out;
+  if (options_.selection == "sampling") {
+    r.sample_first = KeepCount(static_cast<int>(kept.size()), options_);
+    Fef2Options all = options_;
+    all.keep_share = 1.0;
+    out = SelectBest(std::move(kept), all);  // sorted best first, none dropped
+  } else {
+    out = SelectBest(std::move(kept), options_);
+  }
   r.selected = static_cast<int>(out.size());
   if (report) *report = r;
   return out;

@@ -58,6 +58,7 @@ constexpr double kInvalidErrorPx = 1000.0;
 struct Problem {
   std::vector<cme_internal::PreparedPoint> points;
   std::vector<int> point_ids;   // index into CmeInput::points_source
+  std::vector<double> point_inv_sigma;  // 1 / CmeInput::point_sigma_px (1 without)
   std::vector<cme_internal::PreparedLine> lines;
   std::vector<int> line_ids;    // index into CmeInput::lines
   std::vector<char> point_active, line_active;
@@ -71,6 +72,13 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
     throw InvalidInput("RefinePoseCme: " + std::to_string(in.points_source.size()) + " points but " +
                        std::to_string(in.pixels_target.size()) + " pixels");
   }
+  if (!in.point_sigma_px.empty() && in.point_sigma_px.size() != in.points_source.size()) {
+    throw InvalidInput("RefinePoseCme: " + std::to_string(in.point_sigma_px.size()) + " point sigmas for " +
+                       std::to_string(in.points_source.size()) + " points");
+  }
+  for (const double sigma : in.point_sigma_px) {
+    if (!(sigma > 0.0)) throw InvalidInput("RefinePoseCme: point sigmas must be positive");
+  }
   Problem p;
   p.focal_px = 0.5 * (camera.options().fx + camera.options().fy);
   p.orientation = o.line_residual == "orientation";
@@ -78,6 +86,7 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
   for (size_t i = 0; i < in.points_source.size(); ++i) {
     p.points.push_back(cme_internal::PreparePoint(camera, in.points_source[i], in.pixels_target[i]));
     p.point_ids.push_back(static_cast<int>(i));
+    p.point_inv_sigma.push_back(in.point_sigma_px.empty() ? 1.0 : 1.0 / in.point_sigma_px[i]);
   }
   for (size_t i = 0; i < in.lines.size(); ++i) {
     cme_internal::PreparedLine l;
@@ -90,6 +99,18 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
   return p;
 }
 
+// A point block in units of its observation's standard deviation (times 1 px): a keypoint
+// detected at pyramid level k is located to scale_factor^k px, so its residual counts that much less.
+Block PointBlockAt(const Problem& p, size_t i, const Isometry3& T, bool jac) {
+  Block b = cme_internal::PointBlock(p.points[i], T, p.focal_px, jac);
+  const double s = p.point_inv_sigma[i];
+  if (s != 1.0) {
+    b.r *= s;
+    if (jac) b.J *= s;
+  }
+  return b;
+}
+
 Block LineBlock(const Problem& p, size_t i, const Isometry3& T, bool jac) {
   return p.orientation ? cme_internal::LineOrientationBlock(p.lines[i], T, p.focal_px, jac)
                        : cme_internal::LineDistanceBlock(p.lines[i], T, p.focal_px, jac);
@@ -99,7 +120,7 @@ Block LineBlock(const Problem& p, size_t i, const Isometry3& T, bool jac) {
 template <class F>
 void ForEachBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
   for (size_t i = 0; i < p.points.size(); ++i) {
-    if (p.point_active[i]) f(cme_internal::PointBlock(p.points[i], T, p.focal_px, jac), 1.0);
+    if (p.point_active[i]) f(PointBlockAt(p, i, T, jac), 1.0);
   }
   if (p.line_weight <= 0.0) return;
   for (size_t i = 0; i < p.lines.size(); ++i) {
@@ -189,7 +210,7 @@ bool Summarise(const Problem& p, const CmeOptions& o, Loss loss, double k, const
   r->inlier_lines.clear();
   for (size_t i = 0; i < p.points.size(); ++i) {
     if (!p.point_active[i]) continue;
-    const Block b = cme_internal::PointBlock(p.points[i], T, p.focal_px, false);
+    const Block b = PointBlockAt(p, i, T, false);
     if (!b.valid || b.r.norm() > o.inlier_threshold_px) continue;
     sp += b.r.squaredNorm();
     rows_p += 2;
@@ -303,7 +324,7 @@ bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCame
   const Isometry3 T_start = T;
   const PassResult wide = RunPass(p, o, loss, k_wide, &T);
   for (size_t i = 0; i < p.points.size(); ++i) {
-    const Block b = cme_internal::PointBlock(p.points[i], T, p.focal_px, false);
+    const Block b = PointBlockAt(p, i, T, false);
     p.point_active[i] = b.valid && b.r.norm() <= o.gate_px;
   }
   for (size_t i = 0; i < p.lines.size(); ++i) {
@@ -356,6 +377,7 @@ bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_opti
     for (int i : pnp_report->inliers) {
       subset.points_source.push_back(input.points_source[i]);
       subset.pixels_target.push_back(input.pixels_target[i]);
+      if (!input.point_sigma_px.empty()) subset.point_sigma_px.push_back(input.point_sigma_px[i]);
     }
     Isometry3 T = T_pnp;
     ok = RefinePoseCme(options, subset, camera, &T, report);

@@ -14,6 +14,7 @@ namespace mmvo {
 
 void PnpRansacOptions::Visit(OptionVisitor& v) {
   v.Field("max_iterations", &max_iterations, "RANSAC iteration cap", Range::AtLeast(1));
+  v.Field("sample_first", &sample_first, "hypotheses from the first N correspondences (0: all)", Range::AtLeast(0));
   v.Field("max_reprojection_px", &max_reprojection_px, "inlier threshold [px]", Range::Positive());
   v.Field("confidence", &confidence, "RANSAC confidence", Range{0.0, 1.0, true});
   v.Field("min_inliers", &min_inliers, "minimum inliers for a pose", Range::AtLeast(4));
@@ -134,7 +135,8 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
   }
 
   std::mt19937 rng(static_cast<uint32_t>(options.seed));
-  std::uniform_int_distribution<int> pick(0, n - 1);
+  const int pool = options.sample_first >= 4 ? std::min(n, options.sample_first) : n;
+  std::uniform_int_distribution<int> pick(0, pool - 1);
   int needed = options.max_iterations;
   int it = 0;
   for (; it < needed; ++it) {
@@ -164,7 +166,9 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
       best_inliers = std::move(inl);
       best = T;
       report->prior_was_best = false;
-      needed = RequiredIterations(options.confidence, double(best_inliers.size()) / n, 4, options.max_iterations);
+      // Samples come from the pool: its inlier ratio decides how many more are needed.
+      const auto in_pool = std::count_if(best_inliers.begin(), best_inliers.end(), [&](int i) { return i < pool; });
+      needed = RequiredIterations(options.confidence, double(in_pool) / pool, 4, options.max_iterations);
     }
   }
   report->iterations = it;

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <optional>
 
@@ -163,12 +164,14 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   sw.Restart();
   std::vector<Vec3> points;
   std::vector<Vec2> pixels;
+  std::vector<double> sigmas;
   for (const auto& sm : scored) {
     const Vec3& p = keyframe->points_kf[sm.set][sm.match.source];
     if (p.z() <= 0.0) continue;
-    const cv::Point2f& px = features.points[sm.set].keypoints[sm.match.target].pt;
+    const cv::KeyPoint& kp = features.points[sm.set].keypoints[sm.match.target];
     points.push_back(p);
-    pixels.emplace_back(px.x, px.y);
+    pixels.emplace_back(kp.pt.x, kp.pt.y);
+    sigmas.push_back(options.cme.octave_sigmas ? std::pow(options.features.orb.scale_factor, kp.octave) : 1.0);
   }
   r->num_correspondences = static_cast<int>(points.size());
   std::vector<LineCorrespondence> lines;
@@ -188,18 +191,28 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   Isometry3 T_cam_kf;
   PnpReport pnp;
   bool ok = false;
+  PnpRansacOptions pnp_options = options.pnp;
+  if (scoring.sample_first > 0) {
+    // Scored matches come best first; the ones dropped for lack of depth shift the prefix.
+    int first = 0;
+    for (int k = 0; k < scoring.sample_first && k < static_cast<int>(scored.size()); ++k) {
+      if (keyframe->points_kf[scored[k].set][scored[k].match.source].z() > 0.0) ++first;
+    }
+    pnp_options.sample_first = first;
+  }
   if (options.cme.enabled) {
     // Collaborated motion estimation: PnP-RANSAC, then the robust point(+line) refinement.
     CmeInput input;
     input.points_source = std::move(points);
     input.pixels_target = std::move(pixels);
     input.lines = std::move(lines);
+    input.point_sigma_px = std::move(sigmas);
     CmeReport cme;
-    ok = EstimatePoseCme(options.cme, options.pnp, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
+    ok = EstimatePoseCme(options.cme, pnp_options, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
     r->inlier_rmse_px = cme.success ? cme.point_rmse_px : pnp.inlier_rmse_px;
     if (!cme.success && ok) log->debug("frame {}: CME kept the PnP pose: {}", frame.index, cme.failure);
   } else {
-    ok = EstimatePosePnpRansac(options.pnp, points, pixels, camera, T_cam_kf_prior, &T_cam_kf, &pnp);
+    ok = EstimatePosePnpRansac(pnp_options, points, pixels, camera, T_cam_kf_prior, &T_cam_kf, &pnp);
     r->inlier_rmse_px = pnp.inlier_rmse_px;
   }
   r->stage_ms["motion"] = sw.ElapsedMs();

@@ -2,3 +2,4 @@
 mmvo_add_test(fef2 iacc_test.cc)
 mmvo_add_test(fef2 ircc_test.cc)
 mmvo_add_test(fef2 fef2_scorer_test.cc)
+mmvo_add_test(fef2 gftt_sizer_test.cc)

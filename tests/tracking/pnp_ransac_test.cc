@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "mmvo/core/error.h"
@@ -113,6 +114,35 @@ TEST(PnpRansac, OptionsValidateNameTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("tracker.pnp.max_reprojection_px: must be > 0"), std::string::npos) << e.what();
   }
+}
+
+// FEF²'s `selection: sampling`: hypotheses come from the best-ranked prefix only. With 80 %
+// outliers, but the first 60 correspondences all inliers, a sample from the prefix is always
+// clean, so RANSAC stops after a handful of hypotheses; without the prefix it needs hundreds.
+TEST(PnpRansac, SampleFirstDrawsHypothesesFromTheRankedPrefix) {
+  const PinholeCamera cam(Fr1Like());
+  Problem clean = MakeProblem(cam, 60, 0.0, 0.5, 5);
+  const Problem dirty = MakeProblem(cam, 300, 0.95, 0.5, 6);
+  for (size_t i = 0; i < dirty.points.size(); ++i) {
+    clean.points.push_back(dirty.points[i]);
+    clean.pixels.push_back(dirty.pixels[i]);
+  }
+  PnpRansacOptions o;
+  o.use_prior_hypothesis = false;
+  o.max_iterations = 2000;
+  Isometry3 T;
+  PnpReport ranked, uniform;
+  o.sample_first = 60;
+  ASSERT_TRUE(EstimatePosePnpRansac(o, clean.points, clean.pixels, cam, Isometry3::Identity(), &T, &ranked))
+      << ranked.failure;
+  const Isometry3 E = clean.T_target_source.inverse() * T;
+  EXPECT_LT(E.translation().norm(), 0.01);
+  EXPECT_GE(ranked.num_inliers, 60);  // consensus still counts every correspondence
+  o.sample_first = 0;
+  EstimatePosePnpRansac(o, clean.points, clean.pixels, cam, Isometry3::Identity(), &T, &uniform);
+  std::printf("iterations: ranked prefix %d, uniform %d\n", ranked.iterations, uniform.iterations);
+  EXPECT_LT(ranked.iterations, 30);
+  EXPECT_GT(uniform.iterations, 5 * ranked.iterations);
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ struct Fef2Options {
   std::string rank_by = "target";  // whose S_f ranks a match: target (current) | source (keyframe)
   double keep_share = 0.5;         // best share of matches by S_f handed to PnP
   int keep_min = 100;              // ... but at least this many where available
+  // What the kept share is for: `subset` (the thesis) hands only the best-scored matches to motion
+  // estimation; `sampling` hands all matches the scorer did not reject, best first, and PnP-RANSAC
+  // draws its hypotheses from the kept best share only (consensus and refinement use all).
+  std::string selection = "subset";
 
   void Visit(OptionVisitor& v);
   void Validate() const;

@@ -47,6 +47,9 @@ struct CmeOptions {
   std::string line_residual = "distance";  // distance | orientation (see above)
   int max_iterations = 30;               // LM iterations per pass (rejected steps count)
   double line_weight = 1.0;              // weight of a line block relative to a point block
+  // Point residuals in units of their keypoint's location uncertainty, scale_factor^octave px
+  // (a keypoint of pyramid level k is quantised to that level's pixels).
+  bool octave_sigmas = true;
   // huber | cauchy | none, applied per residual block (IRLS). Cauchy by default: it redescends, so
   // gross outliers stop pulling; Huber keeps a few-mm bias at 20 % outliers (see cme_test.cc).
   std::string loss = "cauchy";
@@ -79,6 +82,9 @@ struct CmeInput {
   std::vector<Vec3> points_source;   // keyframe points, keyframe camera frame [m]
   std::vector<Vec2> pixels_target;   // their observations in the current image, distorted [px]
   std::vector<LineCorrespondence> lines;
+  // Per point, the standard deviation of its observation [px] (e.g. scale_factor^octave of the
+  // current keypoint); residuals are divided by it. Empty: 1 px for every point.
+  std::vector<double> point_sigma_px;
 };
 
 struct CmeReport {

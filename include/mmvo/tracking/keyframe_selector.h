@@ -30,7 +30,7 @@ struct KeyframeDecision {
 
 struct SimpleKeyframeOptions {
   int min_inliers = 100;            // new keyframe when inliers fall below this
-  double min_inlier_ratio = 0.5;    // ... or below this share of the first frame's inliers on the keyframe
+  double min_inlier_ratio = 0.6;    // ... or below this share of the first frame's inliers on the keyframe
   int max_frames = 0;               // ... or after this many frames on one keyframe (0: never)
 
   void Visit(OptionVisitor& v);

@@ -31,6 +31,7 @@ struct ScoringReport {
   int input_matches = 0;   // point matches in
   int rejected = 0;        // dropped as outliers by the scorer
   int selected = 0;        // handed to motion estimation
+  int sample_first = 0;    // hypotheses should be drawn from the first this many (0: from all)
 };
 
 // The `tracker.scoring` section.

@@ -19,6 +19,9 @@ struct PnpRansacOptions {
   int seed = 7;                         // RANSAC sampling seed (deterministic runs)
   bool use_prior_hypothesis = true;     // score the motion prior as a hypothesis before sampling
   int refine_iterations = 2;            // rounds of inlier re-selection + LM refinement
+  // Draw hypotheses from the first sample_first correspondences only (0: all); the tracker sets it
+  // from the scorer's ranking (FEF² `selection: sampling`), consensus still counts all of them.
+  int sample_first = 0;
 
   void Visit(OptionVisitor& v);
   void Validate() const;
