@@ -124,5 +124,35 @@ INSTANTIATE_TEST_SUITE_P(Lines, TrackerFull,
                                            FullCase{"without_lines", false, 0.0065, 0.12}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// Hard conditions at twice the hand-held speed: motion blur (30 ms exposure), an exposure jump
+// (gain 2.2 for 3 frames) and two black frames: `full` keeps a pose on every frame in one origin.
+TEST(TrackerFullRobustness, BlurExposureJumpsAndBlackFramesWithoutLoss) {
+  SyntheticOptions o;
+  o.frames = 90;
+  o.trajectory.speed_scale = 2.0;
+  o.motion_blur.enabled = true;
+  o.motion_blur.exposure_s = 0.03;
+  o.motion_blur.samples = 5;
+  o.exposure_jumps.frames = {"30-32"};
+  o.exposure_jumps.gain = 2.2;
+  o.black_frames = {"60-61"};
+  SyntheticSequence seq(o);
+  const std::vector<FrameResult> r = TrackAll(seq, LoadPipelineConfig("full").tracker);
+  int with_pose = 0, losses = 0;
+  for (const auto& f : r) {
+    with_pose += f.HasPose() ? 1 : 0;
+    losses += f.loss_event ? 1 : 0;
+    EXPECT_EQ(f.origin_id, 0) << f.frame_index;
+  }
+  EXPECT_EQ(with_pose, 90);
+  EXPECT_EQ(losses, 0);
+  EXPECT_EQ(r[60].state, TrackingState::kPredicted);
+  EXPECT_EQ(r[62].state, TrackingState::kTracking);
+  const EvaluationResult e = Evaluate(seq, r);
+  std::printf("full, blur + exposure jump + black frames: RPE(1 s) %.4f m/s, ATE %.4f m\n", e.rpe.trans_m.rmse,
+              e.ate_m.rmse);
+  EXPECT_LT(e.rpe.trans_m.rmse, 0.016);  // measured 0.0053
+}
+
 }  // namespace
 }  // namespace mmvo
