@@ -32,6 +32,7 @@ tracker:
     mode: joint               # lines take part in choosing the inliers (measured better than sequential)
     line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
     octave_sigmas: true       # point residuals in units of their pyramid level's pixel
+    depth_bf_px_m: 40.0       # the current frame's depth as a virtual disparity (ORB-SLAM2's TUM value)
   keyframe:
     selector: simple
     simple:

@@ -59,6 +59,8 @@ struct Problem {
   std::vector<cme_internal::PreparedPoint> points;
   std::vector<int> point_ids;   // index into CmeInput::points_source
   std::vector<double> point_inv_sigma;  // 1 / CmeInput::point_sigma_px (1 without)
+  std::vector<double> point_depth_m;    // CmeInput::depth_target_m (0: none)
+  double depth_bf_px_m = 0.0;           // 0: no depth blocks
   std::vector<cme_internal::PreparedLine> lines;
   std::vector<int> line_ids;    // index into CmeInput::lines
   std::vector<char> point_active, line_active;
@@ -76,6 +78,10 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
     throw InvalidInput("RefinePoseCme: " + std::to_string(in.point_sigma_px.size()) + " point sigmas for " +
                        std::to_string(in.points_source.size()) + " points");
   }
+  if (!in.depth_target_m.empty() && in.depth_target_m.size() != in.points_source.size()) {
+    throw InvalidInput("RefinePoseCme: " + std::to_string(in.depth_target_m.size()) + " target depths for " +
+                       std::to_string(in.points_source.size()) + " points");
+  }
   for (const double sigma : in.point_sigma_px) {
     if (!(sigma > 0.0)) throw InvalidInput("RefinePoseCme: point sigmas must be positive");
   }
@@ -83,10 +89,12 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
   p.focal_px = 0.5 * (camera.options().fx + camera.options().fy);
   p.orientation = o.line_residual == "orientation";
   p.line_weight = o.line_weight;
+  p.depth_bf_px_m = o.depth_bf_px_m;
   for (size_t i = 0; i < in.points_source.size(); ++i) {
     p.points.push_back(cme_internal::PreparePoint(camera, in.points_source[i], in.pixels_target[i]));
     p.point_ids.push_back(static_cast<int>(i));
     p.point_inv_sigma.push_back(in.point_sigma_px.empty() ? 1.0 : 1.0 / in.point_sigma_px[i]);
+    p.point_depth_m.push_back(in.depth_target_m.empty() ? 0.0 : in.depth_target_m[i]);
   }
   for (size_t i = 0; i < in.lines.size(); ++i) {
     cme_internal::PreparedLine l;
@@ -120,7 +128,14 @@ Block LineBlock(const Problem& p, size_t i, const Isometry3& T, bool jac) {
 template <class F>
 void ForEachBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
   for (size_t i = 0; i < p.points.size(); ++i) {
-    if (p.point_active[i]) f(PointBlockAt(p, i, T, jac), 1.0);
+    if (!p.point_active[i]) continue;
+    f(PointBlockAt(p, i, T, jac), 1.0);
+    if (p.depth_bf_px_m > 0.0 && p.point_depth_m[i] > 0.0) {
+      Block d = cme_internal::DepthBlock(p.points[i], p.point_depth_m[i], T, p.depth_bf_px_m, jac);
+      d.r *= p.point_inv_sigma[i];
+      if (jac) d.J *= p.point_inv_sigma[i];
+      f(d, 1.0);
+    }
   }
   if (p.line_weight <= 0.0) return;
   for (size_t i = 0; i < p.lines.size(); ++i) {
@@ -378,6 +393,7 @@ bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_opti
       subset.points_source.push_back(input.points_source[i]);
       subset.pixels_target.push_back(input.pixels_target[i]);
       if (!input.point_sigma_px.empty()) subset.point_sigma_px.push_back(input.point_sigma_px[i]);
+      if (!input.depth_target_m.empty()) subset.depth_target_m.push_back(input.depth_target_m[i]);
     }
     Isometry3 T = T_pnp;
     ok = RefinePoseCme(options, subset, camera, &T, report);

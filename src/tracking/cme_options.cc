@@ -11,6 +11,8 @@ void CmeOptions::Visit(OptionVisitor& v) {
   v.Field("line_residual", &line_residual, "line term", {"distance", "orientation"});
   v.Field("max_iterations", &max_iterations, "LM iterations per pass", Range::AtLeast(1));
   v.Field("line_weight", &line_weight, "line block weight relative to a point block", Range::NonNegative());
+  v.Field("depth_bf_px_m", &depth_bf_px_m, "current-depth residual: focal x virtual baseline [px m] (0: off)",
+          Range::NonNegative());
   v.Field("octave_sigmas", &octave_sigmas, "point residuals divided by scale_factor^octave");
   v.Field("loss", &loss, "robust loss per residual block", {"huber", "cauchy", "none"});
   v.Field("loss_scale_px", &loss_scale_px, "robust loss scale [px]", Range::Positive());

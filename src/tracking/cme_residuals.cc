@@ -75,6 +75,21 @@ Block PointBlock(const PreparedPoint& pt, const Isometry3& T, double focal_px, b
   return b;
 }
 
+Block DepthBlock(const PreparedPoint& pt, double z_meas_m, const Isometry3& T, double bf_px_m, bool with_jacobian) {
+  Block b;
+  b.dim = 1;
+  const Vec3 p = T * pt.X;
+  if (p.z() <= kMinDepth || z_meas_m <= 0.0) return b;
+  b.valid = true;
+  b.r(0) = bf_px_m * (1.0 / z_meas_m - 1.0 / p.z());
+  if (with_jacobian) {
+    // d(-1/z)/dp = e3ᵀ / z²
+    const Eigen::RowVector3d dz(0.0, 0.0, bf_px_m / (p.z() * p.z()));
+    b.J.row(0) = dz * PerturbationJacobian(p);
+  }
+  return b;
+}
+
 Block LineDistanceBlock(const PreparedLine& ln, const Isometry3& T, double focal_px, bool with_jacobian) {
   Block b;
   b.dim = 2;

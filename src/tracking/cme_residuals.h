@@ -50,6 +50,10 @@ Isometry3 Retract(const Vec6& xi, const Isometry3& T);
 
 // `focal_px` scales normalised residuals to pixels. J is filled when `with_jacobian`.
 Block PointBlock(const PreparedPoint& p, const Isometry3& T, double focal_px, bool with_jacobian);
+// The current frame's depth z_meas of a point, as a virtual stereo disparity (ORB-SLAM2's RGB-D
+// residual): r = bf (1/z_meas - 1/z) with z the transformed point's depth and bf [px m] the
+// virtual baseline times the focal length. One row.
+Block DepthBlock(const PreparedPoint& p, double z_meas_m, const Isometry3& T, double bf_px_m, bool with_jacobian);
 Block LineDistanceBlock(const PreparedLine& l, const Isometry3& T, double focal_px, bool with_jacobian);
 Block LineOrientationBlock(const PreparedLine& l, const Isometry3& T, double focal_px, bool with_jacobian);
 

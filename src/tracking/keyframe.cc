@@ -90,6 +90,11 @@ std::vector<std::vector<Segment3>> BackProjectLines(const FrameFeatures& feature
   return out;
 }
 
+double ReliableDepthAt(const RgbdFrame& frame, const cv::Point2f& px, const DepthOptions& options) {
+  if (frame.depth_raw.empty()) return 0.0;
+  return ReliableDepth(frame, static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y)), options);
+}
+
 std::vector<std::vector<Vec3>> BackProjectFeatures(const FrameFeatures& features, const RgbdFrame& frame,
                                                    const PinholeCamera& camera, const DepthOptions& options,
                                                    bool map_size_fallbacks, int* num_valid) {

@@ -35,6 +35,10 @@ struct Keyframe {
   int num_valid_points = 0;
 };
 
+// Depth [m] at the pixel nearest to `px` when valid, in range and not on a depth edge (3x3 spread);
+// 0 otherwise (or without a depth image).
+double ReliableDepthAt(const RgbdFrame& frame, const cv::Point2f& px, const DepthOptions& options);
+
 // Back-projects the keypoints with the frame's depth. Depth is taken at the keypoint's pixel and
 // rejected when missing, out of range or spread over the 3x3 neighbourhood (depth edges).
 // Without `map_size_fallbacks`, keypoints flagged in PointFeatures::size_fallback get none.

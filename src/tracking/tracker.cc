@@ -165,6 +165,7 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   std::vector<Vec3> points;
   std::vector<Vec2> pixels;
   std::vector<double> sigmas;
+  std::vector<double> depths;  // current frame's depth at each observation (0: none)
   for (const auto& sm : scored) {
     const Vec3& p = keyframe->points_kf[sm.set][sm.match.source];
     if (p.z() <= 0.0) continue;
@@ -172,6 +173,7 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     points.push_back(p);
     pixels.emplace_back(kp.pt.x, kp.pt.y);
     sigmas.push_back(options.cme.octave_sigmas ? std::pow(options.features.orb.scale_factor, kp.octave) : 1.0);
+    if (options.cme.depth_bf_px_m > 0.0) depths.push_back(ReliableDepthAt(frame, kp.pt, options.depth));
   }
   r->num_correspondences = static_cast<int>(points.size());
   std::vector<LineCorrespondence> lines;
@@ -207,6 +209,7 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     input.pixels_target = std::move(pixels);
     input.lines = std::move(lines);
     input.point_sigma_px = std::move(sigmas);
+    input.depth_target_m = std::move(depths);
     CmeReport cme;
     ok = EstimatePoseCme(options.cme, pnp_options, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
     r->inlier_rmse_px = cme.success ? cme.point_rmse_px : pnp.inlier_rmse_px;

@@ -71,6 +71,29 @@ TEST(CmeResiduals, PointJacobianMatchesCentralDifferences) {
   EXPECT_LT(worst, 1e-5);
 }
 
+TEST(CmeResiduals, DepthJacobianMatchesCentralDifferences) {
+  const PinholeCamera cam(Fr1());
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> z(0.8, 4.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Isometry3 T = RandomPose(&rng);
+    const auto pt = cme_internal::PreparePoint(cam, RandomPoint(&rng), RandomPixel(&rng));
+    const double z_meas = z(rng);
+    auto f = [&](const Isometry3& X) { return cme_internal::DepthBlock(pt, z_meas, X, 40.0, false); };
+    const Block b = cme_internal::DepthBlock(pt, z_meas, T, 40.0, true);
+    ASSERT_TRUE(b.valid);
+    ASSERT_EQ(b.dim, 1);
+    worst = std::max(worst, RelativeError(b.J, NumericJacobian(f, T, 1)));
+  }
+  EXPECT_LT(worst, 1e-5);
+  // Zero when the measured depth is the transformed point's; no block without a measurement.
+  const auto pt = cme_internal::PreparePoint(cam, Vec3(0.1, -0.2, 2.0), Vec2(300, 200));
+  EXPECT_NEAR(cme_internal::DepthBlock(pt, 2.0, Isometry3::Identity(), 40.0, false).r(0), 0.0, 1e-12);
+  EXPECT_NEAR(cme_internal::DepthBlock(pt, 1.0, Isometry3::Identity(), 40.0, false).r(0), 20.0, 1e-9);  // 40 (1 - 1/2)
+  EXPECT_FALSE(cme_internal::DepthBlock(pt, 0.0, Isometry3::Identity(), 40.0, false).valid);
+}
+
 cme_internal::PreparedLine RandomLine(const PinholeCamera& cam, std::mt19937* rng) {
   LineCorrespondence c;
   c.start_source = RandomPoint(rng);

@@ -50,6 +50,9 @@ struct CmeOptions {
   // Point residuals in units of their keypoint's location uncertainty, scale_factor^octave px
   // (a keypoint of pyramid level k is quantised to that level's pixels).
   bool octave_sigmas = true;
+  // The current frame's depth at each point as a virtual stereo disparity residual (ORB-SLAM2's
+  // RGB-D term), bf (1/z_meas - 1/z) px: bf [px m] = focal length x virtual baseline; 0 turns it off.
+  double depth_bf_px_m = 0.0;
   // huber | cauchy | none, applied per residual block (IRLS). Cauchy by default: it redescends, so
   // gross outliers stop pulling; Huber keeps a few-mm bias at 20 % outliers (see cme_test.cc).
   std::string loss = "cauchy";
@@ -85,6 +88,9 @@ struct CmeInput {
   // Per point, the standard deviation of its observation [px] (e.g. scale_factor^octave of the
   // current keypoint); residuals are divided by it. Empty: 1 px for every point.
   std::vector<double> point_sigma_px;
+  // Per point, the current frame's depth at its observation [m] (0: none), for the depth term
+  // (CmeOptions::depth_bf_px_m). Empty: no depth term.
+  std::vector<double> depth_target_m;
 };
 
 struct CmeReport {
