@@ -22,7 +22,7 @@ find_package(Threads REQUIRED)
 
 # Library sources are listed per module (no globbing) in src/<module>/sources.cmake.
 set(MMVO_SOURCES)
-foreach(module core config io eval synth features fef2 tracking pipeline)
+foreach(module core config io eval synth features fef2 tracking baseline pipeline)
   include(src/${module}/sources.cmake)
 endforeach()
 

@@ -2,13 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/json_writer.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/progress.h"
+#include "pipeline/frame_pipeline.h"
 #include "pipeline/replay_outputs.h"
 #include "pipeline/stage_json.h"
 
@@ -35,46 +39,93 @@ void WriteJsonIfWanted(const ReplayOptions& options, const ReplaySummary& summar
 
 }  // namespace
 
+const char* ToString(ReplayMode mode) {
+  switch (mode) {
+    case ReplayMode::kSequential: return "sequential";
+    case ReplayMode::kPipelined: return "pipelined";
+    case ReplayMode::kRealtime: return "realtime";
+  }
+  return "?";
+}
+
+ReplayMode ParseReplayMode(const std::string& name) {
+  for (ReplayMode m : {ReplayMode::kSequential, ReplayMode::kPipelined, ReplayMode::kRealtime}) {
+    if (name == ToString(m)) return m;
+  }
+  throw ConfigError("replay.mode: unknown mode '" + name + "' (sequential, pipelined, realtime)");
+}
+
+void ReplayOptions::Validate() const {
+  if (trajectory_path.empty()) throw ConfigError("replay: a trajectory output path is required");
+  if (max_frames < 0) throw ConfigError("replay.max_frames: must be >= 0, got " + std::to_string(max_frames));
+  if (!(realtime_speed > 0.0) || !std::isfinite(realtime_speed)) {
+    std::ostringstream os;
+    os << "replay.realtime_speed: must be a finite number > 0, got " << realtime_speed;
+    throw ConfigError(os.str());
+  }
+  if (realtime_read_ahead < 1) {
+    throw ConfigError("replay.realtime_read_ahead: must be >= 1, got " + std::to_string(realtime_read_ahead));
+  }
+}
+
 ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOptions& options) {
-  if (options.trajectory_path.empty()) throw ConfigError("replay: a trajectory output path is required");
+  options.Validate();
   auto log = Logger("replay");
   ReplaySummary summary;
   summary.sequence = reader.Name();
   summary.config = options.config_name;
+  summary.mode = ToString(options.mode);
   summary.sequence_frames = reader.NumFrames();
   const int total = options.max_frames > 0 ? std::min(options.max_frames, reader.NumFrames()) : reader.NumFrames();
 
+  // The header does not name the mode: the trajectories of the modes compare byte for byte.
   ReplayOutputs outputs(options.trajectory_path, options.frames_path,
                         "mmvo_replay " + reader.Name() + " config=" + options.config_name +
                             " (T_origin_cam; '# origin N' starts a coordinate origin)");
   ProgressReporter progress("replay", total, stderr, options.progress);
-  Stopwatch wall;
-  int visited = 0;
-  RgbdFrame frame;
-  while (visited < total) {
-    const ReadResult read = reader.Next(&frame);
-    if (read.status == ReadStatus::kEnd) break;
-    ++visited;
-    if (read.status == ReadStatus::kCorrupt) {
+  Stopwatch wall;  // in realtime mode it includes the camera's read-ahead before its clock starts
+  // Declared after `outputs`: on an error its threads are joined before the outputs close.
+  std::unique_ptr<FrameSource> source = MakeFrameSource(options, reader, tracker, total);
+  ReplayItem item;
+  while (source->Next(&item)) {
+    char extra[96] = "";
+    if (item.kind == ReplayItem::Kind::kCorrupt) {
       ++summary.corrupt_frames;
-      outputs.NoteCorrupt(visited - 1, frame.timestamp_s, read.error);
+      outputs.NoteCorrupt(item.position, item.timestamp_s, item.error);
       if (options.stop_on_corrupt) {
+        source.reset();
         summary.wall_s = wall.ElapsedMs() / 1000.0;
         WriteJsonIfWanted(options, summary);
-        throw FrameError(read.error + " (stopping: dataset.on_corrupt_frame is 'stop')");
+        throw FrameError(item.error + " (stopping: dataset.on_corrupt_frame is 'stop')");
       }
-      log->warn("skipping corrupt frame: {}", read.error);
-      continue;
+      log->warn("skipping corrupt frame: {}", item.error);
+    } else if (item.kind == ReplayItem::Kind::kDropped) {
+      ++summary.dropped_frames;
+      outputs.NoteDropped(item.position, item.timestamp_s);
+      std::snprintf(extra, sizeof(extra), "%d dropped", summary.dropped_frames);
+    } else {
+      const FrameResult r = tracker.Track(std::move(item.prepared));
+      summary.latency.Add("latency", source->NowMs() - item.arrival_ms);
+      outputs.Write(r);
+      Count(r, &summary);
+      std::snprintf(extra, sizeof(extra), "%s, origin %d, %d inliers", ToString(r.state), r.origin_id,
+                    r.num_inliers);
     }
-    const FrameResult r = tracker.Track(frame);
-    outputs.Write(r);
-    Count(r, &summary);
-    char extra[96];
-    std::snprintf(extra, sizeof(extra), "%s, origin %d, %d inliers", ToString(r.state), r.origin_id, r.num_inliers);
-    progress.Update(visited, extra);
+    progress.Update(item.position + 1, extra);
   }
+  summary.late_arrivals = source->LateArrivals();
+  if (summary.late_arrivals > 0) {
+    log->warn("realtime: {} frame(s) were decoded only after their arrival time (up to {:.1f} ms late): the "
+              "replay machine, not the pipeline, was behind; they arrived when ready",
+              summary.late_arrivals, source->MaxLateMs());
+  }
+  source.reset();
   progress.Finish();
   summary.wall_s = wall.ElapsedMs() / 1000.0;
+  if (summary.dropped_frames > 0) {
+    log->info("realtime: {} of {} frames dropped (the pipeline was still busy when a newer frame arrived)",
+              summary.dropped_frames, summary.frames + summary.dropped_frames);
+  }
   WriteJsonIfWanted(options, summary);
   return summary;
 }
@@ -84,6 +135,7 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   w.BeginObject();
   w.Key("sequence").Value(s.sequence);
   w.Key("config").Value(s.config);
+  w.Key("mode").Value(s.mode);
   w.Key("frames").Value(s.frames);
   w.Key("sequence_frames").Value(s.sequence_frames);
   w.Key("tracked_frames").Value(s.tracked_frames);
@@ -93,7 +145,16 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   w.Key("origins").Value(s.origins);
   w.Key("keyframes").Value(s.keyframes);
   w.Key("corrupt_frames").Value(s.corrupt_frames);
+  w.Key("dropped_frames").Value(s.dropped_frames);
+  w.Key("late_arrivals").Value(s.late_arrivals);
   w.Key("wall_s").Value(s.wall_s);
+  // Arrival to pose; arrival is the scheduled one in realtime mode, the end of reading otherwise.
+  const TimingSummary latency = s.latency.Summary("latency");
+  w.Key("latency").BeginObject();
+  w.Key("mean_ms").Value(latency.mean_ms);
+  w.Key("p95_ms").Value(latency.p95_ms);
+  w.Key("max_ms").Value(latency.max_ms);
+  w.EndObject();
   WriteStagesJson(s.timings, &w);
   w.EndObject();
   return w.str() + "\n";
@@ -102,13 +163,20 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
 std::string ReplaySummaryText(const ReplaySummary& s) {
   std::ostringstream os;
   const TimingSummary t = s.timings.Summary("total");
-  os << "sequence " << s.sequence << ", config " << s.config << ": " << s.frames << " frames — "
+  os << "sequence " << s.sequence << ", config " << s.config << ", " << s.mode << ": " << s.frames << " frames — "
      << s.tracked_frames << " tracked, " << s.predicted_frames << " predicted, " << s.lost_frames << " lost; "
      << s.lost_events << " loss-of-tracking events, " << s.origins << " origin(s), " << s.keyframes
-     << " keyframes, " << s.corrupt_frames << " corrupt frames skipped\n";
+     << " keyframes, " << s.corrupt_frames << " corrupt frames skipped, " << s.dropped_frames
+     << " dropped";
+  if (s.late_arrivals > 0) os << " (" << s.late_arrivals << " late arrivals)";
+  os << "\n";
   char buf[160];
   std::snprintf(buf, sizeof(buf), "time per frame: mean %.1f ms, p95 %.1f ms, max %.1f ms (wall %.1f s)\n", t.mean_ms,
                 t.p95_ms, t.max_ms, s.wall_s);
+  os << buf;
+  const TimingSummary l = s.latency.Summary("latency");
+  std::snprintf(buf, sizeof(buf), "latency (arrival to pose): mean %.1f ms, p95 %.1f ms, max %.1f ms\n", l.mean_ms,
+                l.p95_ms, l.max_ms);
   os << buf;
   return os.str();
 }

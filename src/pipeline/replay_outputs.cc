@@ -8,6 +8,7 @@ namespace mmvo {
 
 namespace {
 const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "total"};
+constexpr size_t kMeasuredColumns = 13;  // the columns after index,timestamp,state, before the stages
 }
 
 ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path,
@@ -54,6 +55,18 @@ void ReplayOutputs::Write(const FrameResult& r) {
 
 void ReplayOutputs::NoteCorrupt(int index, double timestamp_s, const std::string& error) {
   trajectory_.WriteComment("corrupt frame " + std::to_string(index) + ": " + error);
+  WriteUntrackedLine(index, timestamp_s, "corrupt");
+}
+
+void ReplayOutputs::NoteDropped(int index, double timestamp_s) { WriteUntrackedLine(index, timestamp_s, "dropped"); }
+
+void ReplayOutputs::WriteUntrackedLine(int index, double timestamp_s, const char* state) {
+  if (!frames_.is_open()) return;
+  // Empty, not zero: nothing was measured on this frame, and averages over a column skip it.
+  char head[64];
+  std::snprintf(head, sizeof(head), "%d,%.6f,%s", index, timestamp_s, state);
+  frames_ << head << std::string(kMeasuredColumns + sizeof(kStages) / sizeof(kStages[0]), ',') << "\n";
+  frames_.flush();
 }
 
 }  // namespace mmvo

@@ -14,9 +14,14 @@ class ReplayOutputs {
  public:
   ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path, const std::string& header);
   void Write(const FrameResult& result);
+  // A frame that was not tracked: a trajectory comment (corrupt) or nothing (dropped), and a CSV
+  // line with its state and empty measurement columns, so that every frame appears in the report.
   void NoteCorrupt(int index, double timestamp_s, const std::string& error);
+  void NoteDropped(int index, double timestamp_s);
 
  private:
+  void WriteUntrackedLine(int index, double timestamp_s, const char* state);
+
   TumTrajectoryWriter trajectory_;
   std::string frames_path_;
   std::ofstream frames_;

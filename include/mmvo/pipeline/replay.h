@@ -1,6 +1,24 @@
 // Replays a recorded sequence through a Tracker and writes the outputs: the TUM trajectory (every
 // frame with a pose, flushed as it goes, `# origin <id>` before each origin's first pose), a
 // per-frame CSV report and a JSON summary with per-stage timings.
+//
+// Three modes (ReplayOptions::mode), one tracker, the same outputs:
+//   sequential  read, Prepare and Track one frame after the other on the calling thread;
+//   pipelined   a reader thread reads and Prepares (extracts) frame k+1 while the calling thread
+//               Tracks frame k; a bounded queue (2 prepared frames) in between. The poses are
+//               bit-for-bit those of the sequential mode (see the Tracker's thread-safety note);
+//   realtime    a live camera: frames arrive at wall start + (t_k - t_0) / realtime_speed. A camera
+//               thread decodes ahead (realtime_read_ahead frames, before its clock starts: decoding
+//               is the camera's job, not latency) and at arrival puts the frame into a one-frame
+//               mailbox; a frame still there when the next one arrives is dropped (counted,
+//               reported as `dropped`), so nothing queues up. Extraction of the newest frame runs
+//               on its own thread, overlapping Track of the previous one.
+// Latency of a frame = when its pose is available - when it arrived; in realtime mode arrival is
+// the scheduled arrival (or, for a late arrival, when the decoder had the frame ready), in the other
+// modes the moment the frame had been read (decoded).
+// An error on any thread (InvalidInput, IoError, a FrameError with stop_on_corrupt) reaches the
+// caller as the same exception, at its place in frame order, after the threads are joined; the
+// outputs written so far stay written.
 #pragma once
 
 #include <string>
@@ -11,6 +29,10 @@
 
 namespace mmvo {
 
+enum class ReplayMode { kSequential, kPipelined, kRealtime };
+const char* ToString(ReplayMode mode);          // "sequential", "pipelined", "realtime"
+ReplayMode ParseReplayMode(const std::string& name);  // throws ConfigError naming replay.mode
+
 struct ReplayOptions {
   std::string trajectory_path;     // TUM trajectory output (required)
   std::string frames_path;         // per-frame CSV report ("" = none)
@@ -19,11 +41,21 @@ struct ReplayOptions {
   bool progress = true;            // progress line on stderr
   bool stop_on_corrupt = false;    // a corrupt frame stops the run (otherwise it is skipped)
   std::string config_name;         // recorded in the JSON
+  ReplayMode mode = ReplayMode::kSequential;
+  double realtime_speed = 1.0;     // realtime: playback speed, > 0 (0.5 = half the recorded rate)
+  // realtime: frames the simulated camera decodes ahead, all of them before its clock starts (>= 1;
+  // ~1.5 MB per 640x480 frame, so the default holds up to ~380 MB). A live camera delivers decoded
+  // frames: the default keeps PNG decoding (~10 ms of CPU a frame here) out of clips of up to 256
+  // frames, such as the TUM heads; a small value measures with the decoder competing for the cores.
+  int realtime_read_ahead = 256;
+
+  void Validate() const;           // throws ConfigError naming the option
 };
 
 struct ReplaySummary {
   std::string sequence;
   std::string config;
+  std::string mode = "sequential";
   int frames = 0;                  // frames given to the tracker
   int sequence_frames = 0;         // frames the sequence lists
   int tracked_frames = 0;          // visual pose
@@ -33,16 +65,22 @@ struct ReplaySummary {
   int origins = 0;                 // coordinate origins started
   int keyframes = 0;
   int corrupt_frames = 0;          // skipped unreadable frames
+  int dropped_frames = 0;          // realtime: frames replaced in the mailbox before extraction took them
+  int late_arrivals = 0;           // realtime: frames the replay's decoder had ready only after their
+                                   // arrival time (the replay machine was behind, not the pipeline)
   double wall_s = 0.0;
   StageTimings timings;            // per stage, milliseconds per frame
+  StageTimings latency;            // stage "latency": arrival to pose, milliseconds per tracked frame
 };
 
-// Runs the whole sequence (or max_frames). A corrupt frame is logged and skipped, or — with
-// stop_on_corrupt — ends the run with a FrameError after the outputs so far are written.
+// Runs the whole sequence (or max_frames) in options.mode. A corrupt frame is logged and skipped,
+// or — with stop_on_corrupt — ends the run with a FrameError after the outputs so far are written.
+// frames + corrupt_frames + dropped_frames = frames visited.
 ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOptions& options);
 
-// The summary as JSON: frames, tracked_frames, lost_events, ..., and `stages`
-// ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
+// The summary as JSON: mode, frames, tracked_frames, lost_events, ..., dropped_frames and
+// late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
+// `stages` ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
 std::string ReplaySummaryJson(const ReplaySummary& summary);
 
 // A short human-readable summary.

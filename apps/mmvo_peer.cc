@@ -1,0 +1,144 @@
+// mmvo_peer: the peer baseline (OpenCV contrib's cv::rgbd odometry, frame to frame) over a recorded
+// sequence, with mmvo_replay's reader, camera resolution and outputs, so that scripts/benchmark.sh
+// can treat it as one more configuration. The logic lives in libmmvo (baseline/, pipeline/).
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "mmvo/baseline/rgbd_odometry.h"
+#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/error.h"
+#include "mmvo/core/logging.h"
+#include "mmvo/io/dataset.h"
+#include "mmvo/pipeline/camera_selection.h"
+#include "mmvo/pipeline/pipeline_config.h"
+#include "mmvo/pipeline/replay.h"
+
+#include <spdlog/spdlog.h>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: mmvo_peer SEQUENCE_DIR [--method rgbd|icp] [--options FILE] [--camera FILE|NAME] [--out TRAJ.txt]\n"
+    "                 [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N] [--config NAME|FILE]\n"
+    "                 [--log-level trace|debug|info|warn|error] [--no-progress]\n"
+    "  --method   rgbd: cv::rgbd::RgbdOdometry; icp: cv::rgbd::RgbdICPOdometry (default: rgbd)\n"
+    "  --options  YAML with a top-level `baseline:` map of odometry parameters (--method wins)\n"
+    "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"
+    "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
+    "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: orb),\n"
+    "             so that the frames are the ones mmvo_replay sees\n";
+
+struct Args {
+  std::string sequence, method, options_file, camera, out = "trajectory.txt", json, frames, config = "orb",
+      log_level = "info";
+  int max_frames = 0;
+  bool progress = true;
+};
+
+[[noreturn]] void Usage(const std::string& error) {
+  std::cerr << "mmvo_peer: " << error << "\n" << kUsage;
+  std::exit(2);
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) Usage(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (arg == "--method") {
+      a.method = value();
+      if (a.method != "rgbd" && a.method != "icp") Usage("--method must be rgbd or icp, got '" + a.method + "'");
+    } else if (arg == "--options") {
+      a.options_file = value();
+    } else if (arg == "--camera") {
+      a.camera = value();
+    } else if (arg == "--out") {
+      a.out = value();
+    } else if (arg == "--json") {
+      a.json = value();
+    } else if (arg == "--frames-report") {
+      a.frames = value();
+    } else if (arg == "--config") {
+      a.config = value();
+    } else if (arg == "--log-level") {
+      a.log_level = value();
+    } else if (arg == "--no-progress") {
+      a.progress = false;
+    } else if (arg == "--max-frames") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 0) Usage("--max-frames must be a non-negative integer, got '" + v + "'");
+      a.max_frames = static_cast<int>(n);
+    } else if (!arg.empty() && arg[0] == '-') {
+      Usage("unknown option '" + arg + "'");
+    } else if (a.sequence.empty()) {
+      a.sequence = arg;
+    } else {
+      Usage("unexpected argument '" + arg + "'");
+    }
+  }
+  if (a.sequence.empty()) Usage("a SEQUENCE_DIR is required");
+  if (a.frames.empty()) {
+    const std::string stem = a.out.size() > 4 && a.out.substr(a.out.size() - 4) == ".txt" ? a.out.substr(0, a.out.size() - 4) : a.out;
+    a.frames = stem + ".frames.csv";
+  }
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  try {
+    mmvo::SetLogLevel(args.log_level);
+    auto log = mmvo::Logger("peer");
+    mmvo::RgbdBaselineOptions baseline_options;
+    if (!args.options_file.empty()) {
+      mmvo::ApplyYamlFile(args.options_file, mmvo::VisitOf(&baseline_options), "baseline");
+    }
+    if (!args.method.empty()) baseline_options.method = args.method;
+    baseline_options.Validate();
+    log->info("baseline options:\n{}", mmvo::DumpYaml(mmvo::VisitOf(&baseline_options)));
+
+    // Only the `dataset:` section of the pipeline configuration is used. The reader is opened once
+    // to find a calibration shipped with the sequence, then with the camera's depth scale (as
+    // OpenTrackingSession does, without its tracker configuration).
+    const mmvo::DatasetOptions dataset = mmvo::LoadPipelineConfig(args.config).dataset;
+    const auto probe = mmvo::OpenSequence(args.sequence, dataset, 1.0);
+    const std::string camera_file = mmvo::ResolveCameraFile(args.sequence, args.camera, probe.get());
+    const mmvo::PinholeCamera camera = mmvo::LoadCamera(camera_file);
+    log->info("camera '{}' from {}", camera.options().name, camera_file);
+    const auto reader = mmvo::OpenSequence(args.sequence, dataset, camera.depth_scale());
+
+    mmvo::RgbdBaseline baseline(baseline_options, camera);
+    mmvo::ReplayOptions options;
+    options.trajectory_path = args.out;
+    options.frames_path = args.frames;
+    options.json_path = args.json;
+    options.max_frames = args.max_frames;
+    options.progress = args.progress;
+    options.stop_on_corrupt = dataset.on_corrupt_frame == "stop";
+    options.config_name = mmvo::BaselineConfigName(baseline_options);
+    const mmvo::ReplaySummary summary = mmvo::RunBaselineReplay(*reader, baseline, options);
+    std::cout << mmvo::ReplaySummaryText(summary);
+    std::cout << "OpenCV odometry failures: " << baseline.failures() << "\n";
+    std::cout << "trajectory: " << args.out << "\nper-frame report: " << args.frames << "\n";
+    if (!args.json.empty()) std::cout << "summary: " << args.json << "\n";
+    return 0;
+  } catch (const mmvo::Error& e) {
+    std::cerr << "mmvo_peer: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mmvo_peer: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
