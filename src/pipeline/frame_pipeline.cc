@@ -342,6 +342,8 @@ std::unique_ptr<FrameSource> MakeFrameSource(const ReplayOptions& options, Seque
     case ReplayMode::kPipelined:
       return std::make_unique<PipelinedSource>(reader, tracker, max_positions, options.stop_on_corrupt);
     case ReplayMode::kRealtime:
+      // A live camera's first frames must not pay for the extractor's first-use allocations.
+      tracker.WarmUp();
       return std::make_unique<RealtimeSource>(reader, tracker, max_positions, options);
     case ReplayMode::kSequential:
       break;

@@ -237,6 +237,16 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
 
 FrameResult Tracker::Track(const RgbdFrame& frame) { return Track(Prepare(frame)); }
 
+void Tracker::WarmUp() {
+  Extraction& e = *extraction_;
+  cv::Mat texture(e.camera.height(), e.camera.width(), CV_8UC1);
+  cv::RNG rng(1);
+  rng.fill(texture, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(texture, texture, cv::Size(5, 5), 1.5);
+  // Without the sizer: its previous-frame prior must stay untouched.
+  e.extractor.Extract(texture);
+}
+
 PreparedFrame Tracker::Prepare(const RgbdFrame& frame) {
   Extraction& e = *extraction_;
   if (frame.color.type() != CV_8UC3) throw InvalidInput("Tracker::Track: colour image must be CV_8UC3 (BGR)");

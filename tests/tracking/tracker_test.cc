@@ -154,5 +154,23 @@ TEST(TrackerFullRobustness, BlurExposureJumpsAndBlackFramesWithoutLoss) {
   EXPECT_LT(e.rpe.trans_m.rmse, 0.016);  // measured 0.0053
 }
 
+TEST(TrackerWarmUp, ChangesNoResult) {
+  SyntheticOptions o;
+  o.frames = 25;
+  SyntheticSequence a(o), b(o);
+  const TrackerOptions options = LoadPipelineConfig("full").tracker;
+  const std::vector<FrameResult> cold = TrackAll(a, options);
+  Tracker warm(options, b.camera());
+  warm.WarmUp();
+  RgbdFrame frame;
+  for (const FrameResult& c : cold) {
+    ASSERT_EQ(b.Next(&frame).status, ReadStatus::kOk);
+    const FrameResult w = warm.Track(frame);
+    EXPECT_EQ(w.num_features, c.num_features);
+    EXPECT_EQ(w.num_inliers, c.num_inliers);
+    EXPECT_TRUE(w.T_origin_cam.matrix() == c.T_origin_cam.matrix()) << "frame " << c.frame_index;
+  }
+}
+
 }  // namespace
 }  // namespace mmvo

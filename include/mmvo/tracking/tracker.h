@@ -129,6 +129,10 @@ class Tracker {
   FrameResult Track(PreparedFrame prepared);
   // Forgets keyframe, origin and motion history (the origin counter keeps counting).
   void Reset();
+  // Runs the extraction stages once on a synthetic texture of the camera's size so that their
+  // buffers exist before the first real frame (measured: the first frame's extraction otherwise
+  // takes 3-4x a normal one, which a real-time feed pays in dropped frames). Changes no result.
+  void WarmUp();
 
  private:
   struct Extraction;
