@@ -1,20 +1,28 @@
 // mmvo_bench: per-stage timing of the tracker on a sequence (extraction per detector, description,
 // matching, scoring, motion, total) over N frames after a warm-up, with feature counts per type.
+// With --synthetic N it tracks N frames of the built-in synthetic room rendered in-process (no
+// files), and --rss-every K samples the process's resident memory to show that it stays bounded.
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/json_writer.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/benchmark.h"
+#include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/session.h"
+#include "mmvo/synth/synthetic_sequence.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR [--config NAME|FILE] [--camera FILE|NAME] [--frames N] [--warmup N]\n"
-    "                  [--json FILE] [--log-level LEVEL] [--no-progress]\n";
+    "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
+    "  common:         [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
+    "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
+    "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n";
 
 [[noreturn]] void Usage(const std::string& error) {
   std::cerr << "mmvo_bench: " << error << "\n" << kUsage;
@@ -31,7 +39,9 @@ int ParseCount(const std::string& flag, const std::string& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sequence, config = "orb", camera, json, log_level = "warn";
+  std::string sequence, config = "orb", camera, json, log_level = "warn", trajectory = "handheld";
+  int synthetic_frames = 0, seed = 1;
+  bool frames_given = false;
   mmvo::BenchmarkOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -48,8 +58,20 @@ int main(int argc, char** argv) {
       camera = value();
     } else if (arg == "--frames") {
       options.frames = ParseCount(arg, value());
+      frames_given = true;
     } else if (arg == "--warmup") {
       options.warmup_frames = ParseCount(arg, value());
+    } else if (arg == "--synthetic") {
+      synthetic_frames = ParseCount(arg, value());
+      if (synthetic_frames < 1) Usage("--synthetic needs at least 1 frame");
+    } else if (arg == "--trajectory") {
+      trajectory = value();
+      if (trajectory != "handheld" && trajectory != "planar")
+        Usage("--trajectory: expected handheld or planar, got '" + trajectory + "'");
+    } else if (arg == "--seed") {
+      seed = ParseCount(arg, value());
+    } else if (arg == "--rss-every") {
+      options.rss_every = ParseCount(arg, value());
     } else if (arg == "--json") {
       json = value();
     } else if (arg == "--log-level") {
@@ -64,13 +86,37 @@ int main(int argc, char** argv) {
       Usage("unexpected argument '" + arg + "'");
     }
   }
-  if (sequence.empty()) Usage("a SEQUENCE_DIR is required");
+  if (synthetic_frames > 0) {
+    if (!sequence.empty()) Usage("--synthetic and a SEQUENCE_DIR exclude each other");
+    if (!camera.empty()) Usage("--camera does not apply to --synthetic (its camera is fixed)");
+    if (frames_given) Usage("--frames does not apply to --synthetic (N is the number of frames tracked)");
+    if (options.warmup_frames >= synthetic_frames) Usage("--warmup must be less than --synthetic N");
+    options.frames = synthetic_frames - options.warmup_frames;
+  } else if (sequence.empty()) {
+    Usage("a SEQUENCE_DIR or --synthetic N is required");
+  }
   try {
     mmvo::SetLogLevel(log_level);
-    mmvo::TrackingSession session = mmvo::OpenTrackingSession(sequence, config, camera);
-    mmvo::Tracker tracker(session.config.tracker, session.camera);
-    mmvo::BenchmarkResult result = mmvo::RunBenchmark(*session.reader, tracker, options);
-    result.config = session.config.name;
+    mmvo::PipelineConfig pipeline;
+    mmvo::PinholeCamera cam;
+    std::unique_ptr<mmvo::SequenceReader> reader;
+    if (synthetic_frames > 0) {
+      mmvo::SyntheticOptions synth;
+      synth.frames = synthetic_frames;
+      synth.seed = seed;
+      synth.trajectory.type = trajectory;
+      pipeline = mmvo::LoadPipelineConfig(mmvo::FindConfigFile(config));
+      cam = mmvo::SyntheticCamera(synth.depth_scale);
+      reader = mmvo::MakeSyntheticSequence(synth);
+    } else {
+      mmvo::TrackingSession session = mmvo::OpenTrackingSession(sequence, config, camera);
+      pipeline = session.config;
+      cam = session.camera;
+      reader = std::move(session.reader);
+    }
+    mmvo::Tracker tracker(pipeline.tracker, cam);
+    mmvo::BenchmarkResult result = mmvo::RunBenchmark(*reader, tracker, options);
+    result.config = pipeline.name;
     std::cout << mmvo::BenchmarkText(result);
     if (!json.empty()) mmvo::WriteTextFile(json, mmvo::BenchmarkJson(result));
     return 0;

@@ -40,7 +40,7 @@ tracker:
     refine_iterations: 1      # CME refines next: one PnP refinement round is enough (measured, no accuracy loss)
   cme:
     enabled: true
-    max_iterations: 10        # LM iterations per pass (converges in 3-6 on the TUM clips)
+    max_iterations: 10        # LM iterations per pass; measured no accuracy loss against 30 on fr1 xyz/rpy
     mode: joint               # lines take part in choosing the inliers (measured better than sequential)
     line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
     octave_sigmas: true       # point residuals in units of their pyramid level's pixel

@@ -1,19 +1,67 @@
 #include "mmvo/pipeline/benchmark.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
+#include "mmvo/core/error.h"
 #include "mmvo/core/json_writer.h"
 #include "mmvo/pipeline/progress.h"
 #include "pipeline/stage_json.h"
 
 namespace mmvo {
 
+namespace {
+
+// The value of a "Key:   1234 kB" line in /proc status text, in MiB; false if the key is absent.
+bool StatusKb(const std::string& text, const std::string& key, const std::string& source, double* mb) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.compare(0, key.size() + 1, key + ":") != 0) continue;
+    std::istringstream fields(line.substr(key.size() + 1));
+    double kb = -1.0;
+    std::string unit;
+    if (!(fields >> kb >> unit) || kb < 0.0 || unit != "kB") {
+      throw IoError(source, number, "malformed " + key + " line '" + line + "' (expected '<n> kB')");
+    }
+    *mb = kb / 1024.0;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+MemoryUsage ParseProcStatus(const std::string& text, const std::string& source) {
+  MemoryUsage u;
+  if (!StatusKb(text, "VmRSS", source, &u.rss_mb)) throw IoError(source, 0, "no VmRSS line");
+  if (!StatusKb(text, "VmHWM", source, &u.hwm_mb)) throw IoError(source, 0, "no VmHWM line");
+  return u;
+}
+
+MemoryUsage CurrentMemoryUsage() {
+  const std::string path = "/proc/self/status";
+  std::ifstream in(path);
+  if (!in) throw IoError(path, 0, "cannot open (memory sampling needs Linux /proc)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseProcStatus(text.str(), path);
+}
+
 BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const BenchmarkOptions& options) {
   BenchmarkResult result;
   result.sequence = reader.Name();
   const int total = options.warmup_frames + options.frames;
   ProgressReporter progress("bench", std::min(total, reader.NumFrames()), stderr, options.progress);
+  const Stopwatch wall;
+  auto sample = [&](int done) {
+    if (!result.memory.empty() && result.memory.back().frame == done) return;
+    result.memory.push_back({done, wall.ElapsedMs() / 1000.0, CurrentMemoryUsage()});
+  };
   RgbdFrame frame;
   int done = 0;
   while (done < total) {
@@ -23,12 +71,15 @@ BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const Ben
     const FrameResult r = tracker.Track(frame);
     ++done;
     progress.Update(done);
+    if (options.rss_every > 0 && (done == 1 || done % options.rss_every == 0)) sample(done);
     if (done <= options.warmup_frames) continue;
     ++result.frames;
     for (const auto& kv : r.stage_ms) result.timings.Add(kv.first, kv.second);
     for (const auto& kv : r.features_by_detector) result.features[kv.first].Add("count", kv.second);
   }
+  if (options.rss_every > 0 && done > 0) sample(done);
   progress.Finish();
+  result.wall_s = wall.ElapsedMs() / 1000.0;
   return result;
 }
 
@@ -38,6 +89,7 @@ std::string BenchmarkJson(const BenchmarkResult& b) {
   w.Key("sequence").Value(b.sequence);
   w.Key("config").Value(b.config);
   w.Key("frames").Value(b.frames);
+  w.Key("wall_s").Value(b.wall_s);
   WriteStagesJson(b.timings, &w);
   w.Key("features").BeginObject();
   for (const auto& kv : b.features) {
@@ -49,6 +101,23 @@ std::string BenchmarkJson(const BenchmarkResult& b) {
     w.EndObject();
   }
   w.EndObject();
+  if (!b.memory.empty()) {
+    double peak = 0.0;
+    for (const MemorySample& m : b.memory) peak = std::max(peak, m.usage.hwm_mb);
+    w.Key("memory").BeginObject();
+    w.Key("peak_rss_mb").Value(peak);
+    w.Key("samples").BeginArray();
+    for (const MemorySample& m : b.memory) {
+      w.BeginObject();
+      w.Key("frame").Value(m.frame);
+      w.Key("elapsed_s").Value(m.elapsed_s);
+      w.Key("rss_mb").Value(m.usage.rss_mb);
+      w.Key("hwm_mb").Value(m.usage.hwm_mb);
+      w.EndObject();
+    }
+    w.EndArray();
+    w.EndObject();
+  }
   w.EndObject();
   return w.str() + "\n";
 }
@@ -70,6 +139,13 @@ std::string BenchmarkText(const BenchmarkResult& b) {
     std::snprintf(line, sizeof(line), "features %-15s %9.1f (max %.0f)\n", kv.first.c_str(), s.mean_ms, s.max_ms);
     os << line;
   }
+  for (const MemorySample& m : b.memory) {
+    std::snprintf(line, sizeof(line), "memory after %6d frames (%7.1f s): RSS %7.1f MiB, peak %7.1f MiB\n", m.frame,
+                  m.elapsed_s, m.usage.rss_mb, m.usage.hwm_mb);
+    os << line;
+  }
+  std::snprintf(line, sizeof(line), "wall %.1f s\n", b.wall_s);
+  os << line;
   return os.str();
 }
 

@@ -1,9 +1,11 @@
 // Per-stage timing of the tracker on a recorded sequence (mmvo_bench): frames after a warm-up,
-// per-stage mean / p50 / p95 / max and feature counts per detector.
+// per-stage mean / p50 / p95 / max, feature counts per detector and, optionally, the process's
+// memory (resident set) sampled every N frames, to show that memory stays bounded.
 #pragma once
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "mmvo/core/timing.h"
 #include "mmvo/io/sequence.h"
@@ -14,23 +16,46 @@ namespace mmvo {
 struct BenchmarkOptions {
   int frames = 200;       // frames measured (after the warm-up); fewer if the sequence ends
   int warmup_frames = 5;  // frames tracked but not measured (caches, first keyframe)
+  int rss_every = 0;      // memory sample every this many tracked frames (0 = no sampling)
   bool progress = true;   // progress line on stderr
+};
+
+// Memory of this process, from /proc/self/status (Linux), in MiB.
+struct MemoryUsage {
+  double rss_mb = 0.0;  // VmRSS: resident now
+  double hwm_mb = 0.0;  // VmHWM: peak resident so far
+};
+
+// One sample taken after `frame` frames were tracked (warm-up included).
+struct MemorySample {
+  int frame = 0;
+  double elapsed_s = 0.0;  // wall time since the run started [s]
+  MemoryUsage usage;
 };
 
 struct BenchmarkResult {
   std::string sequence;
   std::string config;
   int frames = 0;                                // measured frames
+  double wall_s = 0.0;                           // whole run including warm-up and reading [s]
   StageTimings timings;                          // per stage [ms]
   std::map<std::string, StageTimings> features;  // per detector: counts per frame (stored as "ms")
+  std::vector<MemorySample> memory;              // with rss_every > 0: frame 1, every N, the last
 };
+
+// Parses the VmRSS / VmHWM lines of a /proc/<pid>/status text (kB) into MiB. Throws IoError
+// naming `source` when either line is missing or malformed.
+MemoryUsage ParseProcStatus(const std::string& text, const std::string& source);
+// The current process's memory (reads /proc/self/status; IoError when it cannot be read).
+MemoryUsage CurrentMemoryUsage();
 
 // Tracks the sequence and collects timings. Corrupt frames are skipped (and not measured).
 BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const BenchmarkOptions& options);
 
-// `stages` as in the replay summary, plus `features` {"<detector>": {"mean", "min", "max"}}.
+// `stages` as in the replay summary, `features` {"<detector>": {"mean", "p50", "max"}} and, when
+// sampled, `memory` {"peak_rss_mb", "samples": [{"frame", "elapsed_s", "rss_mb", "hwm_mb"}]}.
 std::string BenchmarkJson(const BenchmarkResult& result);
-// A table: one row per stage (mean, p50, p95, max) and the feature counts.
+// A table: one row per stage (mean, p50, p95, max), the feature counts and the memory samples.
 std::string BenchmarkText(const BenchmarkResult& result);
 
 }  // namespace mmvo
