@@ -27,11 +27,11 @@ constexpr const char* kUsage =
     "  --options  YAML with a top-level `baseline:` map of odometry parameters (--method wins)\n"
     "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
-    "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: orb),\n"
+    "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: full),\n"
     "             so that the frames are the ones mmvo_replay sees\n";
 
 struct Args {
-  std::string sequence, method, options_file, camera, out = "trajectory.txt", json, frames, config = "orb",
+  std::string sequence, method, options_file, camera, out = "trajectory.txt", json, frames, config = "full",
       log_level = "info";
   int max_frames = 0;
   bool progress = true;

@@ -18,7 +18,7 @@ constexpr const char* kUsage =
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
     "                   [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
     "                   [--log-level trace|debug|info|warn|error] [--no-progress]\n"
-    "  --config   pipeline configuration (default: orb); names are files in config/\n"
+    "  --config   pipeline configuration (default: full); names are files in config/\n"
     "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
     "  --pipelined  extract frame k+1 on a second thread while frame k is tracked (same poses as the default\n"
@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n";
 
 struct Args {
-  std::string sequence, config = "orb", camera, out = "trajectory.txt", json, frames, log_level = "info";
+  std::string sequence, config = "full", camera, out = "trajectory.txt", json, frames, log_level = "info";
   int max_frames = 0;
   bool progress = true;
   mmvo::ReplayMode mode = mmvo::ReplayMode::kSequential;

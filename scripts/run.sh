@@ -7,7 +7,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 sequence=""
-config="orb"
+config="full"
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -2,7 +2,7 @@
 //
 //   #include <mmvo/mmvo.h>
 //
-//   const mmvo::PipelineConfig config = mmvo::LoadPipelineConfig("orb");      // config/orb.yaml
+//   const mmvo::PipelineConfig config = mmvo::LoadPipelineConfig("full");     // config/full.yaml
 //   mmvo::Tracker tracker(config.tracker, mmvo::LoadCamera("tum_fr1.yaml"));
 //   auto reader = mmvo::OpenSequence("rgbd_dataset_freiburg1_xyz", config.dataset, 5000.0);
 //   mmvo::RgbdFrame frame;
