@@ -4,7 +4,7 @@
 #                          [--report-dir DIR] [SEQUENCE_DIR ...]
 # Default sequences: every folder under ../shared/data with an rgb.txt, plus rendered synthetic
 # hand-held, planar and robustness (blur, exposure jumps, black frames) sequences (out/benchmark/).
-# Every configuration and the OpenCV peer (mmvo_peer --method rgbd|icp) runs N times (default 3) on
+# Every configuration and the OpenCV peer (mmvo_peer --method rgbd|icp) runs N times (default 2) on
 # every sequence, with config/ snapshotted at the start; mmvo_eval scores each run; full runs with
 # --realtime on the recorded sequences; a 5,000-frame in-memory synthetic run samples the resident
 # memory. --quick: 1 run (unless --runs), 60 frames each, no memory run, report in
@@ -35,7 +35,7 @@ while [ $# -gt 0 ]; do
     *) sequences+=("$1"); shift ;;
   esac
 done
-[ -n "$runs" ] || { if [ "$quick" -eq 1 ]; then runs=1; else runs=3; fi; }
+[ -n "$runs" ] || { if [ "$quick" -eq 1 ]; then runs=1; else runs=2; fi; }
 case "$runs" in ''|*[!0-9]*|0) mmvo_log "error: --runs must be a positive integer, got '$runs'"; exit 2 ;; esac
 case "$memory_frames" in ''|*[!0-9]*) mmvo_log "error: --memory-frames must be a number, got '$memory_frames'"; exit 2 ;; esac
 max_frames_args=()

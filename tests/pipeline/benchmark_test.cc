@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mmvo/core/error.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/synthetic_sequence.h"
 
@@ -31,6 +32,41 @@ TEST(Benchmark, MeasuresFramesAfterWarmupWithStagesAndFeatureCounts) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
   EXPECT_NE(BenchmarkText(r).find("total"), std::string::npos);
+}
+
+TEST(BenchmarkMemory, ParsesProcStatusAndNamesTheSourceOnBadInput) {
+  const MemoryUsage m = ParseProcStatus("Name:\tmmvo\nVmHWM:\t  204800 kB\nVmRSS:\t  102400 kB\nThreads: 3\n", "status");
+  EXPECT_DOUBLE_EQ(m.rss_mb, 100.0);
+  EXPECT_DOUBLE_EQ(m.hwm_mb, 200.0);
+  try {
+    ParseProcStatus("Name:\tmmvo\nVmHWM:\t 1 kB\n", "/proc/self/status");
+    FAIL() << "expected an IoError";
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/proc/self/status"), std::string::npos) << what;
+    EXPECT_NE(what.find("VmRSS"), std::string::npos) << what;
+  }
+}
+
+TEST(BenchmarkMemory, SamplesTheFirstEveryNthAndTheLastFrame) {
+  SyntheticOptions o;
+  o.frames = 12;
+  SyntheticSequence seq(o);
+  Tracker tracker(LoadPipelineConfig("orb").tracker, seq.camera());
+  BenchmarkOptions options;
+  options.frames = 10;
+  options.warmup_frames = 2;
+  options.rss_every = 5;
+  options.progress = false;
+  const BenchmarkResult r = RunBenchmark(seq, tracker, options);
+  std::vector<int> frames;
+  for (const auto& s : r.memory) {
+    frames.push_back(s.frame);
+    EXPECT_GT(s.usage.rss_mb, 10.0);  // a process with OpenCV loaded
+    EXPECT_GE(s.usage.hwm_mb, s.usage.rss_mb);
+  }
+  EXPECT_EQ(frames, (std::vector<int>{1, 5, 10, 12}));
+  EXPECT_NE(BenchmarkJson(r).find("\"peak_rss_mb\""), std::string::npos);
 }
 
 }  // namespace
