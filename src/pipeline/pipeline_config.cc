@@ -69,11 +69,15 @@ std::string FindCameraFile(const std::string& name) {
 PipelineConfig LoadPipelineConfig(const std::string& name_or_path) {
   const std::string path = FindConfigFile(name_or_path);
   PipelineConfig config;
+  config.name.clear();  // a file must name itself: an empty or truncated file is not a configuration
   ApplyYamlFile(path, VisitOf(&config));
   try {
     config.Validate();
   } catch (const ConfigError& e) {
     throw ConfigError(path + ": " + e.what());
+  }
+  if (config.name.empty()) {
+    throw ConfigError(path + ": name: missing (every configuration file names itself; is the file empty?)");
   }
   return config;
 }

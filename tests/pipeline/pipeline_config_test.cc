@@ -67,6 +67,9 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
   EXPECT_NE(e.find("tracker.scoring.method: unknown scorer 'fef3'; registered: "), std::string::npos) << e;
   e = ErrorOf("tracker:\n  depth:\n    min_depth_m: 5\n    max_depth_m: 4\n");
   EXPECT_NE(e.find("min_depth_m must be < max_depth_m"), std::string::npos) << e;
+  e = ErrorOf("");  // an empty file is not silently the default configuration
+  EXPECT_NE(e.find("name: missing"), std::string::npos) << e;
+  EXPECT_NE(e.find(".yaml"), std::string::npos) << e;
   e = ErrorOf("dataset:\n  on_corrupt_frame: ignore\n");
   EXPECT_NE(e.find("dataset.on_corrupt_frame"), std::string::npos) << e;
 }
