@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli.h"
 #include "mmvo/baseline/rgbd_odometry.h"
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
@@ -30,67 +31,26 @@ constexpr const char* kUsage =
     "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: full),\n"
     "             so that the frames are the ones mmvo_replay sees\n";
 
-struct Args {
-  std::string sequence, method, options_file, camera, out = "trajectory.txt", json, frames, config = "full",
-      log_level = "info";
-  int max_frames = 0;
-  bool progress = true;
+struct Args : mmvo_cli::ReplayFlags {
+  std::string method, options_file;
 };
-
-[[noreturn]] void Usage(const std::string& error) {
-  std::cerr << "mmvo_peer: " << error << "\n" << kUsage;
-  std::exit(2);
-}
 
 Args Parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) Usage(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (arg == "--method") {
-      a.method = value();
-      if (a.method != "rgbd" && a.method != "icp") Usage("--method must be rgbd or icp, got '" + a.method + "'");
+  mmvo_cli::ArgCursor c(argc, argv, "mmvo_peer", kUsage);
+  while (c.Next()) {
+    const std::string& arg = c.arg();
+    if (a.Take(c)) continue;
+    if (arg == "--method") {
+      a.method = c.Value();
+      if (a.method != "rgbd" && a.method != "icp") c.Fail("--method must be rgbd or icp, got '" + a.method + "'");
     } else if (arg == "--options") {
-      a.options_file = value();
-    } else if (arg == "--camera") {
-      a.camera = value();
-    } else if (arg == "--out") {
-      a.out = value();
-    } else if (arg == "--json") {
-      a.json = value();
-    } else if (arg == "--frames-report") {
-      a.frames = value();
-    } else if (arg == "--config") {
-      a.config = value();
-    } else if (arg == "--log-level") {
-      a.log_level = value();
-    } else if (arg == "--no-progress") {
-      a.progress = false;
-    } else if (arg == "--max-frames") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 0) Usage("--max-frames must be a non-negative integer, got '" + v + "'");
-      a.max_frames = static_cast<int>(n);
-    } else if (!arg.empty() && arg[0] == '-') {
-      Usage("unknown option '" + arg + "'");
-    } else if (a.sequence.empty()) {
-      a.sequence = arg;
+      a.options_file = c.Value();
     } else {
-      Usage("unexpected argument '" + arg + "'");
+      c.Fail("unknown option '" + arg + "'");
     }
   }
-  if (a.sequence.empty()) Usage("a SEQUENCE_DIR is required");
-  if (a.frames.empty()) {
-    const std::string stem = a.out.size() > 4 && a.out.substr(a.out.size() - 4) == ".txt" ? a.out.substr(0, a.out.size() - 4) : a.out;
-    a.frames = stem + ".frames.csv";
-  }
+  a.Finish(c);
   return a;
 }
 

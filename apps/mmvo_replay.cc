@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/replay.h"
@@ -29,86 +30,35 @@ constexpr const char* kUsage =
     "  --read-ahead  realtime: frames the simulated camera decodes before its clock starts and keeps ahead\n"
     "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n";
 
-struct Args {
-  std::string sequence, config = "full", camera, out = "trajectory.txt", json, frames, log_level = "info";
-  int max_frames = 0;
-  bool progress = true;
+struct Args : mmvo_cli::ReplayFlags {
   mmvo::ReplayMode mode = mmvo::ReplayMode::kSequential;
   double speed = 1.0;
   int read_ahead = 256;
   bool realtime_flag_given = false;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::cerr << "mmvo_replay: " << error << "\n" << kUsage;
-  std::exit(2);
-}
-
 Args Parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) Usage(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (arg == "--config") {
-      a.config = value();
-    } else if (arg == "--camera") {
-      a.camera = value();
-    } else if (arg == "--out") {
-      a.out = value();
-    } else if (arg == "--json") {
-      a.json = value();
-    } else if (arg == "--frames-report") {
-      a.frames = value();
-    } else if (arg == "--log-level") {
-      a.log_level = value();
-    } else if (arg == "--no-progress") {
-      a.progress = false;
-    } else if (arg == "--pipelined" || arg == "--realtime") {
+  mmvo_cli::ArgCursor c(argc, argv, "mmvo_replay", kUsage);
+  while (c.Next()) {
+    const std::string& arg = c.arg();
+    if (a.Take(c)) continue;
+    if (arg == "--pipelined" || arg == "--realtime") {
       const mmvo::ReplayMode mode = arg == "--realtime" ? mmvo::ReplayMode::kRealtime : mmvo::ReplayMode::kPipelined;
-      if (a.mode != mmvo::ReplayMode::kSequential && a.mode != mode) Usage("--pipelined and --realtime exclude each other");
+      if (a.mode != mmvo::ReplayMode::kSequential && a.mode != mode) c.Fail("--pipelined and --realtime exclude each other");
       a.mode = mode;
     } else if (arg == "--speed") {
-      const std::string v = value();
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(x > 0.0) || !std::isfinite(x)) {
-        Usage("--speed must be a number > 0, got '" + v + "'");
-      }
-      a.speed = x;
+      a.speed = c.Positive();
       a.realtime_flag_given = true;
     } else if (arg == "--read-ahead") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 1 || n > 100000) Usage("--read-ahead must be an integer in [1, 100000], got '" + v + "'");
-      a.read_ahead = static_cast<int>(n);
+      a.read_ahead = static_cast<int>(c.Integer(1, 100000));
       a.realtime_flag_given = true;
-    } else if (arg == "--max-frames") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (*end != '\0' || n < 0) Usage("--max-frames must be a non-negative integer, got '" + v + "'");
-      a.max_frames = static_cast<int>(n);
-    } else if (!arg.empty() && arg[0] == '-') {
-      Usage("unknown option '" + arg + "'");
-    } else if (a.sequence.empty()) {
-      a.sequence = arg;
     } else {
-      Usage("unexpected argument '" + arg + "'");
+      c.Fail("unknown option '" + arg + "'");
     }
   }
-  if (a.sequence.empty()) Usage("a SEQUENCE_DIR is required");
-  if (a.realtime_flag_given && a.mode != mmvo::ReplayMode::kRealtime) Usage("--speed and --read-ahead apply to --realtime only");
-  if (a.frames.empty()) {
-    const std::string stem = a.out.size() > 4 && a.out.substr(a.out.size() - 4) == ".txt" ? a.out.substr(0, a.out.size() - 4) : a.out;
-    a.frames = stem + ".frames.csv";
-  }
+  a.Finish(c);
+  if (a.realtime_flag_given && a.mode != mmvo::ReplayMode::kRealtime) c.Fail("--speed and --read-ahead apply to --realtime only");
   return a;
 }
 
