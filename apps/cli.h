@@ -8,6 +8,8 @@
 #include <iostream>
 #include <string>
 
+#include "mmvo/pipeline/replay.h"
+
 namespace mmvo_cli {
 
 class ArgCursor {
@@ -95,6 +97,23 @@ struct ReplayFlags {
       c.Fail("unexpected argument '" + a + "'");
     }
     return true;
+  }
+
+  // The replay options these flags set (mode and config name are the tool's).
+  mmvo::ReplayOptions ToReplayOptions(bool stop_on_corrupt, const std::string& config_name) const {
+    mmvo::ReplayOptions o;
+    o.trajectory_path = out;
+    o.frames_path = frames;
+    o.json_path = json;
+    o.max_frames = max_frames;
+    o.progress = progress;
+    o.stop_on_corrupt = stop_on_corrupt;
+    o.config_name = config_name;
+    return o;
+  }
+  void PrintOutputs() const {
+    std::cout << "trajectory: " << out << "\nper-frame report: " << frames << "\n";
+    if (!json.empty()) std::cout << "summary: " << json << "\n";
   }
 
   // After parsing: SEQUENCE_DIR is required; the per-frame report defaults to <out>.frames.csv.

@@ -80,19 +80,12 @@ int main(int argc, char** argv) {
     const auto reader = mmvo::OpenSequence(args.sequence, dataset, camera.depth_scale());
 
     mmvo::RgbdBaseline baseline(baseline_options, camera);
-    mmvo::ReplayOptions options;
-    options.trajectory_path = args.out;
-    options.frames_path = args.frames;
-    options.json_path = args.json;
-    options.max_frames = args.max_frames;
-    options.progress = args.progress;
-    options.stop_on_corrupt = dataset.on_corrupt_frame == "stop";
-    options.config_name = mmvo::BaselineConfigName(baseline_options);
+    const mmvo::ReplayOptions options =
+        args.ToReplayOptions(dataset.on_corrupt_frame == "stop", mmvo::BaselineConfigName(baseline_options));
     const mmvo::ReplaySummary summary = mmvo::RunBaselineReplay(*reader, baseline, options);
     std::cout << mmvo::ReplaySummaryText(summary);
     std::cout << "OpenCV odometry failures: " << baseline.failures() << "\n";
-    std::cout << "trajectory: " << args.out << "\nper-frame report: " << args.frames << "\n";
-    if (!args.json.empty()) std::cout << "summary: " << args.json << "\n";
+    args.PrintOutputs();
     return 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_peer: error: " << e.what() << "\n";

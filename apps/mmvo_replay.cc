@@ -71,21 +71,13 @@ int main(int argc, char** argv) {
     mmvo::TrackingSession session = mmvo::OpenTrackingSession(args.sequence, args.config, args.camera);
     const mmvo::PipelineConfig& config = session.config;
     mmvo::Tracker tracker(config.tracker, session.camera);
-    mmvo::ReplayOptions options;
-    options.trajectory_path = args.out;
-    options.frames_path = args.frames;
-    options.json_path = args.json;
-    options.max_frames = args.max_frames;
-    options.progress = args.progress;
-    options.stop_on_corrupt = config.dataset.on_corrupt_frame == "stop";
-    options.config_name = config.name;
+    mmvo::ReplayOptions options = args.ToReplayOptions(config.dataset.on_corrupt_frame == "stop", config.name);
     options.mode = args.mode;
     options.realtime_speed = args.speed;
     options.realtime_read_ahead = args.read_ahead;
     const mmvo::ReplaySummary summary = mmvo::RunReplay(*session.reader, tracker, options);
     std::cout << mmvo::ReplaySummaryText(summary);
-    std::cout << "trajectory: " << args.out << "\nper-frame report: " << args.frames << "\n";
-    if (!args.json.empty()) std::cout << "summary: " << args.json << "\n";
+    args.PrintOutputs();
     return 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_replay: error: " << e.what() << "\n";
