@@ -21,6 +21,7 @@ constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR [--config NAME|FILE] [--camera FILE|NAME] [--frames N] [--warmup N]\n"
     "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
     "  common:         [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
+    "  --config        pipeline configuration (default: full)\n"
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
     "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n";
 
@@ -39,7 +40,7 @@ int ParseCount(const std::string& flag, const std::string& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sequence, config = "orb", camera, json, log_level = "warn", trajectory = "handheld";
+  std::string sequence, config = "full", camera, json, log_level = "warn", trajectory = "handheld";
   int synthetic_frames = 0, seed = 1;
   bool frames_given = false;
   mmvo::BenchmarkOptions options;
