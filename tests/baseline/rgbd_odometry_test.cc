@@ -145,10 +145,7 @@ TEST(RgbdBaseline, ReplayWritesMmvoReplayOutputs) {
   EXPECT_EQ(s.tracked_frames + s.predicted_frames, 20);
   EXPECT_EQ(s.origins, 1);
   EXPECT_EQ(ReadEstimateTrajectory(replay.trajectory_path).poses.size(), 20u);
-  std::ifstream in(replay.json_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string json = ss.str();
+  const std::string json = test::ReadFile(replay.json_path);
   for (const char* key : {"\"sequence\":", "\"config\":\"opencv_icp\"", "\"frames\":20", "\"sequence_frames\":20",
                           "\"tracked_frames\":", "\"predicted_frames\":", "\"lost_frames\":0", "\"lost_events\":0",
                           "\"origins\":1", "\"keyframes\":0", "\"corrupt_frames\":0", "\"wall_s\":", "\"stages\":",

@@ -13,5 +13,7 @@ std::string SharedDataDir();
 std::string MakeTempDir(const std::string& tag);
 // Writes `text` to `path` (creating parent folders).
 void WriteFile(const std::string& path, const std::string& text);
+// The whole file as text; empty when it cannot be read (the test's assertions then fail).
+std::string ReadFile(const std::string& path);
 
 }  // namespace mmvo::test

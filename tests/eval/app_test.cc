@@ -18,12 +18,7 @@ struct RunResult {
   std::string out, err;
 };
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const std::string& path) { return test::ReadFile(path); }
 
 class MmvoEvalApp : public ::testing::Test {
  protected:

@@ -21,12 +21,7 @@
 namespace mmvo {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadAll(const std::string& path) { return test::ReadFile(path); }
 
 struct ReplayRun {
   ReplaySummary summary;
