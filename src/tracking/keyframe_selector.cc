@@ -108,9 +108,10 @@ class TwoStageKeyframeSelector final : public KeyframeSelector {
     const bool below_min = obs.num_inliers < options_.min_inliers;
     if (!below_median && !below_min) return d;
 
-    // The window: the last window_share of the frames since the keyframe, at least window_min.
+    // The window: the last window_share of the frames since the keyframe, at least window_min,
+    // rounded down as in the thesis's example (keyframe 21 frames ago -> the last 5 frames).
     const int since = obs.frame_index - keyframe_index_;
-    const int window = std::max(options_.window_min, static_cast<int>(std::ceil(options_.window_share * since)));
+    const int window = std::max(options_.window_min, static_cast<int>(std::floor(options_.window_share * since + 1e-9)));
     const int first = obs.frame_index - window + 1;
     const Candidate* best = nullptr;
     for (const auto& c : candidates_) {

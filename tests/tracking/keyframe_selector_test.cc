@@ -102,6 +102,24 @@ TEST(TwoStageKeyframeSelector, CollectsAfterFiveWeakFramesAndPicksTheBestOfTheWi
   EXPECT_EQ(d.keyframe_frame_index, 17) << d.reason;
 }
 
+// The thesis's own example (§4.6): the keyframe was inserted 21 frames before the decision point,
+// so only the last five frames (17..21) are eligible; frame 16, rated best, is one too early.
+TEST(TwoStageKeyframeSelector, KeyframeTwentyOneFramesAgoLeavesTheLastFiveFrames) {
+  auto sel = TwoStage();
+  sel->OnNewKeyframe(0, -1);
+  for (int i = 1; i <= 10; ++i) EXPECT_FALSE(sel->Observe(Frame(i, 300, 320)).keep_candidate);
+  for (int i = 11; i <= 15; ++i) sel->Observe(Frame(i, 190, 250));  // the 5th weak frame (15) starts collecting
+  EXPECT_TRUE(sel->Observe(Frame(16, 199, 200)).keep_candidate);    // rating 0.995: the best, outside the window
+  EXPECT_TRUE(sel->Observe(Frame(17, 150, 250)).keep_candidate);    // 0.60
+  EXPECT_TRUE(sel->Observe(Frame(18, 160, 200)).keep_candidate);    // 0.80: the best inside
+  EXPECT_TRUE(sel->Observe(Frame(19, 150, 220)).keep_candidate);    // 0.68
+  EXPECT_TRUE(sel->Observe(Frame(20, 140, 200)).keep_candidate);    // 0.70
+  const KeyframeDecision d = sel->Observe(Frame(21, 90, 200));      // below 100: stage 2 fires
+  ASSERT_TRUE(d.new_keyframe);
+  EXPECT_EQ(d.keyframe_frame_index, 18) << d.reason;
+  EXPECT_NE(d.reason.find("last 5 frames"), std::string::npos) << d.reason;
+}
+
 TEST(TwoStageKeyframeSelector, MedianOfKeyframeCorrespondencesTriggersStageTwo) {
   auto sel = TwoStage();
   sel->OnNewKeyframe(0, -1);
