@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
+#include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/replay.h"
 
 namespace mmvo_cli {
@@ -62,10 +64,11 @@ class ArgCursor {
   std::string arg_;
 };
 
-// SEQUENCE_DIR [--config] [--camera] [--out] [--json] [--frames-report] [--max-frames]
-// [--log-level] [--no-progress].
+// SEQUENCE_DIR [--config] [--set KEY=VALUE]... [--camera] [--out] [--json] [--frames-report]
+// [--max-frames] [--log-level] [--no-progress].
 struct ReplayFlags {
-  std::string sequence, config = "full", camera, out = "trajectory.txt", json, frames, log_level = "info";
+  std::string sequence, config = mmvo::kDefaultConfigName, camera, out = "trajectory.txt", json, frames, log_level = "info";
+  std::vector<std::string> overrides;  // --set KEY=VALUE, applied after the configuration file
   int max_frames = 0;
   bool progress = true;
 
@@ -75,6 +78,8 @@ struct ReplayFlags {
     const std::string& a = c.arg();
     if (a == "--config") {
       config = c.Value();
+    } else if (a == "--set") {
+      overrides.push_back(c.Value());
     } else if (a == "--camera") {
       camera = c.Value();
     } else if (a == "--out") {

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/json_writer.h"
@@ -20,8 +21,9 @@ namespace {
 constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR [--config NAME|FILE] [--camera FILE|NAME] [--frames N] [--warmup N]\n"
     "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
-    "  common:         [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
+    "  common:         [--set KEY=VALUE]... [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
     "  --config        pipeline configuration (default: full)\n"
+    "  --set           overrides one configuration option (dotted KEY, YAML VALUE), as in mmvo_replay\n"
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
     "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n";
 
@@ -40,9 +42,10 @@ int ParseCount(const std::string& flag, const std::string& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sequence, config = "full", camera, json, log_level = "warn", trajectory = "handheld";
+  std::string sequence, config = mmvo::kDefaultConfigName, camera, json, log_level = "warn", trajectory = "handheld";
   int synthetic_frames = 0, seed = 1;
   bool frames_given = false;
+  std::vector<std::string> overrides;
   mmvo::BenchmarkOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -55,6 +58,8 @@ int main(int argc, char** argv) {
       return 0;
     } else if (arg == "--config") {
       config = value();
+    } else if (arg == "--set") {
+      overrides.push_back(value());
     } else if (arg == "--camera") {
       camera = value();
     } else if (arg == "--frames") {
@@ -107,10 +112,11 @@ int main(int argc, char** argv) {
       synth.seed = seed;
       synth.trajectory.type = trajectory;
       pipeline = mmvo::LoadPipelineConfig(mmvo::FindConfigFile(config));
+      mmvo::ApplyConfigOverrides(overrides, &pipeline);
       cam = mmvo::SyntheticCamera(synth.depth_scale);
       reader = mmvo::MakeSyntheticSequence(synth);
     } else {
-      mmvo::TrackingSession session = mmvo::OpenTrackingSession(sequence, config, camera);
+      mmvo::TrackingSession session = mmvo::OpenTrackingSession(sequence, config, camera, overrides);
       pipeline = session.config;
       cam = session.camera;
       reader = std::move(session.reader);

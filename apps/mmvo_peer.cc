@@ -23,6 +23,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: mmvo_peer SEQUENCE_DIR [--method rgbd|icp] [--options FILE] [--camera FILE|NAME] [--out TRAJ.txt]\n"
     "                 [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N] [--config NAME|FILE]\n"
+    "                 [--set dataset.KEY=VALUE]...\n"
     "                 [--log-level trace|debug|info|warn|error] [--no-progress]\n"
     "  --method   rgbd: cv::rgbd::RgbdOdometry; icp: cv::rgbd::RgbdICPOdometry (default: rgbd)\n"
     "  --options  YAML with a top-level `baseline:` map of odometry parameters (--method wins)\n"
@@ -72,7 +73,9 @@ int main(int argc, char** argv) {
     // Only the `dataset:` section of the pipeline configuration is used. The reader is opened once
     // to find a calibration shipped with the sequence, then with the camera's depth scale (as
     // OpenTrackingSession does, without its tracker configuration).
-    const mmvo::DatasetOptions dataset = mmvo::LoadPipelineConfig(args.config).dataset;
+    mmvo::PipelineConfig config = mmvo::LoadPipelineConfig(args.config);
+    mmvo::ApplyConfigOverrides(args.overrides, &config);
+    const mmvo::DatasetOptions dataset = config.dataset;
     const auto probe = mmvo::OpenSequence(args.sequence, dataset, 1.0);
     const std::string camera_file = mmvo::ResolveCameraFile(args.sequence, args.camera, probe.get());
     const mmvo::PinholeCamera camera = mmvo::LoadCamera(camera_file);

@@ -15,11 +15,13 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: mmvo_replay SEQUENCE_DIR [--config NAME|FILE] [--camera FILE|NAME] [--out TRAJ.txt]\n"
+    "usage: mmvo_replay SEQUENCE_DIR [--config NAME|FILE] [--set KEY=VALUE]... [--camera FILE|NAME] [--out TRAJ.txt]\n"
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
     "                   [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
     "                   [--log-level trace|debug|info|warn|error] [--no-progress]\n"
     "  --config   pipeline configuration (default: full); names are files in config/\n"
+    "  --set      overrides one option of the configuration, KEY a dotted path and VALUE in YAML syntax\n"
+    "             (e.g. --set tracker.cme.mode=sequential --set tracker.features.detectors=[orb,gftt])\n"
     "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
     "  --pipelined  extract frame k+1 on a second thread while frame k is tracked (same poses as the default\n"
@@ -68,10 +70,13 @@ int main(int argc, char** argv) {
   const Args args = Parse(argc, argv);
   try {
     mmvo::SetLogLevel(args.log_level);
-    mmvo::TrackingSession session = mmvo::OpenTrackingSession(args.sequence, args.config, args.camera);
+    mmvo::TrackingSession session = mmvo::OpenTrackingSession(args.sequence, args.config, args.camera, args.overrides);
     const mmvo::PipelineConfig& config = session.config;
     mmvo::Tracker tracker(config.tracker, session.camera);
-    mmvo::ReplayOptions options = args.ToReplayOptions(config.dataset.on_corrupt_frame == "stop", config.name);
+    // The summary names the configuration as run: overrides are part of its name.
+    std::string config_name = config.name;
+    for (const std::string& o : args.overrides) config_name += " --set " + o;
+    mmvo::ReplayOptions options = args.ToReplayOptions(config.dataset.on_corrupt_frame == "stop", config_name);
     options.mode = args.mode;
     options.realtime_speed = args.speed;
     options.realtime_read_ahead = args.read_ahead;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job: ./scripts/run.sh [SEQUENCE_DIR] [--config NAME] [more mmvo_replay options]
+# The main job: ./scripts/run.sh [SEQUENCE_DIR] [--config NAME] [--set KEY=VALUE]... [more mmvo_replay options]
 # Installs what is missing, builds Release into build/, runs mmvo_replay on the sequence (or, with
 # none given, on a synthetic hand-held sequence it renders first), then evaluates against ground
 # truth with mmvo_eval and writes trajectory, reports and plot into out/.
@@ -7,12 +7,13 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 sequence=""
-config="full"
+config="full"   # the tools' default, kDefaultConfigName in include/mmvo/pipeline/pipeline_config.h
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config="${2:?--config needs a name}"; shift 2 ;;
     --config=*) config="${1#--config=}"; shift ;;
+    --set|--camera|--max-frames|--log-level|--speed|--read-ahead) extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
     -*) extra+=("$1"); shift ;;
     *) if [ -z "$sequence" ]; then sequence="$1"; else extra+=("$1"); fi; shift ;;

@@ -82,6 +82,39 @@ PipelineConfig LoadPipelineConfig(const std::string& name_or_path) {
   return config;
 }
 
+void ApplyConfigOverrides(const std::vector<std::string>& assignments, PipelineConfig* config) {
+  for (const std::string& a : assignments) {
+    const std::string source = "--set " + a;
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError(source + ": expected KEY=VALUE, e.g. tracker.cme.mode=joint");
+    if (a.find('\n') != std::string::npos) throw ConfigError(source + ": a value must fit on one line");
+    const std::string key = a.substr(0, eq), value = a.substr(eq + 1);
+    // The dotted path becomes nested block maps; the value stays YAML text so that lists and
+    // quoted strings read exactly as in a file.
+    std::string yaml, indent;
+    size_t begin = 0;
+    for (;;) {
+      const size_t dot = key.find('.', begin);
+      const std::string part = key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
+      if (part.empty() || part.find_first_of(" :#{}[],&*!|>'\"%@`") != std::string::npos) {
+        throw ConfigError(source + ": '" + key + "' is not a dotted key path");
+      }
+      yaml += indent + part + ":";
+      if (dot == std::string::npos) break;
+      yaml += "\n";
+      indent += "  ";
+      begin = dot + 1;
+    }
+    yaml += " " + (value.empty() ? std::string("''") : value) + "\n";
+    ApplyYamlText(yaml, source, VisitOf(config));
+  }
+  try {
+    config->Validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("after --set: ") + e.what());
+  }
+}
+
 std::string DumpPipelineConfig(const PipelineConfig& config) {
   PipelineConfig copy = config;
   return DumpYaml(VisitOf(&copy));

@@ -9,11 +9,14 @@
 namespace mmvo {
 
 TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::string& config_name_or_path,
-                                    const std::string& camera_flag) {
+                                    const std::string& camera_flag,
+                                    const std::vector<std::string>& overrides) {
   auto log = Logger("pipeline");
   TrackingSession s;
   s.config_file = FindConfigFile(config_name_or_path);
   s.config = LoadPipelineConfig(s.config_file);
+  ApplyConfigOverrides(overrides, &s.config);
+  if (!overrides.empty()) log->info("{} override(s) from --set", overrides.size());
   log->info("configuration '{}' ({}):\n{}", s.config.name, s.config_file, DumpPipelineConfig(s.config));
   // The reader is opened once to find a calibration shipped with the sequence (index files only,
   // no images), then again with the camera's depth scale.

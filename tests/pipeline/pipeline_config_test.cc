@@ -74,6 +74,46 @@ TEST(PipelineConfig, ErrorsNameFileAndKey) {
   EXPECT_NE(e.find("dataset.on_corrupt_frame"), std::string::npos) << e;
 }
 
+std::string OverrideError(const std::vector<std::string>& assignments) {
+  PipelineConfig c = LoadPipelineConfig("full");
+  try {
+    ApplyConfigOverrides(assignments, &c);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PipelineConfigOverrides, DottedKeysWithYamlValues) {
+  PipelineConfig c = LoadPipelineConfig("full");
+  ApplyConfigOverrides({"tracker.cme.mode=sequential", "tracker.features.detectors=[orb, gftt]",
+                        "tracker.pnp.max_reprojection_px=2.5", "tracker.scoring.fef2.approximate_gftt_sizes=true",
+                        "name=full_variant"},
+                       &c);
+  EXPECT_EQ(c.tracker.cme.mode, "sequential");
+  EXPECT_EQ(c.tracker.features.detectors, (std::vector<std::string>{"orb", "gftt"}));
+  EXPECT_EQ(c.tracker.pnp.max_reprojection_px, 2.5);
+  EXPECT_TRUE(c.tracker.scoring.fef2.approximate_gftt_sizes);
+  EXPECT_EQ(c.name, "full_variant");
+  // Everything not named keeps the file's value.
+  EXPECT_EQ(c.tracker.cme.line_weight, LoadPipelineConfig("full").tracker.cme.line_weight);
+}
+
+TEST(PipelineConfigOverrides, ErrorsNameTheAssignmentAndTheKey) {
+  EXPECT_NE(OverrideError({"tracker.cme.mode"}).find("--set tracker.cme.mode: expected KEY=VALUE"), std::string::npos);
+  EXPECT_NE(OverrideError({"=3"}).find("expected KEY=VALUE"), std::string::npos);
+  EXPECT_NE(OverrideError({"tracker..pnp=3"}).find("not a dotted key path"), std::string::npos);
+  const std::string unknown = OverrideError({"tracker.cme.moed=joint"});
+  EXPECT_NE(unknown.find("--set tracker.cme.moed=joint"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("tracker.cme.moed"), std::string::npos) << unknown;
+  const std::string range = OverrideError({"tracker.pnp.max_reprojection_px=-1"});
+  EXPECT_NE(range.find("tracker.pnp.max_reprojection_px"), std::string::npos) << range;
+  const std::string choice = OverrideError({"tracker.cme.mode=parallel"});
+  EXPECT_NE(choice.find("tracker.cme.mode"), std::string::npos) << choice;
+  EXPECT_NE(OverrideError({"tracker.keyframe.selector=magic"}).find("unknown selector 'magic'"), std::string::npos);
+  EXPECT_EQ(OverrideError({}), "");
+}
+
 TEST(PipelineConfig, DumpRoundTrips) {
   PipelineConfig c = LoadPipelineConfig("orb");
   c.tracker.pnp.max_reprojection_px = 2.25;

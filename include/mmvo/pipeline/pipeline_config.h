@@ -10,6 +10,10 @@
 
 namespace mmvo {
 
+// The configuration the tools (mmvo_replay, mmvo_bench, mmvo_peer, scripts/run.sh) use when none is
+// named; the regression tests track it.
+inline constexpr const char kDefaultConfigName[] = "full";
+
 struct PipelineConfig {
   std::string name = "orb";        // configuration name (informational)
   std::string description;         // one line on what the configuration enables
@@ -36,6 +40,12 @@ std::vector<std::string> AvailableConfigs();
 
 // Loads, validates and returns the configuration (ConfigError / IoError on any problem).
 PipelineConfig LoadPipelineConfig(const std::string& name_or_path);
+
+// Applies command-line assignments `KEY=VALUE` (e.g. "tracker.cme.mode=sequential",
+// "tracker.features.detectors=[orb, gftt]"; KEY a dotted path of the configuration, VALUE in YAML
+// syntax) through the same option visitor as a file, then validates the result: a malformed
+// assignment, an unknown key or a bad value is a ConfigError naming "--set KEY=VALUE" and the key.
+void ApplyConfigOverrides(const std::vector<std::string>& assignments, PipelineConfig* config);
 
 // The effective configuration as YAML, for logging at start-up.
 std::string DumpPipelineConfig(const PipelineConfig& config);

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mmvo/core/camera.h"
 #include "mmvo/io/sequence.h"
@@ -19,9 +20,11 @@ struct TrackingSession {
   std::unique_ptr<SequenceReader> reader;
 };
 
-// Loads the configuration (name or file), finds the camera (see ResolveCameraFile), opens the
-// sequence with the camera's depth scale and logs the effective configuration. Throws Error.
+// Loads the configuration (name or file), applies `overrides` (ApplyConfigOverrides), finds the
+// camera (see ResolveCameraFile), opens the sequence with the camera's depth scale and logs the
+// effective configuration. Throws Error.
 TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::string& config_name_or_path,
-                                    const std::string& camera_flag);
+                                    const std::string& camera_flag,
+                                    const std::vector<std::string>& overrides = {});
 
 }  // namespace mmvo
