@@ -8,17 +8,22 @@ target_compile_definitions(mmvo_test_support PUBLIC
   MMVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-# mmvo_add_test(<module> <file.cc> [LABELS l1 l2] [TIMEOUT s])
+# mmvo_add_test(<module> <file.cc> [LABELS l1 l2] [TIMEOUT s] [SKIPPABLE] [DATASET_CASES gtest-filter])
 # One test binary per file, registered in CTest as "<module>/<name>".
+#  SKIPPABLE: the binary's cases skip together (GTEST_SKIP when ../shared/data or a tool is missing);
+#    ctest then reports "Skipped", never a pass. CTest marks a matching test skipped whatever its exit
+#    code, so only binaries whose cases all skip together may say so.
+#  DATASET_CASES: the cases matching the filter need ../shared/data; they run as their own test
+#    "<module>/<name>_dataset" (label `dataset`, skippable) and the rest as "<module>/<name>".
+# .ci/run fails when ../shared/data exists and a `dataset` test skipped.
 function(mmvo_add_test module file)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SKIPPABLE" "TIMEOUT;DATASET_CASES" "LABELS" ${ARGN})
   get_filename_component(name ${file} NAME_WE)
   set(target test_${module}_${name})
   add_executable(${target} ${file})
   target_link_libraries(${target} PRIVATE mmvo_test_support GTest::gtest_main)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
-  add_test(NAME ${module}/${name} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set(labels unit ${module})
   if(ARG_LABELS)
     set(labels ${ARG_LABELS} ${module})
@@ -27,7 +32,21 @@ function(mmvo_add_test module file)
   if(ARG_TIMEOUT)
     set(timeout ${ARG_TIMEOUT})
   endif()
+  set(skip_regex "\\[  SKIPPED \\]")
+  if(ARG_DATASET_CASES)
+    add_test(NAME ${module}/${name} COMMAND ${target} --gtest_filter=-${ARG_DATASET_CASES}
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    add_test(NAME ${module}/${name}_dataset COMMAND ${target} --gtest_filter=${ARG_DATASET_CASES}
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties(${module}/${name}_dataset PROPERTIES LABELS "dataset;${module}" TIMEOUT ${timeout}
+                         SKIP_REGULAR_EXPRESSION "${skip_regex}")
+  else()
+    add_test(NAME ${module}/${name} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  endif()
   set_tests_properties(${module}/${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
+  if(ARG_SKIPPABLE)
+    set_tests_properties(${module}/${name} PROPERTIES SKIP_REGULAR_EXPRESSION "${skip_regex}")
+  endif()
 endfunction()
 
 foreach(module core config io eval synth features fef2 tracking baseline pipeline)

@@ -173,6 +173,60 @@ TEST(Fef2Scorer, WithoutLineClustersNothingIsRejected) {
   EXPECT_EQ(out[1].match.source, 7);
 }
 
+// `sampling`: every match the clusters did not reject comes out, best first, and the best share
+// (>= keep_min) is announced as PnP-RANSAC's sampling pool; `subset` hands over only that share.
+// Scores spread over cells so that the ranking is not all ties.
+FrameFeatures SpreadFrame(int n) {
+  FrameFeatures f;
+  std::vector<cv::KeyPoint> orb, censure;
+  for (int i = 0; i < n; ++i) {
+    const float x = static_cast<float>(i % 40) * 16 + 3, y = static_cast<float>(i / 40) * 16 + 3;
+    orb.push_back(Kp(x, y, 1.f + static_cast<float>((i * 37) % 101)));
+    if (i % 3 == 0) censure.push_back(Kp(x + 2, y + 2, 1.f + static_cast<float>((i * 11) % 13)));
+  }
+  f.points.push_back(Points("orb", orb));
+  f.points.push_back(Points("censure", censure));
+  return f;
+}
+
+TEST(Fef2Scorer, SamplingKeepsEveryMatchAndAnnouncesTheBestShare) {
+  const FrameFeatures f = SpreadFrame(400);
+  FrameMatches m;
+  m.points.resize(2);
+  for (int i = 0; i < 400; ++i) m.points[0].push_back({i, i, 0.f});
+  for (int i = 0; i < static_cast<int>(f.points[1].keypoints.size()); ++i) m.points[1].push_back({i, i, 0.f});
+  const int n = m.NumPoints();  // 400 + 134
+  Fef2Options subset, sampling;
+  subset.selection = "subset";
+  sampling.selection = "sampling";
+  ScoringReport rs, rp;
+  const auto best = Fef2Scorer(subset).Score(f, f, m, &rs);
+  const auto all = Fef2Scorer(sampling).Score(f, f, m, &rp);
+  EXPECT_EQ(rs.selected, KeepCount(n, subset));
+  EXPECT_EQ(rs.sample_first, 0);  // subset: RANSAC samples from everything it gets
+  ASSERT_EQ(static_cast<int>(best.size()), (n + 1) / 2);
+  EXPECT_EQ(rp.selected, n);
+  EXPECT_EQ(rp.sample_first, KeepCount(n, sampling));
+  EXPECT_EQ(rp.sample_first, static_cast<int>(best.size()));
+  ASSERT_EQ(static_cast<int>(all.size()), n);
+  for (size_t i = 1; i < all.size(); ++i) EXPECT_GE(all[i - 1].score, all[i].score) << i;
+  // The sampling pool is exactly the subset, in the same order.
+  for (size_t i = 0; i < best.size(); ++i) {
+    EXPECT_EQ(all[i].set, best[i].set) << i;
+    EXPECT_EQ(all[i].match.source, best[i].match.source) << i;
+    EXPECT_DOUBLE_EQ(all[i].score, best[i].score) << i;
+  }
+  EXPECT_GT(all.front().score, all.back().score) << "the scene must rank, not tie";
+
+  // With a cluster rejection (HandPair's outlier), sampling returns the survivors, not the input.
+  const Pair p = HandPair();
+  ScoringReport r;
+  const auto kept = Fef2Scorer(sampling).Score(p.source, p.target, p.matches, &r);
+  EXPECT_EQ(r.rejected, 1);
+  EXPECT_EQ(kept.size(), 11u);
+  EXPECT_EQ(r.sample_first, 11);  // fewer than keep_min: the whole survivor set is the pool
+}
+
 TEST(Fef2Scorer, RankByChoosesWhoseIaccScoreCounts) {
   // One oFAST feature; in the target a CenSurE feature shares its cell: S_IACC 4 (source), 6
   // (target).

@@ -1,6 +1,7 @@
-// Regression on the real TUM clips in ../shared/data (label `dataset`): the `orb` configuration
-// must track every associated frame, and its error must stay within bounds a little above what it
-// measures today (docs/BENCHMARKS.md has the numbers).
+// Regression on the real TUM clips in ../shared/data (label `dataset`): the default configuration
+// (what mmvo_replay runs) and the `orb` baseline must track every associated frame, and their error
+// must stay within 15 % of what they measure today (RPE over 1 s and ATE, evo convention, as in
+// docs/BENCHMARKS.md). A bound moves only in the commit that re-measures it.
 #include <gtest/gtest.h>
 
 #include "common/test_support.h"
@@ -14,6 +15,7 @@ namespace mmvo {
 namespace {
 
 struct Case {
+  const char* config;
   const char* folder;
   double max_rpe_rmse_m;   // Δ = 1 s, m/s
   double max_ate_rmse_m;
@@ -23,7 +25,7 @@ void RunCase(const Case& c) {
   const std::string data = test::SharedDataDir();
   if (data.empty()) GTEST_SKIP() << "../shared/data not found";
   const std::string dir = data + "/" + c.folder;
-  const PipelineConfig config = LoadPipelineConfig("orb");
+  const PipelineConfig config = LoadPipelineConfig(c.config);
   const PinholeCamera camera = LoadCamera(ResolveCameraFile(dir, "", nullptr));
   auto reader = OpenSequence(dir, config.dataset, camera.depth_scale());
   Tracker tracker(config.tracker, camera);
@@ -40,12 +42,16 @@ void RunCase(const Case& c) {
   EXPECT_LT(r.rpe.trans_m.rmse, c.max_rpe_rmse_m);
   EXPECT_LT(r.ate_m.rmse, c.max_ate_rmse_m);
   ASSERT_TRUE(r.completeness.has_value());
-  std::printf("%s: RPE(1 s) rmse %.4f m/s, ATE rmse %.4f m, completeness %.3f, %.1f ms/frame\n", c.folder,
+  std::printf("%s on %s: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m, completeness %.3f, %.1f ms/frame\n", c.config, c.folder,
               r.rpe.trans_m.rmse, r.ate_m.rmse, r.completeness->ratio, s.timings.Summary("total").mean_ms);
 }
 
-TEST(RealDataReplay, OrbTracksFr1Xyz) { RunCase({"tum_fr1_xyz_head", 0.035, 0.03}); }
-TEST(RealDataReplay, OrbTracksFr1Rpy) { RunCase({"tum_fr1_rpy_head", 0.12, 0.12}); }
+// Measured with this commit's build: orb 0.02059 / 0.02104 m/s / m (xyz RPE / ATE), 0.06237 / 0.08126 (rpy);
+// default (full) 0.01664 / 0.01538 (xyz), 0.03317 / 0.03034 (rpy). Bounds: 1.15 x, rounded up.
+TEST(RealDataReplay, DefaultTracksFr1Xyz) { RunCase({kDefaultConfigName, "tum_fr1_xyz_head", 0.0191, 0.0177}); }
+TEST(RealDataReplay, DefaultTracksFr1Rpy) { RunCase({kDefaultConfigName, "tum_fr1_rpy_head", 0.0381, 0.0349}); }
+TEST(RealDataReplay, OrbTracksFr1Xyz) { RunCase({"orb", "tum_fr1_xyz_head", 0.0237, 0.0242}); }
+TEST(RealDataReplay, OrbTracksFr1Rpy) { RunCase({"orb", "tum_fr1_rpy_head", 0.0717, 0.0934}); }
 
 }  // namespace
 }  // namespace mmvo

@@ -59,9 +59,10 @@ TEST(ReplaySynthetic, OrbTracksHandheldSequence) {
   const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
   std::printf("orb on synthetic hand-held: RPE(1 s) rmse %.4f m/s, rot %.3f deg, ATE rmse %.4f m\n",
               r.rpe.trans_m.rmse, r.rpe.rot_deg.rmse, r.ate_m.rmse);
-  EXPECT_LT(r.rpe.trans_m.rmse, 0.06);
-  EXPECT_LT(r.rpe.rot_deg.rmse, 1.5);
-  EXPECT_LT(r.ate_m.rmse, 0.06);
+  // Bounds 1.15 x what this build measures: RPE 0.0182 m/s, 0.315 deg; ATE 0.0143 m.
+  EXPECT_LT(r.rpe.trans_m.rmse, 0.0210);
+  EXPECT_LT(r.rpe.rot_deg.rmse, 0.37);
+  EXPECT_LT(r.ate_m.rmse, 0.0165);
 
   // Outputs: origin marker, every frame, the JSON keys users rely on.
   const std::string traj = ReadAll(run.trajectory);
@@ -72,6 +73,35 @@ TEST(ReplaySynthetic, OrbTracksHandheldSequence) {
                           "\"total\":{\"mean_ms\":", "\"extraction\":", "\"p95_ms\":", "\"max_ms\":"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
+}
+
+// The benchmark's robustness sequence (`synthetic_robust` in scripts/benchmark.sh): the hand-held
+// path 1.5x faster, 30 ms exposure blur, a x2 exposure jump for 4 frames every 50, black frames
+// 120-122 and 240. The default configuration keeps one origin and a pose on every frame; bounds are
+// 1.15 x what it measures with this build (RPE 0.00617 m/s, ATE 0.00828 m).
+TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) {
+  SyntheticOptions o;
+  o.frames = 300;
+  o.seed = 2;
+  o.trajectory.speed_scale = 1.5;
+  o.motion_blur.enabled = true;
+  o.motion_blur.exposure_s = 0.03;
+  o.motion_blur.samples = 5;
+  o.exposure_jumps.period_frames = 50;
+  o.exposure_jumps.duration_frames = 4;
+  o.exposure_jumps.gain = 2.0;
+  o.black_frames = {"120-122", "240"};
+  SyntheticSequence seq(o);
+  const ReplayRun run = Replay(seq, seq.camera(), kDefaultConfigName, "replay-robust");
+  EXPECT_EQ(run.summary.frames, 300);
+  EXPECT_EQ(run.summary.lost_events, 0);
+  EXPECT_EQ(run.summary.origins, 1);
+  EXPECT_EQ(run.summary.tracked_frames + run.summary.predicted_frames, 300);
+  const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
+  std::printf("%s on the robustness sequence: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m\n", kDefaultConfigName,
+              r.rpe.trans_m.rmse, r.ate_m.rmse);
+  EXPECT_LT(r.rpe.trans_m.rmse, 0.0071);
+  EXPECT_LT(r.ate_m.rmse, 0.0096);
 }
 
 TEST(ReplaySynthetic, BlackOutStartsNewOriginThenTracksAgain) {

@@ -386,8 +386,9 @@ TEST(Cme, CovarianceMatchesMonteCarloSpread) {
 
 // Keyframe depth noise (2 % of depth, like a structured-light sensor at range) on points and line
 // endpoints, 20 % outliers, 20 draws: mean pose errors of PnP-RANSAC alone and of both arrangements.
-// Printed for the record; the assertions only check that no arrangement breaks.
-TEST(Cme, ArrangementsUnderDepthNoise) {
+// CME adds the lines' independent evidence, so both arrangements must beat PnP-RANSAC alone clearly
+// in rotation and translation (measured: rotation 0.024 against 0.030 deg, translation 1.61 against 1.83 mm).
+TEST(Cme, BothArrangementsBeatPnpAloneUnderDepthNoise) {
   const PinholeCamera cam(Fr1());
   const int draws = 20;
   double rot[3] = {0, 0, 0}, trans[3] = {0, 0, 0};
@@ -423,6 +424,10 @@ TEST(Cme, ArrangementsUnderDepthNoise) {
     std::cout << "  " << names[m] << ": mean rot " << rot[m] << " deg, mean trans " << trans[m] * 1000 << " mm\n";
     EXPECT_LT(rot[m], 0.5);
     EXPECT_LT(trans[m], 0.02);
+  }
+  for (int m = 1; m < 3; ++m) {
+    EXPECT_LT(rot[m], 0.9 * rot[0]) << names[m] << " must beat PnP-RANSAC alone in rotation";
+    EXPECT_LT(trans[m], 0.93 * trans[0]) << names[m] << " must beat PnP-RANSAC alone in translation";
   }
 }
 

@@ -88,8 +88,9 @@ struct FullCase {
 
 class TrackerFull : public ::testing::TestWithParam<FullCase> {};
 
-// Bounds: measured 0.0021 / 0.0018 m/s and 0.038 / 0.033 deg (with / without lines) on this
-// sequence; the bounds leave 3x margin.
+// Bounds 1.15 x what this build measures on this sequence: 0.00214 / 0.00184 m/s and 0.0378 /
+// 0.0326 deg (with / without lines). That lines do not lower the rendered scene's RPE is measured,
+// not wanted: on the real clips they do (tests/pipeline/real_data_replay_test.cc).
 TEST_P(TrackerFull, RecoversTheRenderedTrajectory) {
   const FullCase c = GetParam();
   SyntheticOptions o;
@@ -113,15 +114,15 @@ TEST_P(TrackerFull, RecoversTheRenderedTrajectory) {
     EXPECT_EQ(line_corr, 0);
   }
   const EvaluationResult e = Evaluate(seq, r);
-  std::printf("full %s lines: RPE(1 s) %.4f m/s, %.3f deg; ATE %.4f m; %d line correspondences\n",
+  std::printf("full %s lines: RPE(1 s) %.5f m/s, %.4f deg; ATE %.5f m; %d line correspondences\n",
               c.lines ? "with" : "without", e.rpe.trans_m.rmse, e.rpe.rot_deg.rmse, e.ate_m.rmse, line_corr);
   EXPECT_LT(e.rpe.trans_m.rmse, c.max_rpe_m);
   EXPECT_LT(e.rpe.rot_deg.rmse, c.max_rot_deg);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lines, TrackerFull,
-                         ::testing::Values(FullCase{"with_lines", true, 0.0065, 0.12},
-                                           FullCase{"without_lines", false, 0.0065, 0.12}),
+                         ::testing::Values(FullCase{"with_lines", true, 0.00246, 0.0435},
+                                           FullCase{"without_lines", false, 0.00212, 0.0375}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Hard conditions at twice the hand-held speed: motion blur (30 ms exposure), an exposure jump
@@ -152,6 +153,63 @@ TEST(TrackerFullRobustness, BlurExposureJumpsAndBlackFramesWithoutLoss) {
   std::printf("full, blur + exposure jump + black frames: RPE(1 s) %.4f m/s, ATE %.4f m\n", e.rpe.trans_m.rmse,
               e.ate_m.rmse);
   EXPECT_LT(e.rpe.trans_m.rmse, 0.016);  // measured 0.0053
+}
+
+// The default configuration's accuracy rests on CME and on the lines: on the rendered hand-held
+// sequence it must beat the same configuration without CME clearly, use line correspondences on
+// every tracked frame and stay within 15 % of what it measures today. Measured (this build):
+// default RPE(1 s) 0.00214 m/s, without CME 0.00347 m/s.
+TEST(TrackerDefaultConfiguration, CmeAndLinesCarryItsAccuracy) {
+  SyntheticOptions o;
+  o.frames = 150;
+  const TrackerOptions options = LoadPipelineConfig(kDefaultConfigName).tracker;
+  SyntheticSequence a(o);
+  const std::vector<FrameResult> with = TrackAll(a, options);
+  TrackerOptions no_cme = options;
+  no_cme.cme.enabled = false;
+  SyntheticSequence b(o);
+  const std::vector<FrameResult> without = TrackAll(b, no_cme);
+  int frames_with_lines = 0;
+  for (const FrameResult& f : with) frames_with_lines += f.num_line_correspondences >= 10 ? 1 : 0;
+  const double rpe = Evaluate(a, with).rpe.trans_m.rmse, rpe_no_cme = Evaluate(b, without).rpe.trans_m.rmse;
+  std::printf("default: RPE(1 s) %.5f m/s; without CME %.5f m/s; %d of 150 frames with >= 10 line correspondences\n",
+              rpe, rpe_no_cme, frames_with_lines);
+  EXPECT_GE(frames_with_lines, 140) << "the default configuration must extract, match and use lines";
+  EXPECT_LT(rpe, 0.75 * rpe_no_cme) << "CME must carry the default configuration's accuracy";
+  EXPECT_LT(rpe, 0.0025);
+}
+
+// The two-stage selector (SPEC §7) chooses its keyframe a posteriori: when the frame it picks is
+// an earlier candidate, the tracker must switch to that frame — with the pose it had — and track
+// the following frames against it.
+TEST(TrackerTwoStage, PastCandidateBecomesTheKeyframe) {
+  SyntheticOptions o;
+  o.frames = 200;
+  o.trajectory.speed_scale = 1.5;
+  SyntheticSequence seq(o);
+  TrackerOptions options = LoadPipelineConfig(kDefaultConfigName).tracker;
+  options.keyframe.selector = "two_stage";
+  const std::vector<FrameResult> r = TrackAll(seq, options);
+  int past_choices = 0;
+  for (size_t i = 0; i + 1 < r.size(); ++i) {
+    EXPECT_TRUE(r[i].HasPose()) << i;
+    const int kf = r[i].new_keyframe_index;
+    if (kf < 0 || kf == r[i].frame_index) continue;
+    ++past_choices;
+    ASSERT_LT(kf, r[i].frame_index);
+    EXPECT_FALSE(r[i].is_keyframe) << "frame " << i << " did not become the keyframe, frame " << kf << " did";
+    EXPECT_EQ(r[i].keyframe_index, r[i - 1].keyframe_index) << "frame " << i << " was tracked against the old keyframe";
+    // The next frame is tracked against the chosen one, whose pose is the one it was given.
+    const FrameResult& next = r[i + 1];
+    EXPECT_EQ(next.keyframe_index, kf) << i + 1;
+    const Isometry3 composed = r[kf].T_origin_cam * next.T_keyframe_cam;
+    EXPECT_TRUE(composed.isApprox(next.T_origin_cam, 1e-9)) << "frame " << i + 1;
+  }
+  std::printf("two_stage: %d keyframe choices of an earlier candidate\n", past_choices);
+  EXPECT_GE(past_choices, 1) << "the sequence must drive the past-candidate branch";
+  const EvaluationResult e = Evaluate(seq, r);
+  std::printf("two_stage: RPE(1 s) %.4f m/s, ATE %.4f m\n", e.rpe.trans_m.rmse, e.ate_m.rmse);
+  EXPECT_LT(e.rpe.trans_m.rmse, 0.026);  // measured 0.0224: two_stage changes keyframes late (1.15 x)
 }
 
 TEST(TrackerWarmUp, ChangesNoResult) {
