@@ -1,5 +1,6 @@
-# MMVO (CME): MF + collaborated motion estimation (SPEC §6, §9) — PnP-RANSAC, then a robust
-# Levenberg-Marquardt refinement over point reprojection and matched line segments.
+# MMVO (CME): MF + collaborated motion estimation (SPEC §6, §9) — PnP-RANSAC, then one joint robust
+# Levenberg-Marquardt refinement over point reprojections (per pyramid level), matched line segments
+# (endpoint-to-line distances) and the current frame's depth. No FEF², simple keyframe rule.
 name: cme
 description: MF + collaborated motion estimation (points + LSD lines), no FEF²
 dataset:
@@ -27,19 +28,22 @@ tracker:
     max_iterations: 300
     max_reprojection_px: 3.0
     min_inliers: 15
-    refine_iterations: 1      # CME refines next: one PnP refinement round is enough (measured, no accuracy loss)
+    refine_iterations: 1      # CME refines next (2 rounds and 30 LM iterations: experiment more_iterations)
   cme:
     enabled: true
-    max_iterations: 10        # LM iterations per pass; measured no accuracy loss against 30 on fr1 xyz/rpy
-    mode: joint               # lines take part in choosing the inliers (measured better than sequential)
-    line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
-    octave_sigmas: true       # point residuals in units of their pyramid level's pixel
-    depth_bf_px_m: 40.0       # the current frame's depth as a virtual disparity (ORB-SLAM2's TUM value)
+    max_iterations: 10        # LM iterations per pass
+    mode: joint               # lines take part in choosing the inliers and can carry a frame whose points
+                              # fail PnP; the thesis's sequential arrangement: experiment `sequential`
+    line_weight: 4.0          # a line block counts 4 point blocks (LSD lines are sub-pixel; weight 1:
+                              # experiment line_weight_1)
+    octave_sigmas: true       # point residuals in units of their pyramid level's pixel (experiment plain_pixels)
+    depth_bf_px_m: 40.0       # the current frame's depth as a virtual disparity, ORB-SLAM2's TUM value
+                              # (experiment no_depth_term)
   keyframe:
     selector: simple
     simple:
       min_inliers: 100
-      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
+      min_inlier_ratio: 0.6   # against 0.5: experiment keyframe_ratio_0.5 (docs/BENCHMARKS.md)
   depth:
     min_depth_m: 0.3
     max_depth_m: 6.0

@@ -1,5 +1,9 @@
-# MMVO (MFC+CME): the full system (SPEC §9) — multi-feature extraction, FEF² scoring with line
-# clusters, PnP-RANSAC + collaborated motion estimation, two-stage keyframe selection.
+# MMVO (MFC+CME): the full system of SPEC §9, as MMVO configures it by default — oFAST + GFTT +
+# CenSurE points and LSD lines, brute-force matching, FEF² scoring
+# with line clusters (its best half as PnP-RANSAC's sampling set), PnP-RANSAC + joint collaborated
+# motion estimation (points per pyramid level, lines, current depth), the simple keyframe rule.
+# `thesis` is the same system exactly as the thesis specifies it; every difference between the two
+# is a row of the experiments table in docs/BENCHMARKS.md (scripts/experiments.tsv).
 name: full
 description: "the full system (MFC + CME): MF + FEF² + collaborated motion estimation"
 dataset:
@@ -27,29 +31,33 @@ tracker:
       use_line_clusters: true
       keep_share: 0.5
       keep_min: 100
-      # Measured (docs/BENCHMARKS.md): handing PnP only the best half loses accuracy on every
-      # sequence; the best half as RANSAC's sampling set keeps FEF²'s ranking where it helps.
+      # The best-scored half is PnP-RANSAC's sampling set and every surviving match takes part in
+      # consensus and refinement; the thesis's `subset` (only the best half reaches PnP) is the
+      # experiment `subset` in docs/BENCHMARKS.md.
       selection: sampling
-      # The thesis's GFTT size approximation costs accuracy here (fr1/rpy 0.0486 against 0.0442 m/s
-      # RPE with full): off, GFTT keeps its fixed size; selectable for the thesis's behaviour.
+      # GFTT keeps its fixed descriptor patch; the thesis's size approximation from the oFAST sizes
+      # of its cell is the experiment `gftt_sizes`.
       approximate_gftt_sizes: false
   pnp:
     max_iterations: 300
     max_reprojection_px: 3.0
     min_inliers: 15
-    refine_iterations: 1      # CME refines next: one PnP refinement round is enough (measured, no accuracy loss)
+    refine_iterations: 1      # CME refines next (2 rounds and 30 LM iterations: experiment more_iterations)
   cme:
     enabled: true
-    max_iterations: 10        # LM iterations per pass; measured no accuracy loss against 30 on fr1 xyz/rpy
-    mode: joint               # lines take part in choosing the inliers (measured better than sequential)
-    line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
-    octave_sigmas: true       # point residuals in units of their pyramid level's pixel
-    depth_bf_px_m: 40.0       # the current frame's depth as a virtual disparity (ORB-SLAM2's TUM value)
+    max_iterations: 10        # LM iterations per pass
+    mode: joint               # lines take part in choosing the inliers and can carry a frame whose points
+                              # fail PnP; the thesis's sequential arrangement: experiment `sequential`
+    line_weight: 4.0          # a line block counts 4 point blocks (LSD lines are sub-pixel; weight 1:
+                              # experiment line_weight_1)
+    octave_sigmas: true       # point residuals in units of their pyramid level's pixel (experiment plain_pixels)
+    depth_bf_px_m: 40.0       # the current frame's depth as a virtual disparity, ORB-SLAM2's TUM value
+                              # (experiment no_depth_term)
   keyframe:
     selector: simple
     simple:
       min_inliers: 100
-      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
+      min_inlier_ratio: 0.6   # against 0.5: experiment keyframe_ratio_0.5 (docs/BENCHMARKS.md)
   depth:
     min_depth_m: 0.3
     max_depth_m: 6.0

@@ -1,5 +1,6 @@
-# MMVO (MFC): MF + the FEF² scoring engine (SPEC §5, §9) — intra-class cell scores, GFTT size
-# approximation, LSD line clusters voting on matches; the best-scored half goes to PnP-RANSAC.
+# MMVO (MFC): MF + the FEF² scoring engine (SPEC §5, §9) — intra-class cell scores and LSD line
+# clusters voting on matches (contradicting ones dropped); the best-scored half is PnP-RANSAC's
+# sampling set; GFTT keeps its fixed patch (no size approximation). No CME, simple keyframe rule.
 name: mfc
 description: MF + FEF² (IACC cell scores, GFTT sizes, LSD line clusters), PnP-RANSAC, no CME
 dataset:
@@ -27,11 +28,12 @@ tracker:
       use_line_clusters: true
       keep_share: 0.5
       keep_min: 100
-      # Measured (docs/BENCHMARKS.md): handing PnP only the best half loses accuracy on every
-      # sequence; the best half as RANSAC's sampling set keeps FEF²'s ranking where it helps.
+      # The best-scored half is PnP-RANSAC's sampling set and every surviving match takes part in
+      # consensus and refinement; the thesis's `subset` (only the best half reaches PnP) is the
+      # experiment `subset` in docs/BENCHMARKS.md.
       selection: sampling
-      # The thesis's GFTT size approximation costs accuracy here (fr1/rpy 0.0486 against 0.0442 m/s
-      # RPE with full): off, GFTT keeps its fixed size; selectable for the thesis's behaviour.
+      # GFTT keeps its fixed descriptor patch; the thesis's size approximation from the oFAST sizes
+      # of its cell is the experiment `gftt_sizes`.
       approximate_gftt_sizes: false
   pnp:
     max_iterations: 300
@@ -43,7 +45,7 @@ tracker:
     selector: simple
     simple:
       min_inliers: 100
-      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
+      min_inlier_ratio: 0.6   # against 0.5: experiment keyframe_ratio_0.5 (docs/BENCHMARKS.md)
   depth:
     min_depth_m: 0.3
     max_depth_m: 6.0

@@ -28,7 +28,7 @@ tracker:
     selector: simple
     simple:
       min_inliers: 100
-      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
+      min_inlier_ratio: 0.6   # against 0.5: experiment keyframe_ratio_0.5 (docs/BENCHMARKS.md)
   depth:
     min_depth_m: 0.3
     max_depth_m: 6.0

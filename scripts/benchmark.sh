@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Regenerates docs/BENCHMARKS.md and docs/benchmarks/*.png:
-#   ./scripts/benchmark.sh [--runs N] [--configs "orb mf mfc cme full"] [--quick] [--memory-frames N]
-#                          [--report-dir DIR] [SEQUENCE_DIR ...]
+#   ./scripts/benchmark.sh [--runs N] [--configs "orb mf mfc cme full thesis"] [--experiments FILE|none]
+#                          [--quick] [--memory-frames N] [--report-dir DIR] [SEQUENCE_DIR ...]
 # Default sequences: every folder under ../shared/data with an rgb.txt, plus rendered synthetic
 # hand-held, planar and robustness (blur, exposure jumps, black frames) sequences (out/benchmark/).
 # Every configuration and the OpenCV peer (mmvo_peer --method rgbd|icp) runs N times (default 2) on
-# every sequence, with config/ snapshotted at the start; mmvo_eval scores each run; full runs with
+# every sequence, with config/ snapshotted at the start; mmvo_eval scores each run; every variant of
+# scripts/experiments.tsv (the comparisons the docs quote) runs once per sequence; full runs with
 # --realtime on the recorded sequences; a 5,000-frame in-memory synthetic run samples the resident
 # memory. --quick: 1 run (unless --runs), 60 frames each, no memory run, report in
 # out/benchmark/quick/ (docs/ is left alone unless --report-dir docs).
@@ -17,7 +18,8 @@ command_line="./scripts/benchmark.sh"
 for a in "$@"; do command_line+=" $(printf '%q' "$a")"; done
 
 runs=""
-configs="orb mf mfc cme full"
+configs="orb mf mfc cme full thesis"
+experiments_file="$MMVO_ROOT/scripts/experiments.tsv"
 quick=0
 memory_frames=5000
 rss_every=250
@@ -27,16 +29,19 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="${2:?--runs needs a number}"; shift 2 ;;
     --configs) configs="${2:?--configs needs a list}"; shift 2 ;;
+    --experiments) experiments_file="${2:?--experiments needs a file or none}"; shift 2 ;;
     --quick) quick=1; shift ;;
     --memory-frames) memory_frames="${2:?--memory-frames needs a number}"; shift 2 ;;
     --report-dir) report_dir="${2:?--report-dir needs a folder}"; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     -*) mmvo_log "error: unknown option '$1' (see --help)"; exit 2 ;;
     *) sequences+=("$1"); shift ;;
   esac
 done
 [ -n "$runs" ] || { if [ "$quick" -eq 1 ]; then runs=1; else runs=2; fi; }
 case "$runs" in ''|*[!0-9]*|0) mmvo_log "error: --runs must be a positive integer, got '$runs'"; exit 2 ;; esac
+if [ "$experiments_file" = none ]; then experiments_file=""; elif [ ! -f "$experiments_file" ]; then
+  mmvo_log "error: --experiments: no file '$experiments_file'"; exit 2; fi
 case "$memory_frames" in ''|*[!0-9]*) mmvo_log "error: --memory-frames must be a number, got '$memory_frames'"; exit 2 ;; esac
 max_frames_args=()
 quick_frames=60
@@ -47,7 +52,7 @@ if [ -z "$report_dir" ]; then
 fi
 
 # --- build (only the tools the benchmark uses) ---------------------------------------------------
-mmvo_install_deps
+mmvo_install_deps "${MMVO_REPORT_PACKAGES[@]}"
 if [ ! -f "$MMVO_BUILD/CMakeCache.txt" ]; then
   generator=()
   if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
@@ -209,6 +214,49 @@ for ((k = 1; k <= runs; ++k)); do
   done
 done
 
+# Recorded peer trajectories shipped beside the clips (ORB-SLAM2 without loop closing, shared/data/peers/),
+# scored exactly like MMVO's runs; they have no timing of this machine.
+for seq in ${real_sequences[@]+"${real_sequences[@]}"}; do
+  name="$(basename "$seq")"
+  traj="$(dirname "$seq")/peers/orbslam2_noloop_$name.txt"
+  [ -f "$traj" ] || continue
+  stem="$out/runs/$name/peer_orbslam2.r1"
+  cp "$traj" "$stem.txt"
+  record peer "$seq" peer_orbslam2 1 "$stem" "$(evaluate "$seq" "$stem.txt" "$stem.eval.json")" "$stem.eval.log"
+done
+
+# The comparisons the docs quote: each variant of scripts/experiments.tsv once per sequence (the
+# tracker is deterministic, so one run gives its accuracy).
+experiment_rows=()
+if [ -n "$experiments_file" ]; then
+  while IFS=$'\t' read -r label base what assignments; do
+    case "$label" in ''|'#'*) continue ;; esac
+    [ -n "$assignments" ] || { mmvo_log "error: $experiments_file: variant '$label' has no assignments"; exit 2; }
+    experiment_rows+=("$label"$'\t'"$base"$'\t'"$what"$'\t'"$assignments")
+  done < "$experiments_file"
+fi
+job=0
+for row in ${experiment_rows[@]+"${experiment_rows[@]}"}; do
+  IFS=$'\t' read -r label base what assignments <<< "$row"
+  set_args=()
+  for a in $assignments; do set_args+=(--set "$a"); done
+  job=$((job + 1))
+  for seq in "${sequences[@]}"; do
+    name="$(basename "$seq")"
+    stem="$out/runs/$name/exp_$label"
+    mmvo_log "[experiment $job/${#experiment_rows[@]}] $name $label ($base $assignments)"
+    if "$bin/mmvo_replay" "$seq" --config "$base" "${set_args[@]}" --out "$stem.txt" --json "$stem.stats.json" \
+        --frames-report "$stem.frames.csv" --no-progress --log-level warn ${max_frames_args[@]+"${max_frames_args[@]}"} \
+        > "$stem.log" 2>&1; then
+      status="$(evaluate "$seq" "$stem.txt" "$stem.eval.json")"
+    else
+      status=failed
+      mmvo_log "WARNING: experiment $label failed on $name: see $stem.log"
+    fi
+    record experiment "$seq" "$label" 1 "$stem" "$status" "$stem.log"
+  done
+done
+
 # Feature counts per detector (not in the replay's per-frame CSV): mmvo_bench over the same frames.
 feature_frames=100000
 [ "$quick" -eq 0 ] || feature_frames=60
@@ -266,6 +314,8 @@ meta="$out/meta.tsv"
   printf 'load_after\t%s\n' "$(cut -d' ' -f1-3 /proc/loadavg)"
   printf 'runs\t%s\n' "$runs"
   printf 'configs\t%s\n' "$configs"
+  printf 'experiments_file\t%s\n' "${experiments_file#$MMVO_ROOT/}"
+  for row in ${experiment_rows[@]+"${experiment_rows[@]}"}; do printf 'experiment\t%s\n' "$row"; done
   printf 'quick\t%s\n' "$quick"
   printf 'max_frames\t%s\n' "${max_frames_args[1]:-0}"
   printf 'stage_sequence\t%s\n' "$(basename "$stage_seq")"

@@ -20,7 +20,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-PEER_LABELS = {"peer_rgbd": "OpenCV RgbdOdometry", "peer_icp": "OpenCV RgbdICPOdometry"}
+PEER_LABELS = {"peer_rgbd": "OpenCV RgbdOdometry", "peer_icp": "OpenCV RgbdICPOdometry",
+               "peer_orbslam2": "ORB-SLAM2, no loop closing (recorded trajectory)"}
 STAGE_ORDER = ["images", "detect.orb", "detect.gftt", "detect.censure", "detect.lsd", "describe.rbrief",
                "describe.lbd", "sizes", "extraction", "matching", "scoring", "motion", "cme", "keyframe", "prepare", "odometry", "total"]
 
@@ -205,12 +206,15 @@ def spread(values, digits=1):
 
 
 def read_meta(path):
-    meta, seq_info = {}, {}
+    meta, seq_info = {"experiments": []}, {}
     with open(path) as f:
         for line in f:
             parts = line.rstrip("\n").split("\t")
             if parts[0] == "sequence_info":
                 seq_info[parts[1]] = (parts[2], parts[3] if len(parts) > 3 else "")
+            elif parts[0] == "experiment" and len(parts) >= 5:
+                meta["experiments"].append({"label": parts[1], "base": parts[2], "what": parts[3],
+                                            "set": parts[4]})
             elif len(parts) >= 2:
                 meta[parts[0]] = parts[1]
     return meta, seq_info
@@ -331,8 +335,95 @@ def accuracy_tables(entries, order, seq_info, plots_rel):
     return out, notes
 
 
+def short_name(seq):
+    return seq.replace("tum_", "").replace("_head", "").replace("synthetic_", "syn. ")
+
+
+def ablation_tables(entries, order, configs):
+    """RPE and ATE per sequence (rows) and configuration (columns), from the tables above."""
+    seqs = list(dict.fromkeys(s for s, _ in order))
+    cfgs = [c for c in configs if any((s, c) in entries for s in seqs)]
+    out = []
+    for title, key, digits in (("RPE RMSE [m/s]", "rpe_trans_rmse_m", 4), ("ATE RMSE [m]", "ate_rmse_m", 4)):
+        out += [f"{title}, first run of each configuration (the same cells as the per-sequence tables above); "
+                "the best MMVO configuration of each row in bold:", "",
+                "| sequence | " + " | ".join(cfgs) + " |", "|---|" + "---|" * len(cfgs)]
+        for seq in seqs:
+            vals = []
+            for c in cfgs:
+                e = entries.get((seq, c))
+                ev = e.first()["eval"] if e else None
+                vals.append(ev.get(key) if ev else None)
+            known = [v for v in vals if v is not None]
+            best = min(known) if known else None
+            cells = [("**" + fmt(v, digits) + "**") if v is not None and v == best else fmt(v, digits) for v in vals]
+            out.append(f"| {seq} | " + " | ".join(cells) + " |")
+        out.append("")
+        if len(cfgs) > 1 and "orb" in cfgs:
+            out.append(f"Change of {title.split()[0]} against `orb` [%]:")
+            out += ["", "| sequence | " + " | ".join(c for c in cfgs if c != "orb") + " |",
+                    "|---|" + "---|" * (len(cfgs) - 1)]
+            for seq in seqs:
+                e0 = entries.get((seq, "orb"))
+                base = (e0.first()["eval"] or {}).get(key) if e0 else None
+                cells = []
+                for c in cfgs:
+                    if c == "orb":
+                        continue
+                    e = entries.get((seq, c))
+                    v = (e.first()["eval"] or {}).get(key) if e else None
+                    cells.append("—" if v is None or not base else f"{100.0 * (v - base) / base:+.0f}")
+                out.append(f"| {seq} | " + " | ".join(cells) + " |")
+            out.append("")
+    return out
+
+
+def experiments_section(meta, special, entries, order):
+    """One row per variant of scripts/experiments.tsv: RPE and ATE per sequence and the change
+    against the variant's base configuration in the same benchmark run."""
+    exps = meta.get("experiments", [])
+    if not exps:
+        return ["No experiments in this run (`--experiments none`)."]
+    seqs = list(dict.fromkeys(s for s, _ in order))
+    runs = {(r["sequence"], r["config"]): r for r in special if r["kind"] == "experiment"}
+    out = [f"Variants from `{meta.get('experiments_file', 'scripts/experiments.tsv')}`, each run once per sequence "
+           "with `mmvo_replay --config BASE --set ...` (the tracker is deterministic); each cell is "
+           "RPE RMSE [m/s] / ATE RMSE [m], and in brackets the change of RPE against the base "
+           "configuration's first run in the same benchmark.", "",
+           "| variant | what it changes | " + " | ".join(short_name(q) for q in seqs) + " |",
+           "|---|---|" + "---|" * len(seqs)]
+    for x in exps:
+        cells = []
+        for seq in seqs:
+            r = runs.get((seq, x["label"]))
+            base = entries.get((seq, x["base"]))
+            bev = base.first()["eval"] if base else None
+            if not r:
+                cells.append("—")
+                continue
+            if r["status"] != "ok" or not r["eval"]:
+                cells.append(f"{r['status']}")
+                continue
+            ev = r["eval"]
+            cell = f"{fmt(ev.get('rpe_trans_rmse_m'))} / {fmt(ev.get('ate_rmse_m'))}"
+            if bev and bev.get("rpe_trans_rmse_m"):
+                d = 100.0 * (ev["rpe_trans_rmse_m"] - bev["rpe_trans_rmse_m"]) / bev["rpe_trans_rmse_m"]
+                cell += f" ({d:+.1f} %)"
+            if (r.get("stats") or {}).get("lost_events"):
+                cell += f", {r['stats']['lost_events']} lost"
+            cells.append(cell)
+        out.append(f"| `{x['label']}` | {x['what']} (`{x['set']}` on `{x['base']}`) | " + " | ".join(cells) + " |")
+    out.append("")
+    ref = [f"| `{b}` (reference) | the base configuration itself | " + " | ".join(
+        (f"{fmt(e.first()['eval'].get('rpe_trans_rmse_m'))} / {fmt(e.first()['eval'].get('ate_rmse_m'))}"
+         if (e := entries.get((q, b))) and e.first()["eval"] else "—") for q in seqs) + " |"
+        for b in dict.fromkeys(x["base"] for x in exps)]
+    out[4:4] = ref
+    return out
+
+
 def stage_table(entries, order, special, stage_seq):
-    keys = [k for k in order if k[0] == stage_seq]
+    keys = [k for k in order if k[0] == stage_seq and any(r["stats"] for r in entries[k].runs)]
     if not keys:
         return [f"No runs on {stage_seq}."]
     stages_seen = set()
@@ -578,6 +669,10 @@ def main():
                [f"- {n}" for n in notes] + [""])
     elif notes:
         md += [f"- {n}" for n in notes] + [""]
+    md += ["## Ablation: what each collaboration method buys", ""]
+    md += ablation_tables(entries, order, meta.get("configs", "").split())
+    md += ["## Experiments: the comparisons quoted in the docs and configuration comments", ""]
+    md += experiments_section(meta, special, entries, order) + [""]
     md += [f"## Per-stage time on {stage_seq} (Table 5.6 in form)", "",
            "Each cell: mean / p95 / max in ms per frame (mean and p95 averaged over the runs, max over all "
            "runs), from the replay JSON `stages`. Detectors run concurrently, so `detect.*` add up to more "

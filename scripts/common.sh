@@ -11,11 +11,15 @@ MMVO_PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libgtest-dev libgmock-dev
 )
 
+# Only the benchmark report needs these (Debian's /usr/bin/python3 with numpy and matplotlib).
+MMVO_REPORT_PACKAGES=(python3 python3-numpy python3-matplotlib)
+
 mmvo_log() { printf '\033[1m[mmvo]\033[0m %s\n' "$*" >&2; }
 
+# mmvo_install_deps [EXTRA_PACKAGE ...]: installs MMVO_PACKAGES and the extra ones if missing.
 mmvo_install_deps() {
   local missing=()
-  for pkg in "${MMVO_PACKAGES[@]}"; do
+  for pkg in "${MMVO_PACKAGES[@]}" "$@"; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$pkg")
     fi
