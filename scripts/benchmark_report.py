@@ -689,7 +689,8 @@ def main():
         j = md.index("", i)
         md[i:j] = targets_section(entries, special, real_seqs, mem)
     with open(args.notes) as f:
-        md += ["## Notes (hand-written in docs/benchmark_notes.md, not measured by this run)", "", f.read().rstrip(), ""]
+        md += ["## Notes (hand-written in docs/benchmark_notes.md: interpretation of the tables above)", "",
+               f.read().rstrip(), ""]
     with open(args.out, "w") as f:
         f.write("\n".join(md))
 
