@@ -19,10 +19,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Ceres REQUIRED)  # the local map's window bundle adjustment
 
 # Library sources are listed per module (no globbing) in src/<module>/sources.cmake.
 set(MMVO_SOURCES)
-foreach(module core config io eval synth features fef2 tracking baseline pipeline)
+foreach(module core config io eval synth features fef2 tracking map baseline pipeline)
   include(src/${module}/sources.cmake)
 endforeach()
 
@@ -35,7 +36,7 @@ target_include_directories(mmvo
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mmvo
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE yaml-cpp spdlog::spdlog Threads::Threads)
+  PRIVATE yaml-cpp spdlog::spdlog Threads::Threads Ceres::ceres)
 target_include_directories(mmvo SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(mmvo PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 

@@ -8,7 +8,7 @@ MMVO_BUILD="${MMVO_BUILD:-$MMVO_ROOT/build}"
 MMVO_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev libopencv-contrib-dev libeigen3-dev libflann-dev
-  libyaml-cpp-dev libspdlog-dev libgtest-dev libgmock-dev
+  libyaml-cpp-dev libspdlog-dev libgtest-dev libgmock-dev libceres-dev
 )
 
 mmvo_log() { printf '\033[1m[mmvo]\033[0m %s\n' "$*" >&2; }

@@ -30,7 +30,7 @@ function(mmvo_add_test module file)
   set_tests_properties(${module}/${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
 endfunction()
 
-foreach(module core config io eval synth features fef2 tracking baseline pipeline)
+foreach(module core config io eval synth features fef2 tracking map baseline pipeline)
   add_subdirectory(${module})
 endforeach()
 

@@ -9,6 +9,7 @@
 #include "mmvo/core/frame.h"
 #include "mmvo/features/matcher.h"
 #include "mmvo/features/types.h"
+#include "mmvo/map/landmark.h"
 #include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
@@ -65,6 +66,7 @@ struct KeyframeCandidate {
   std::vector<std::vector<Segment3>> lines;  // BackProjectLines of the frame
   int num_valid_points = 0;
   int correspondences = -1;                // with the keyframe it was tracked against (-1: none)
+  std::vector<LandmarkMatch> map_matches;  // its landmark inliers when tracked against the local map
 };
 
 std::shared_ptr<const Keyframe> MakeKeyframe(const KeyframeCandidate& candidate, const MatcherOptions& matcher,

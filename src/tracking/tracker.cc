@@ -12,6 +12,7 @@
 #include "mmvo/core/logging.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/fef2/gftt_sizer.h"
+#include "mmvo/map/local_mapper.h"
 #include "mmvo/tracking/cme.h"
 #include "mmvo/tracking/match_scorer.h"
 #include "mmvo/tracking/motion_model.h"
@@ -26,6 +27,12 @@ TrackerOptions WithImageSize(TrackerOptions o, const PinholeCamera& camera) {
   o.scoring.fef2.image_width_px = camera.width();
   o.scoring.fef2.image_height_px = camera.height();
   return o;
+}
+
+std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCamera& camera) {
+  if (!o.map.enabled) return nullptr;
+  return std::make_unique<LocalMapper>(o.map, o.cme, PyramidScale{o.features.orb.scale_factor, o.features.orb.levels},
+                                       camera);
 }
 
 bool UsesGfttSizes(const TrackerOptions& o) {
@@ -51,12 +58,13 @@ struct Tracker::Extraction {
 struct Tracker::State {
   State(const TrackerOptions& o, const PinholeCamera& c)
       : options(WithImageSize(o, c)), camera(c), scorer(CreateScorer(options.scoring)),
-        selector(CreateKeyframeSelector(o.keyframe)), log(Logger("tracker")) {}
+        selector(CreateKeyframeSelector(o.keyframe)), mapper(MakeMapper(options, c)), log(Logger("tracker")) {}
 
   TrackerOptions options;
   PinholeCamera camera;
   std::unique_ptr<MatchScorer> scorer;
   std::unique_ptr<KeyframeSelector> selector;
+  std::unique_ptr<LocalMapper> mapper;  // null without tracker.map.enabled
   std::shared_ptr<spdlog::logger> log;
 
   std::shared_ptr<const Keyframe> keyframe;
@@ -67,13 +75,33 @@ struct Tracker::State {
 
   std::deque<KeyframeCandidate> candidates;  // frames the keyframe selector may still choose
   std::optional<KeyframeCandidate> last_tracked;  // newest frame with a visual pose that can anchor
+  std::vector<KeyframePose> keyframe_log;         // every keyframe of the run, latest poses
+  std::map<int, size_t> keyframe_log_index;       // frame index -> keyframe_log entry
 
+  // What the last frame -> keyframe estimate leaves for the local map's refinement.
+  PoseCovariance estimate_covariance = PoseCovariance::Zero();
+  std::vector<LineCorrespondence> estimate_lines;  // keyframe frame
+  double map_insert_ms = 0.0, inline_ba_ms = 0.0;  // this frame's keyframe insertions [ms]
+
+  // The keyframe's pose: the map's (refined by bundle adjustment) when there is one.
+  Isometry3 CurrentKeyframePose() const {
+    Isometry3 T = keyframe->T_origin_kf;
+    if (mapper) mapper->KeyframePose(keyframe->frame_index, &T);
+    return T;
+  }
   // Makes the candidate the keyframe (`correspondences_to_previous` = -1: a new origin).
-  void SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous) {
+  void SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, FrameResult* r) {
     keyframe = MakeKeyframe(c, options.matcher, options.line_matcher);
     selector->OnNewKeyframe(c.frame_index, correspondences_to_previous);
     candidates.clear();
+    keyframe_log_index[c.frame_index] = keyframe_log.size();
+    keyframe_log.push_back({c.frame_index, c.timestamp_s, origin_id, c.T_origin_cam});
+    if (mapper) AddToMap(c, r);
   }
+  void AddToMap(const KeyframeCandidate& c, FrameResult* r);
+  void ApplyMapUpdate(const MapOptimisationUpdate& u, FrameResult* r);
+  void TrackMap(const FrameFeatures& features, const std::vector<std::vector<Vec3>>& points, FrameResult* r,
+                std::vector<LandmarkMatch>* matches);
   void StartOrigin(const KeyframeCandidate& c, FrameResult* r);
   void SelectKeyframe(const RgbdFrame& frame, KeyframeCandidate current, FrameResult* r);
   void TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFeatures& features, FrameResult* r);
@@ -88,6 +116,7 @@ Tracker::Tracker(const TrackerOptions& options, const PinholeCamera& camera) {
 Tracker::~Tracker() = default;
 
 void Tracker::Reset() {
+  if (state_->mapper) state_->mapper->Reset();
   state_->keyframe.reset();
   state_->motion.Reset();
   state_->candidates.clear();
@@ -97,8 +126,9 @@ void Tracker::Reset() {
 }
 
 void Tracker::State::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
-  SetKeyframe(c, -1);
   origin_id = next_origin_id++;
+  if (mapper) mapper->Reset();  // a new origin starts an empty map
+  SetKeyframe(c, -1, r);
   last_visual_s = c.timestamp_s;
   r->origin_id = origin_id;
   r->new_origin = true;
@@ -128,14 +158,14 @@ void Tracker::State::SelectKeyframe(const RgbdFrame& frame, KeyframeCandidate cu
   if (!d.new_keyframe) return;
   if (d.keyframe_frame_index == frame.index) {
     if (!obs.can_anchor) return;  // too few depth-valid features: keep the old keyframe
-    SetKeyframe(current, current.correspondences);
+    SetKeyframe(current, current.correspondences, r);
     r->is_keyframe = true;
   } else {
     const auto it = std::find_if(candidates.begin(), candidates.end(),
                                  [&](const KeyframeCandidate& c) { return c.frame_index == d.keyframe_frame_index; });
     if (it == candidates.end()) return;
     const KeyframeCandidate chosen = *it;
-    SetKeyframe(chosen, chosen.correspondences);
+    SetKeyframe(chosen, chosen.correspondences, r);
   }
   r->new_keyframe_index = d.keyframe_frame_index;
   log->debug("frame {}: frame {} becomes the keyframe ({})", frame.index, d.keyframe_frame_index, d.reason);
@@ -189,7 +219,8 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   }
   r->num_line_correspondences = static_cast<int>(lines.size());
   const Isometry3 T_origin_pred = motion.Predict(frame.timestamp_s);
-  const Isometry3 T_cam_kf_prior = (keyframe->T_origin_kf.inverse() * T_origin_pred).inverse();
+  const Isometry3 T_origin_kf = CurrentKeyframePose();
+  const Isometry3 T_cam_kf_prior = (T_origin_kf.inverse() * T_origin_pred).inverse();
   Isometry3 T_cam_kf;
   PnpReport pnp;
   bool ok = false;
@@ -202,8 +233,11 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     }
     pnp_options.sample_first = first;
   }
+  estimate_covariance.setZero();
+  estimate_lines.clear();
   if (options.cme.enabled) {
     // Collaborated motion estimation: PnP-RANSAC, then the robust point(+line) refinement.
+    if (mapper) estimate_lines = lines;
     CmeInput input;
     input.points_source = std::move(points);
     input.pixels_target = std::move(pixels);
@@ -213,6 +247,7 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     CmeReport cme;
     ok = EstimatePoseCme(options.cme, pnp_options, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
     r->inlier_rmse_px = cme.success ? cme.point_rmse_px : pnp.inlier_rmse_px;
+    if (cme.success) estimate_covariance = cme.covariance;
     if (!cme.success && ok) log->debug("frame {}: CME kept the PnP pose: {}", frame.index, cme.failure);
   } else {
     ok = EstimatePosePnpRansac(pnp_options, points, pixels, camera, T_cam_kf_prior, &T_cam_kf, &pnp);
@@ -225,15 +260,90 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   if (ok) {
     r->state = TrackingState::kTracking;
     r->T_keyframe_cam = T_cam_kf.inverse();
-    r->T_origin_cam = keyframe->T_origin_kf * r->T_keyframe_cam;
+    r->T_origin_cam = T_origin_kf * r->T_keyframe_cam;
     last_visual_s = frame.timestamp_s;
   } else {
     log->debug("frame {}: {}", frame.index, pnp.failure);
     r->state = TrackingState::kPredicted;
     r->T_origin_cam = T_origin_pred;
-    r->T_keyframe_cam = keyframe->T_origin_kf.inverse() * T_origin_pred;
+    r->T_keyframe_cam = T_origin_kf.inverse() * T_origin_pred;
   }
 }
+
+void Tracker::State::AddToMap(const KeyframeCandidate& c, FrameResult* r) {
+  const Stopwatch sw;
+  NewKeyframe kf;
+  kf.id = c.frame_index;
+  kf.timestamp_s = c.timestamp_s;
+  kf.T_origin_kf = c.T_origin_cam;
+  kf.features = &c.features;
+  kf.points_kf = &c.points;
+  kf.matches = c.map_matches;
+  KeyframeInsertionReport report;
+  const double ba_ms = mapper->AddKeyframe(kf, &report);
+  inline_ba_ms += ba_ms;
+  map_insert_ms += sw.ElapsedMs() - ba_ms;
+  log->debug("frame {}: keyframe {} into the map: {} associated, {} new, {} fused, {} culled; {} landmarks", r->frame_index,
+             c.frame_index, report.associated, report.created, report.fused, report.culled,
+             mapper->map().landmarks().size());
+}
+
+void Tracker::State::ApplyMapUpdate(const MapOptimisationUpdate& u, FrameResult* r) {
+  if (!u.applied) return;
+  if (r) {
+    r->ba_applied = true;
+    r->ba_solve_ms = u.solve_ms;
+  }
+  for (const auto& [id, delta] : u.corrections) {
+    const auto it = keyframe_log_index.find(id);
+    if (it != keyframe_log_index.end()) mapper->KeyframePose(id, &keyframe_log[it->second].T_origin_kf);
+  }
+  if (!keyframe) return;
+  // Poses tracked against the keyframe move with it.
+  const auto it = u.corrections.find(keyframe->frame_index);
+  if (it == u.corrections.end()) return;
+  const Isometry3& delta = it->second;
+  motion.Transform(delta);
+  for (KeyframeCandidate& c : candidates) c.T_origin_cam = delta * c.T_origin_cam;
+  if (last_tracked) last_tracked->T_origin_cam = delta * last_tracked->T_origin_cam;
+}
+
+void Tracker::State::TrackMap(const FrameFeatures& features, const std::vector<std::vector<Vec3>>& points,
+                              FrameResult* r, std::vector<LandmarkMatch>* matches) {
+  const Isometry3 T_origin_kf = CurrentKeyframePose();
+  MapTrackingInput in;
+  in.features = &features;
+  in.points_cam = &points;
+  in.T_origin_cam = r->T_origin_cam;
+  in.covariance = estimate_covariance;
+  in.reference_keyframe = keyframe->frame_index;
+  for (LineCorrespondence l : estimate_lines) {
+    l.start_source = T_origin_kf * l.start_source;
+    l.end_source = T_origin_kf * l.end_source;
+    in.lines.push_back(l);
+  }
+  MapTrackingReport report;
+  const bool ok = mapper->Track(in, &report);
+  r->num_map_in_view = static_cast<int>(report.in_view.size());
+  if (!ok) {
+    log->debug("frame {}: kept the keyframe pose: {}", r->frame_index, report.failure);
+    return;
+  }
+  r->num_map_matches = static_cast<int>(report.inliers.size());
+  r->T_origin_cam = report.T_origin_cam;
+  r->T_keyframe_cam = T_origin_kf.inverse() * report.T_origin_cam;
+  *matches = std::move(report.inliers);
+}
+
+void Tracker::SetConcurrentMapping(bool concurrent) {
+  if (state_->mapper) state_->mapper->SetBackground(concurrent);
+}
+
+void Tracker::FinishMapping() {
+  if (state_->mapper) state_->ApplyMapUpdate(state_->mapper->Finish(), nullptr);
+}
+
+const std::vector<KeyframePose>& Tracker::KeyframePoses() const { return state_->keyframe_log; }
 
 FrameResult Tracker::Track(const RgbdFrame& frame) { return Track(Prepare(frame)); }
 
@@ -288,6 +398,9 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   }
   for (const auto& set : features.lines) r.features_by_detector[set.detector] += static_cast<int>(set.keylines.size());
 
+  // A bundle adjustment finished since the last frame is taken in here, at the frame boundary.
+  s.map_insert_ms = s.inline_ba_ms = 0.0;
+  if (s.mapper) s.ApplyMapUpdate(s.mapper->TakeOptimisation(), &r);
   if (s.keyframe) {
     s.TrackAgainstKeyframe(frame, features, &r);
     if (r.state == TrackingState::kPredicted && s.options.loss.retry_last_tracked && s.last_tracked &&
@@ -295,11 +408,11 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
       // The keyframe no longer overlaps enough: retry against the newest tracked frame, which
       // becomes the keyframe (the selector's a-posteriori choice had no chance to happen yet).
       const KeyframeCandidate fallback = *s.last_tracked;
-      s.SetKeyframe(fallback, fallback.correspondences);
+      s.SetKeyframe(fallback, fallback.correspondences, &r);
       s.log->debug("frame {}: retrying against frame {}", frame.index, fallback.frame_index);
       const std::map<std::string, double> stage_ms = r.stage_ms;
       s.TrackAgainstKeyframe(frame, features, &r);
-      for (const auto& kv : stage_ms) r.stage_ms[kv.first] += kv.second;  // count both attempts
+      for (const char* stage : {"matching", "scoring", "motion"}) r.stage_ms[stage] += stage_ms.at(stage);  // both attempts
       r.new_keyframe_index = fallback.frame_index;
     }
     if (r.state == TrackingState::kPredicted && frame.timestamp_s - s.last_visual_s > s.options.loss.max_predicted_s) {
@@ -309,6 +422,7 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
       s.motion.Reset();
       s.candidates.clear();
       s.last_tracked.reset();
+      if (s.mapper) s.mapper->Reset();
       s.origin_id = -1;
       r.state = TrackingState::kLost;
       r.origin_id = -1;
@@ -317,14 +431,21 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   }
 
   Stopwatch sw;
+  double map_ms = 0.0;
+  const double map_before_ms = s.map_insert_ms + s.inline_ba_ms;
   if (!s.keyframe || r.state == TrackingState::kTracking) {
     KeyframeCandidate current;
     current.frame_index = frame.index;
     current.timestamp_s = frame.timestamp_s;
-    current.T_origin_cam = r.T_origin_cam;
-    current.correspondences = r.num_correspondences;
     current.points = BackProjectFeatures(features, frame, s.camera, s.options.depth,
                                          s.options.scoring.fef2.map_fallback_sizes, &current.num_valid_points);
+    if (s.mapper && s.keyframe) {
+      const Stopwatch map_sw;
+      s.TrackMap(features, current.points, &r, &current.map_matches);
+      map_ms = map_sw.ElapsedMs();
+    }
+    current.T_origin_cam = r.T_origin_cam;
+    current.correspondences = r.num_correspondences;
     int num_lines3 = 0;
     if (s.options.cme.enabled) current.lines = BackProjectLines(features, frame, s.camera, s.options.depth, &num_lines3);
     current.features = std::move(features);
@@ -342,7 +463,12 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
       s.SelectKeyframe(frame, std::move(current), &r);
     }
   }
-  r.stage_ms["keyframe"] = sw.ElapsedMs();
+  // Map insertion and inline bundle adjustment are stages of their own, not keyframe selection.
+  r.stage_ms["keyframe"] = sw.ElapsedMs() - map_ms - (s.map_insert_ms + s.inline_ba_ms - map_before_ms);
+  if (s.mapper) {
+    r.stage_ms["map"] = map_ms + s.map_insert_ms;
+    if (s.inline_ba_ms > 0.0) r.stage_ms["ba"] = s.inline_ba_ms;
+  }
   if (r.HasPose()) s.motion.Add(frame.timestamp_s, r.T_origin_cam);
   // End to end, extraction included (measured in Prepare, possibly on another thread).
   r.stage_ms["total"] = total.ElapsedMs() + r.stage_ms["extraction"];

@@ -54,6 +54,7 @@ void TrackerOptions::Visit(OptionVisitor& v) {
   v.Nested("keyframe", &keyframe);
   v.Nested("depth", &depth);
   v.Nested("loss", &loss);
+  v.Nested("map", &map);
 }
 
 void TrackerOptions::Validate() const {
@@ -66,6 +67,7 @@ void TrackerOptions::Validate() const {
   keyframe.Validate();
   depth.Validate();
   loss.Validate();
+  map.Validate();
 }
 
 const char* ToString(TrackingState state) {

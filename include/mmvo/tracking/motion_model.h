@@ -14,6 +14,12 @@ class ConstantVelocityModel {
   // pose when only one is known; identity when none is.
   Isometry3 Predict(double timestamp_s) const;
   bool HasVelocity() const { return count_ >= 2; }
+  // Moves the recorded poses by T_new_old (left-multiplied: the origin was corrected, e.g. by
+  // bundle adjustment of the keyframe they were tracked against); the velocity is unchanged.
+  void Transform(const Isometry3& T_new_old) {
+    T_prev_ = T_new_old * T_prev_;
+    T_last_ = T_new_old * T_last_;
+  }
 
  private:
   int count_ = 0;

@@ -19,12 +19,14 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mmvo/config/options.h"
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"
 #include "mmvo/features/extractor.h"
 #include "mmvo/features/matcher.h"
+#include "mmvo/map/map_options.h"
 #include "mmvo/tracking/cme.h"
 #include "mmvo/tracking/keyframe_selector.h"
 #include "mmvo/tracking/match_scorer.h"
@@ -69,6 +71,7 @@ struct TrackerOptions {
   KeyframeOptions keyframe;
   DepthOptions depth;
   LossOptions loss;
+  MapOptions map;                      // section `map:` (local map and window bundle adjustment)
 
   void Visit(OptionVisitor& v);
   void Validate() const;
@@ -100,9 +103,26 @@ struct FrameResult {
   int num_correspondences = 0;          // matches with keyframe depth, handed to PnP
   int num_inliers = 0;                  // PnP inliers
   double inlier_rmse_px = 0.0;
+  // Local map (tracker.map.enabled): landmarks predicted visible in this frame, landmark inliers of
+  // the map refinement that gave the pose (0: the frame -> keyframe pose was kept), and whether a
+  // bundle adjustment result was taken into the map at the start of this frame (its solve time,
+  // on whichever thread it ran).
+  int num_map_in_view = 0;
+  int num_map_matches = 0;
+  bool ba_applied = false;
+  double ba_solve_ms = 0.0;
   std::map<std::string, double> stage_ms;  // per-stage wall time, "total" included
 
   bool HasPose() const { return origin_id >= 0; }
+};
+
+// A keyframe's pose as the tracker knows it at the end: refined by the local map's bundle
+// adjustment while it was in the window (tracker.map), else as it was tracked.
+struct KeyframePose {
+  int frame_index = -1;
+  double timestamp_s = 0.0;
+  int origin_id = -1;
+  Isometry3 T_origin_kf = Isometry3::Identity();
 };
 
 // A frame after feature extraction (Tracker::Prepare).
@@ -133,6 +153,16 @@ class Tracker {
   // buffers exist before the first real frame (measured: the first frame's extraction otherwise
   // takes 3-4x a normal one, which a real-time feed pays in dropped frames). Changes no result.
   void WarmUp();
+  // Tells the tracker whether its frames come from a live or pipelined feed, where nothing may
+  // delay a frame: with tracker.map.ba.thread `auto`, bundle adjustment then runs on its own
+  // thread (its result taken at a frame boundary), otherwise inline (deterministic). Call before
+  // the first frame.
+  void SetConcurrentMapping(bool concurrent);
+  // End of a run: waits for a running bundle adjustment and takes its result, so that
+  // KeyframePoses() has the last refinement. Tracking may continue afterwards.
+  void FinishMapping();
+  // Every keyframe of the run, in order, with its latest pose.
+  const std::vector<KeyframePose>& KeyframePoses() const;
 
  private:
   struct Extraction;

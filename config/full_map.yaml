@@ -1,0 +1,68 @@
+# MMVO full + local map (SPEC §8, "local optimisation"): the full system (MFC + CME), then each
+# frame is tracked against a local map of landmarks, refined by sliding-window bundle adjustment
+# on every new keyframe.
+name: full_map
+description: "full + local map: landmark tracking and sliding-window bundle adjustment"
+dataset:
+  format: auto
+  max_association_diff_s: 0.02
+  on_corrupt_frame: skip
+  unpaired_color: keep      # colour frames without depth are tracked, never keyframes
+tracker:
+  features:
+    detectors: [orb, gftt, censure]
+    descriptor: rbrief
+    line_detectors: [lsd]
+    line_descriptor: lbd
+    orb:
+      max_features: 500
+  matcher:
+    method: brute_force
+    ratio: 0.8
+  line_matcher:
+    method: brute_force
+    ratio: 0.8
+  scoring:
+    method: fef2
+    fef2:
+      use_line_clusters: true
+      keep_share: 0.5
+      keep_min: 100
+      # Measured (docs/BENCHMARKS.md): handing PnP only the best half loses accuracy on every
+      # sequence; the best half as RANSAC's sampling set keeps FEF²'s ranking where it helps.
+      selection: sampling
+      # The thesis's GFTT size approximation costs accuracy here (fr1/rpy 0.0486 against 0.0442 m/s
+      # RPE with full): off, GFTT keeps its fixed size; selectable for the thesis's behaviour.
+      approximate_gftt_sizes: false
+  pnp:
+    max_iterations: 300
+    max_reprojection_px: 3.0
+    min_inliers: 15
+    refine_iterations: 1      # CME refines next: one PnP refinement round is enough (measured, no accuracy loss)
+  cme:
+    enabled: true
+    max_iterations: 10        # LM iterations per pass; measured no accuracy loss against 30 on fr1 xyz/rpy
+    mode: joint               # lines take part in choosing the inliers (measured better than sequential)
+    line_weight: 4.0          # a line block counts 4 point blocks: LSD lines are sub-pixel, points are not
+    octave_sigmas: true       # point residuals in units of their pyramid level's pixel
+    depth_bf_px_m: 40.0       # the current frame's depth as a virtual disparity (ORB-SLAM2's TUM value)
+  keyframe:
+    selector: simple
+    simple:
+      min_inliers: 100
+      min_inlier_ratio: 0.6   # measured: 0.6 beats 0.5 for every configuration on both clips
+  depth:
+    min_depth_m: 0.3
+    max_depth_m: 6.0
+  loss:
+    max_predicted_s: 0.5
+  map:
+    enabled: true
+    max_keyframes: 30
+    local_keyframes: 10
+    min_matches: 30
+    search:
+      radius_px: 4.0
+    ba:
+      window_keyframes: 8
+      thread: auto            # inline in sequential replay (deterministic), own thread when live or pipelined

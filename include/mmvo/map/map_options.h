@@ -1,0 +1,86 @@
+// Options of the local map (YAML section `tracker.map`): landmarks, tracking against the local
+// map, the sliding-window bundle adjustment and culling. Defaults follow ORB-SLAM2's choices where
+// it has one (search radius, descriptor thresholds, chi² gates, culling ratios); each field says
+// where its value comes from.
+#pragma once
+
+#include <string>
+
+#include "mmvo/config/options.h"
+
+namespace mmvo {
+
+// Matching landmarks to a frame's features by projection (ORB-SLAM2's SearchByProjection).
+struct MapSearchOptions {
+  // Radius at pyramid level 0 [px], multiplied by scale_factor^level of the predicted level: a
+  // keypoint of level k is located to scale_factor^k px. ORB-SLAM2: 4 px (2.5 when seen head-on).
+  double radius_px = 4.0;
+  // The frame pose's uncertainty widens the radius by this many standard deviations of the
+  // landmark's projected position (from the frame -> keyframe estimate's covariance).
+  double pose_sigmas = 3.0;
+  double max_radius_px = 40.0;          // the radius never exceeds this [px]
+  int max_descriptor_distance = 100;    // Hamming bits of 256 (ORB-SLAM2's TH_HIGH)
+  double ratio = 0.8;                   // best / second-best distance above this: ambiguous, no match
+  int level_window = 1;                 // candidate keypoints within this many levels of the predicted one
+  double max_view_angle_deg = 60.0;     // viewing direction vs the landmark's mean one (ORB-SLAM2: 60°)
+  // Fusion of duplicates between keyframes: a stricter descriptor distance (ORB-SLAM2's TH_LOW).
+  int fuse_max_descriptor_distance = 50;
+
+  void Visit(OptionVisitor& v);
+};
+
+// Sliding-window bundle adjustment (Ceres).
+struct MapBaOptions {
+  bool enabled = true;                  // false: the map tracks, but keyframe poses are not refined
+  int window_keyframes = 8;             // newest keyframes whose poses are optimised
+  // First pass with the robust loss, then observations failing the chi² test are dropped and the
+  // second pass runs without them (ORB-SLAM2's local BA: 5 + 10 iterations).
+  int first_pass_iterations = 5;
+  int second_pass_iterations = 10;
+  // chi² at 95 % for 2 (reprojection) and 3 (reprojection + depth) dimensions, in units of the
+  // keypoint's sigma (scale_factor^octave px); the Huber scale is their square root (ORB-SLAM2).
+  double chi2_reprojection = 5.991;
+  double chi2_reprojection_depth = 7.815;
+  // Depth as a virtual stereo disparity, bf (1/z_meas - 1/z) [px]: focal length x virtual
+  // baseline [px m] (ORB-SLAM2's TUM value; the same term as tracker.cme.depth_bf_px_m).
+  double depth_bf_px_m = 40.0;
+  // Where BA runs: inline (in the frame that made the keyframe: deterministic), background (own
+  // thread, result taken at a frame boundary: never delays a frame) or auto (background when the
+  // tracker is told its feed is live or pipelined, Tracker::SetConcurrentMapping, else inline).
+  std::string thread = "auto";
+
+  void Visit(OptionVisitor& v);
+};
+
+// When landmarks leave the map (ORB-SLAM2's MapPointCulling).
+struct MapCullingOptions {
+  double min_found_ratio = 0.25;        // found / predicted visible below this: the landmark goes
+  // A landmark observed by fewer than min_keyframes keyframes once this many keyframes have been
+  // added after its creation goes (ORB-SLAM2 RGB-D: seen by one keyframe only, after 2).
+  int min_keyframes = 2;
+  int after_keyframes = 2;
+
+  void Visit(OptionVisitor& v);
+};
+
+struct MapOptions {
+  bool enabled = false;                 // track against a local map and refine it by bundle adjustment
+  // Keyframes the map keeps (memory bound); the oldest leaves first, and its landmarks with it
+  // when no other keyframe observes them. At least ba.window_keyframes.
+  int max_keyframes = 30;
+  // Keyframes whose landmarks are projected into each frame: the reference keyframe and its most
+  // covisible ones (shared landmarks), at most this many.
+  int local_keyframes = 10;
+  int min_covisible_landmarks = 15;     // keyframes sharing fewer landmarks are not covisible (ORB-SLAM2: 15)
+  // The motion-only refinement over the landmark matches replaces the frame -> keyframe pose only
+  // with at least this many inliers (ORB-SLAM2 counts tracking as good from 30).
+  int min_matches = 30;
+  MapSearchOptions search;
+  MapBaOptions ba;
+  MapCullingOptions culling;
+
+  void Visit(OptionVisitor& v);
+  void Validate() const;  // throws ConfigError naming tracker.map.<key>
+};
+
+}  // namespace mmvo

@@ -1,0 +1,75 @@
+// Internal to the window bundle adjustment: the residual functors, templated for Ceres' automatic
+// derivatives. A keyframe pose is 6 parameters, the angle-axis rotation and the translation of
+// T_kf_origin (p_kf = R p_origin + t); a landmark is its 3 origin coordinates.
+#pragma once
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include "mmvo/core/pose.h"
+
+namespace mmvo {
+namespace ba_internal {
+
+// Points closer to the image plane than this [m] have no usable projection.
+constexpr double kMinDepthM = 1e-6;
+
+// Reprojection in px, divided by the keypoint's sigma: focal (x/z - m) / sigma.
+struct ReprojectionResidual {
+  ReprojectionResidual(const Vec2& normalised, double focal_px, double inv_sigma)
+      : m(normalised), scale(focal_px * inv_sigma) {}
+
+  template <class T>
+  bool operator()(const T* pose, const T* point, T* r) const {
+    T p[3];
+    ceres::AngleAxisRotatePoint(pose, point, p);
+    for (int k = 0; k < 3; ++k) p[k] += pose[3 + k];
+    if (p[2] < T(kMinDepthM)) return false;
+    r[0] = T(scale) * (p[0] / p[2] - T(m.x()));
+    r[1] = T(scale) * (p[1] / p[2] - T(m.y()));
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Vec2& normalised, double focal_px, double inv_sigma) {
+    return new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 6, 3>(
+        new ReprojectionResidual(normalised, focal_px, inv_sigma));
+  }
+
+  Vec2 m;
+  double scale;
+};
+
+// The reprojection and the keyframe depth as a virtual disparity: bf (1/z_meas - 1/z) / sigma,
+// the third row (ORB-SLAM2's u_right residual for RGB-D).
+struct ReprojectionDepthResidual {
+  ReprojectionDepthResidual(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
+                            double bf_px_m)
+      : reprojection(normalised, focal_px, inv_sigma), inv_depth(1.0 / depth_m), bf_scale(bf_px_m * inv_sigma) {}
+
+  template <class T>
+  bool operator()(const T* pose, const T* point, T* r) const {
+    if (!reprojection(pose, point, r)) return false;
+    T p[3];
+    ceres::AngleAxisRotatePoint(pose, point, p);
+    const T z = p[2] + pose[5];
+    r[2] = T(bf_scale) * (T(inv_depth) - T(1.0) / z);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
+                                     double bf_px_m) {
+    return new ceres::AutoDiffCostFunction<ReprojectionDepthResidual, 3, 6, 3>(
+        new ReprojectionDepthResidual(normalised, focal_px, inv_sigma, depth_m, bf_px_m));
+  }
+
+  ReprojectionResidual reprojection;
+  double inv_depth;
+  double bf_scale;
+};
+
+// T_kf_origin <-> the 6 pose parameters.
+void PoseToParameters(const Isometry3& T_kf_origin, double* params);
+Isometry3 ParametersToPose(const double* params);
+
+}  // namespace ba_internal
+}  // namespace mmvo

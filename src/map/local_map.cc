@@ -1,0 +1,236 @@
+#include "mmvo/map/local_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mmvo {
+
+LocalMap::LocalMap(const MapOptions& options, const PinholeCamera& camera, const PyramidScale& pyramid)
+    : options_(options), camera_(camera), pyramid_(pyramid) {}
+
+void LocalMap::Clear() {
+  keyframes_.clear();
+  grids_.clear();
+  landmarks_.clear();
+}
+
+const Landmark* LocalMap::FindLandmark(int id) const {
+  const auto it = landmarks_.find(id);
+  return it == landmarks_.end() ? nullptr : &it->second;
+}
+
+const MapKeyframe* LocalMap::FindKeyframe(int id) const {
+  const auto it = keyframes_.find(id);
+  return it == keyframes_.end() ? nullptr : &it->second;
+}
+
+void LocalMap::MarkVisible(const std::vector<int>& ids) {
+  for (const int id : ids) {
+    const auto it = landmarks_.find(id);
+    if (it != landmarks_.end()) ++it->second.visible;
+  }
+}
+
+void LocalMap::MarkFound(const std::vector<LandmarkMatch>& matches) {
+  for (const LandmarkMatch& m : matches) {
+    const auto it = landmarks_.find(m.landmark_id);
+    if (it != landmarks_.end()) ++it->second.found;
+  }
+}
+
+std::vector<std::pair<int, int>> LocalMap::Covisibility(int keyframe_id) const {
+  const MapKeyframe* kf = FindKeyframe(keyframe_id);
+  std::vector<std::pair<int, int>> out;
+  if (kf == nullptr) return out;
+  std::map<int, int> shared;
+  for (const auto& set : kf->landmark_ids) {
+    for (const int id : set) {
+      if (id < 0) continue;
+      for (const LandmarkObservation& o : landmarks_.at(id).observations) {
+        if (o.keyframe_id != keyframe_id) ++shared[o.keyframe_id];
+      }
+    }
+  }
+  for (const auto& [id, n] : shared) {
+    if (n >= options_.min_covisible_landmarks) out.emplace_back(id, n);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.second != b.second ? a.second > b.second : a.first > b.first;
+  });
+  return out;
+}
+
+std::vector<int> LocalMap::LocalKeyframes(int reference_id) const {
+  std::vector<int> out;
+  if (FindKeyframe(reference_id) == nullptr) return out;
+  out.push_back(reference_id);
+  for (const auto& [id, n] : Covisibility(reference_id)) {
+    if (static_cast<int>(out.size()) >= options_.local_keyframes) break;
+    out.push_back(id);
+  }
+  return out;
+}
+
+std::vector<const Landmark*> LocalMap::LandmarksOf(const std::vector<int>& keyframe_ids) const {
+  std::vector<int> ids;
+  for (const int k : keyframe_ids) {
+    const MapKeyframe* kf = FindKeyframe(k);
+    if (kf == nullptr) continue;
+    for (const auto& set : kf->landmark_ids) {
+      for (const int id : set) {
+        if (id >= 0) ids.push_back(id);
+      }
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::vector<const Landmark*> out;
+  out.reserve(ids.size());
+  for (const int id : ids) out.push_back(&landmarks_.at(id));
+  return out;
+}
+
+void LocalMap::SetKeyframePose(int keyframe_id, const Isometry3& T_origin_kf) {
+  const auto it = keyframes_.find(keyframe_id);
+  if (it != keyframes_.end()) it->second.T_origin_kf = T_origin_kf;
+}
+
+void LocalMap::SetLandmarkPosition(int landmark_id, const Vec3& p_origin) {
+  const auto it = landmarks_.find(landmark_id);
+  if (it != landmarks_.end()) it->second.p_origin = p_origin;
+}
+
+void LocalMap::AddObservation(Landmark* lm, MapKeyframe* kf, const FeatureRef& f) {
+  kf->landmark_ids[f.set][f.feature] = lm->id;
+  const LandmarkObservation o{kf->id, f};
+  const auto at = std::lower_bound(lm->observations.begin(), lm->observations.end(), o,
+                                   [](const LandmarkObservation& a, const LandmarkObservation& b) {
+                                     return a.keyframe_id < b.keyframe_id;
+                                   });
+  lm->observations.insert(at, o);
+}
+
+void LocalMap::EraseObservation(int landmark_id, int keyframe_id) {
+  const auto it = landmarks_.find(landmark_id);
+  if (it == landmarks_.end()) return;
+  Landmark& lm = it->second;
+  const auto o = std::find_if(lm.observations.begin(), lm.observations.end(),
+                              [&](const LandmarkObservation& x) { return x.keyframe_id == keyframe_id; });
+  if (o == lm.observations.end()) return;
+  const auto kf = keyframes_.find(keyframe_id);
+  if (kf != keyframes_.end() && kf->second.LandmarkAt(o->feature) == landmark_id) {
+    kf->second.landmark_ids[o->feature.set][o->feature.feature] = -1;
+  }
+  lm.observations.erase(o);
+  if (lm.observations.empty()) {
+    landmarks_.erase(it);
+    return;
+  }
+  UpdateDescriptor(&lm);
+  UpdateGeometry(landmark_id);
+}
+
+void LocalMap::EraseLandmark(int landmark_id) {
+  const auto it = landmarks_.find(landmark_id);
+  if (it == landmarks_.end()) return;
+  for (const LandmarkObservation& o : it->second.observations) {
+    const auto kf = keyframes_.find(o.keyframe_id);
+    if (kf != keyframes_.end() && kf->second.LandmarkAt(o.feature) == landmark_id) {
+      kf->second.landmark_ids[o.feature.set][o.feature.feature] = -1;
+    }
+  }
+  landmarks_.erase(it);
+}
+
+void LocalMap::Merge(int keep_id, int drop_id) {
+  Landmark& keep = landmarks_.at(keep_id);
+  const Landmark drop = landmarks_.at(drop_id);
+  landmarks_.erase(drop_id);
+  for (const LandmarkObservation& o : drop.observations) {
+    MapKeyframe& kf = keyframes_.at(o.keyframe_id);
+    if (keep.ObservedBy(o.keyframe_id)) {
+      // Both were seen by this keyframe (two features): the dropped one's feature is set free.
+      if (kf.LandmarkAt(o.feature) == drop_id) kf.landmark_ids[o.feature.set][o.feature.feature] = -1;
+    } else {
+      AddObservation(&keep, &kf, o.feature);
+    }
+  }
+  keep.visible += drop.visible;
+  keep.found += drop.found;
+  UpdateDescriptor(&keep);
+  UpdateGeometry(keep_id);
+}
+
+void LocalMap::UpdateDescriptor(Landmark* lm) {
+  // ORB-SLAM2's distinctive descriptor: the observation with the least median distance to the others.
+  std::vector<cv::Mat> descs;
+  for (const LandmarkObservation& o : lm->observations) {
+    const auto kf = keyframes_.find(o.keyframe_id);
+    if (kf != keyframes_.end()) descs.push_back(kf->second.features.points[o.feature.set].descriptors.row(o.feature.feature));
+  }
+  if (descs.empty()) return;
+  const size_t n = descs.size();
+  int best_median = -1;
+  size_t best = 0;
+  std::vector<int> d(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) d[j] = i == j ? 0 : DescriptorDistance(descs[i], descs[j]);
+    std::nth_element(d.begin(), d.begin() + static_cast<long>((n - 1) / 2), d.end());
+    const int median = d[(n - 1) / 2];
+    if (best_median < 0 || median < best_median) {
+      best_median = median;
+      best = i;
+    }
+  }
+  lm->descriptor = descs[best].clone();
+}
+
+void LocalMap::UpdateGeometry(int landmark_id) {
+  const auto it = landmarks_.find(landmark_id);
+  if (it == landmarks_.end()) return;
+  Landmark& lm = it->second;
+  Vec3 normal = Vec3::Zero();
+  const LandmarkObservation* ref = nullptr;
+  for (const LandmarkObservation& o : lm.observations) {
+    const auto kf = keyframes_.find(o.keyframe_id);
+    if (kf == keyframes_.end()) continue;
+    const Vec3 ray = lm.p_origin - kf->second.T_origin_kf.translation();
+    if (ray.norm() > 0.0) normal += ray.normalized();
+    if (ref == nullptr || o.keyframe_id == lm.created_keyframe) ref = &o;
+  }
+  if (ref == nullptr) return;
+  if (normal.norm() > 0.0) lm.normal = normal.normalized();
+  const MapKeyframe& kf = keyframes_.at(ref->keyframe_id);
+  const double dist = (lm.p_origin - kf.T_origin_kf.translation()).norm();
+  const int level = kf.features.points[ref->feature.set].keypoints[ref->feature.feature].octave;
+  lm.max_distance_m = dist * std::pow(pyramid_.scale_factor, level);
+  lm.min_distance_m = lm.max_distance_m / std::pow(pyramid_.scale_factor, pyramid_.levels - 1);
+}
+
+void LocalMap::CreateLandmark(MapKeyframe* kf, const FeatureRef& f) {
+  Landmark lm;
+  lm.id = next_landmark_id_++;
+  lm.set = f.set;
+  lm.p_origin = kf->T_origin_kf * kf->points_kf[f.set][f.feature];
+  lm.descriptor = kf->features.points[f.set].descriptors.row(f.feature).clone();
+  lm.created_keyframe = kf->id;
+  Landmark& stored = landmarks_.emplace(lm.id, std::move(lm)).first->second;
+  AddObservation(&stored, kf, f);
+  UpdateGeometry(stored.id);
+}
+
+void LocalMap::RemoveOldestKeyframe() {
+  const auto oldest = keyframes_.begin();
+  const int kf_id = oldest->first;
+  std::vector<int> ids;
+  for (const auto& set : oldest->second.landmark_ids) {
+    for (const int id : set) {
+      if (id >= 0) ids.push_back(id);
+    }
+  }
+  for (const int id : ids) EraseObservation(id, kf_id);
+  keyframes_.erase(kf_id);
+  grids_.erase(kf_id);
+}
+
+}  // namespace mmvo

@@ -1,0 +1,148 @@
+// LocalMap::AddKeyframe: association, creation, fusion of duplicates, culling, the keyframe bound.
+#include <algorithm>
+#include <cmath>
+
+#include "mmvo/map/local_map.h"
+
+namespace mmvo {
+
+namespace {
+
+// Whether landmark position p_kf (keyframe frame) agrees with feature f of the keyframe within the
+// chi² gates of bundle adjustment: reprojection, and depth where the keyframe has it.
+bool Consistent(const MapKeyframe& kf, const FeatureRef& f, const Vec3& p_kf, const PinholeCamera& camera,
+                const PyramidScale& pyramid, const MapBaOptions& ba) {
+  Vec2 px;
+  if (!camera.Project(p_kf, &px)) return false;
+  const cv::KeyPoint& k = kf.features.points[f.set].keypoints[f.feature];
+  const double sigma = std::pow(pyramid.scale_factor, k.octave);
+  double e2 = ((px - Vec2(k.pt.x, k.pt.y)) / sigma).squaredNorm();
+  const double z = kf.points_kf[f.set][f.feature].z();
+  if (z <= 0.0) return e2 <= ba.chi2_reprojection;
+  const double ed = ba.depth_bf_px_m * (1.0 / z - 1.0 / p_kf.z()) / sigma;
+  e2 += ed * ed;
+  return e2 <= ba.chi2_reprojection_depth;
+}
+
+}  // namespace
+
+KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
+  KeyframeInsertionReport report;
+  const int previous_id = keyframes_.empty() ? -1 : keyframes_.rbegin()->first;
+  MapKeyframe& kf = keyframes_[nk.id];
+  kf = MapKeyframe{};
+  kf.id = nk.id;
+  kf.timestamp_s = nk.timestamp_s;
+  kf.T_origin_kf = nk.T_origin_kf;
+  kf.features.points = nk.features->points;  // lines are not mapped
+  kf.points_kf = *nk.points_kf;
+  kf.landmark_ids.resize(kf.features.points.size());
+  for (size_t s = 0; s < kf.features.points.size(); ++s) {
+    kf.landmark_ids[s].assign(kf.features.points[s].keypoints.size(), -1);
+  }
+  grids_[nk.id] = FeatureGrid(kf.features, camera_.width(), camera_.height());
+
+  // 1. The landmarks its frame was tracked with.
+  std::vector<int> touched;
+  for (const LandmarkMatch& m : nk.matches) {
+    const auto it = landmarks_.find(m.landmark_id);  // it may have been culled or fused since
+    if (it == landmarks_.end() || it->second.ObservedBy(kf.id) || kf.LandmarkAt(m.feature) >= 0) continue;
+    AddObservation(&it->second, &kf, m.feature);
+    touched.push_back(m.landmark_id);
+    ++report.associated;
+  }
+  for (const int id : touched) {
+    UpdateDescriptor(&landmarks_.at(id));
+    UpdateGeometry(id);
+  }
+  // 2. New landmarks from the unmatched features with depth.
+  for (size_t s = 0; s < kf.points_kf.size(); ++s) {
+    for (size_t i = 0; i < kf.points_kf[s].size(); ++i) {
+      if (kf.points_kf[s][i].z() <= 0.0 || kf.landmark_ids[s][i] >= 0) continue;
+      CreateLandmark(&kf, {static_cast<int>(s), static_cast<int>(i)});
+      ++report.created;
+    }
+  }
+  // 3. Duplicates with the covisible keyframes (and the previous one, which tracking may have
+  //    failed to connect): the new keyframe's landmarks into them, theirs into it.
+  std::vector<int> neighbours = LocalKeyframes(kf.id);
+  neighbours.erase(std::remove(neighbours.begin(), neighbours.end(), kf.id), neighbours.end());
+  if (previous_id >= 0 && std::find(neighbours.begin(), neighbours.end(), previous_id) == neighbours.end()) {
+    neighbours.push_back(previous_id);
+  }
+  for (const int n : neighbours) {
+    Fuse(LandmarksOf({kf.id}), &keyframes_.at(n), &report);
+  }
+  std::vector<const Landmark*> theirs;
+  for (const Landmark* lm : LandmarksOf(neighbours)) {
+    if (!lm->ObservedBy(kf.id)) theirs.push_back(lm);
+  }
+  Fuse(theirs, &kf, &report);
+
+  // 4. Culling and the keyframe bound.
+  for (auto& [id, lm] : landmarks_) {
+    if (lm.created_keyframe != kf.id) ++lm.keyframes_since_creation;
+  }
+  report.culled = Cull();
+  while (static_cast<int>(keyframes_.size()) > options_.max_keyframes) {
+    RemoveOldestKeyframe();
+    ++report.removed_keyframes;
+  }
+  return report;
+}
+
+int LocalMap::Fuse(const std::vector<const Landmark*>& landmarks, MapKeyframe* target,
+                   KeyframeInsertionReport* report) {
+  ProjectionSearchInput in;
+  in.features = &target->features;
+  in.grid = &grids_.at(target->id);
+  in.T_cam_origin = target->T_origin_kf.inverse();
+  in.max_descriptor_distance = options_.search.fuse_max_descriptor_distance;
+  const std::vector<LandmarkMatch> matches =
+      SearchByProjection(landmarks, in, camera_, pyramid_, options_.search, nullptr);
+  int fused = 0;
+  for (const LandmarkMatch& m : matches) {
+    const auto it = landmarks_.find(m.landmark_id);  // merged away earlier in this loop?
+    if (it == landmarks_.end()) continue;
+    Landmark& lm = it->second;
+    const int other = target->LandmarkAt(m.feature);
+    if (other == lm.id) continue;
+    if (!Consistent(*target, m.feature, in.T_cam_origin * lm.p_origin, camera_, pyramid_, options_.ba)) continue;
+    if (other >= 0) {
+      // The landmark seen more often survives (ties: the older).
+      const Landmark& o = landmarks_.at(other);
+      const bool keep_this = lm.observations.size() > o.observations.size() ||
+                             (lm.observations.size() == o.observations.size() && lm.id < o.id);
+      if (keep_this) {
+        Merge(lm.id, other);
+      } else {
+        Merge(other, lm.id);
+      }
+      ++fused;
+    } else if (!lm.ObservedBy(target->id)) {
+      AddObservation(&lm, target, m.feature);
+      UpdateDescriptor(&lm);
+      UpdateGeometry(lm.id);
+      ++report->added_observations;
+    }
+  }
+  report->fused += fused;
+  return fused;
+}
+
+int LocalMap::Cull() {
+  const MapCullingOptions& c = options_.culling;
+  std::vector<int> bad;
+  for (const auto& [id, lm] : landmarks_) {
+    if (lm.FoundRatio() < c.min_found_ratio) {
+      bad.push_back(id);
+    } else if (lm.keyframes_since_creation == c.after_keyframes &&
+               static_cast<int>(lm.observations.size()) < c.min_keyframes) {
+      bad.push_back(id);
+    }
+  }
+  for (const int id : bad) EraseLandmark(id);
+  return static_cast<int>(bad.size());
+}
+
+}  // namespace mmvo

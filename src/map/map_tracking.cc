@@ -1,0 +1,93 @@
+#include "mmvo/map/map_tracking.h"
+
+#include <cmath>
+
+namespace mmvo {
+
+namespace {
+
+// CME's refinement in the joint arrangement, started at the frame -> keyframe pose.
+bool Refine(const CmeOptions& cme, const CmeInput& all, const PinholeCamera& camera, Isometry3* T_cam_origin,
+            std::vector<int>* inlier_points, CmeReport* report) {
+  CmeOptions wide = cme;
+  wide.loss_scale_px = cme.loss_scale_px * cme.wide_scale_factor;
+  wide.inlier_threshold_px = cme.gate_px;  // the gate: what passes it enters the final pass
+  Isometry3 T = *T_cam_origin;
+  CmeReport gate;
+  if (!RefinePoseCme(wide, all, camera, &T, &gate)) {
+    *report = gate;
+    return false;
+  }
+  CmeInput gated;
+  for (const int i : gate.inlier_points) {
+    gated.points_source.push_back(all.points_source[i]);
+    gated.pixels_target.push_back(all.pixels_target[i]);
+    if (!all.point_sigma_px.empty()) gated.point_sigma_px.push_back(all.point_sigma_px[i]);
+    if (!all.depth_target_m.empty()) gated.depth_target_m.push_back(all.depth_target_m[i]);
+  }
+  for (const int i : gate.inlier_lines) gated.lines.push_back(all.lines[i]);
+  if (!RefinePoseCme(cme, gated, camera, &T, report)) return false;
+  inlier_points->clear();
+  for (const int i : report->inlier_points) inlier_points->push_back(gate.inlier_points[i]);
+  report->iterations += gate.iterations;
+  *T_cam_origin = T;
+  return true;
+}
+
+}  // namespace
+
+bool TrackLocalMap(const LocalMap& map, const MapTrackingInput& in, const PinholeCamera& camera,
+                   const CmeOptions& cme, MapTrackingReport* r) {
+  *r = MapTrackingReport{};
+  r->T_origin_cam = in.T_origin_cam;
+  const std::vector<int> local = map.LocalKeyframes(in.reference_keyframe);
+  r->num_local_keyframes = static_cast<int>(local.size());
+  const std::vector<const Landmark*> landmarks = map.LandmarksOf(local);
+  r->num_local_landmarks = static_cast<int>(landmarks.size());
+  if (landmarks.empty()) {
+    r->failure = "no local landmarks";
+    return false;
+  }
+  const FeatureGrid grid(*in.features, camera.width(), camera.height());
+  ProjectionSearchInput search;
+  search.features = in.features;
+  search.grid = &grid;
+  search.T_cam_origin = in.T_origin_cam.inverse();
+  search.covariance = &in.covariance;
+  search.max_descriptor_distance = map.options().search.max_descriptor_distance;
+  ProjectionSearchReport search_report;
+  const std::vector<LandmarkMatch> matches =
+      SearchByProjection(landmarks, search, camera, map.pyramid(), map.options().search, &search_report);
+  r->in_view = std::move(search_report.in_view);
+  r->num_candidates = static_cast<int>(matches.size());
+  if (r->num_candidates < map.options().min_matches) {
+    r->failure = "too few landmark matches: " + std::to_string(r->num_candidates);
+    return false;
+  }
+
+  CmeInput input;
+  input.lines = in.lines;
+  for (const LandmarkMatch& m : matches) {
+    const cv::KeyPoint& k = in.features->points[m.feature.set].keypoints[m.feature.feature];
+    input.points_source.push_back(map.FindLandmark(m.landmark_id)->p_origin);
+    input.pixels_target.emplace_back(k.pt.x, k.pt.y);
+    input.point_sigma_px.push_back(cme.octave_sigmas ? std::pow(map.pyramid().scale_factor, k.octave) : 1.0);
+    if (cme.depth_bf_px_m > 0.0) input.depth_target_m.push_back((*in.points_cam)[m.feature.set][m.feature.feature].z());
+  }
+  Isometry3 T_cam_origin = search.T_cam_origin;
+  std::vector<int> inliers;
+  if (!Refine(cme, input, camera, &T_cam_origin, &inliers, &r->refinement)) {
+    r->failure = "refinement: " + r->refinement.failure;
+    return false;
+  }
+  if (static_cast<int>(inliers.size()) < map.options().min_matches) {
+    r->failure = "too few landmark inliers: " + std::to_string(inliers.size());
+    return false;
+  }
+  for (const int i : inliers) r->inliers.push_back(matches[i]);
+  r->T_origin_cam = T_cam_origin.inverse();
+  r->success = true;
+  return true;
+}
+
+}  // namespace mmvo

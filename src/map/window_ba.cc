@@ -1,0 +1,180 @@
+#include "mmvo/map/window_ba.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "map/ba_residuals.h"
+#include "mmvo/core/timing.h"
+
+namespace mmvo {
+
+namespace ba_internal {
+
+void PoseToParameters(const Isometry3& T, double* params) {
+  const Mat3 R = T.linear();
+  // Column-major, as ceres::RotationMatrixToAngleAxis expects by default.
+  ceres::RotationMatrixToAngleAxis(R.data(), params);
+  for (int k = 0; k < 3; ++k) params[3 + k] = T.translation()(k);
+}
+
+Isometry3 ParametersToPose(const double* params) {
+  Mat3 R;
+  ceres::AngleAxisToRotationMatrix(params, R.data());
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Quat(R).normalized().toRotationMatrix();
+  T.translation() = Vec3(params[3], params[4], params[5]);
+  return T;
+}
+
+}  // namespace ba_internal
+
+namespace {
+
+using ba_internal::ParametersToPose;
+using ba_internal::PoseToParameters;
+
+struct Parameters {
+  std::map<int, std::array<double, 6>> poses;   // T_kf_origin
+  std::map<int, std::array<double, 3>> points;  // p_origin
+};
+
+// Stops the solve when `cancel` is set (the tracker no longer wants the result).
+class CancelCallback : public ceres::IterationCallback {
+ public:
+  explicit CancelCallback(const std::atomic<bool>* cancel) : cancel_(cancel) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return cancel_ && cancel_->load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::atomic<bool>* cancel_;
+};
+
+// Squared residual norm of one observation, without loss [sigma²]; false when it lies behind.
+bool ObservationChi2(const BaProblem& p, const MapBaOptions& o, const BaObservation& obs, const Parameters& x,
+                     double* chi2) {
+  const double* pose = x.poses.at(obs.keyframe_id).data();
+  const double* point = x.points.at(obs.landmark_id).data();
+  double r[3] = {0.0, 0.0, 0.0};
+  bool ok;
+  if (obs.depth_m > 0.0) {
+    ok = ba_internal::ReprojectionDepthResidual(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m,
+                                                o.depth_bf_px_m)(pose, point, r);
+  } else {
+    ok = ba_internal::ReprojectionResidual(obs.normalised, p.focal_px, obs.inv_sigma)(pose, point, r);
+  }
+  *chi2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  return ok;
+}
+
+bool IsOutlier(const BaProblem& p, const MapBaOptions& o, const BaObservation& obs, const Parameters& x) {
+  double chi2 = 0.0;
+  if (!ObservationChi2(p, o, obs, x, &chi2)) return true;
+  return chi2 > (obs.depth_m > 0.0 ? o.chi2_reprojection_depth : o.chi2_reprojection);
+}
+
+// One LM pass over the active observations. Returns false when Ceres reports a failure.
+bool RunPass(const BaProblem& p, const MapBaOptions& o, const std::vector<char>& active, int iterations,
+             const std::atomic<bool>* cancel, Parameters* x, ceres::Solver::Summary* summary) {
+  ceres::Problem problem;
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    if (!active[i]) continue;
+    const BaObservation& obs = p.observations[i];
+    double* pose = x->poses.at(obs.keyframe_id).data();
+    double* point = x->points.at(obs.landmark_id).data();
+    if (obs.depth_m > 0.0) {
+      problem.AddResidualBlock(ba_internal::ReprojectionDepthResidual::Create(obs.normalised, p.focal_px, obs.inv_sigma,
+                                                                              obs.depth_m, o.depth_bf_px_m),
+                               new ceres::HuberLoss(std::sqrt(o.chi2_reprojection_depth)), pose, point);
+    } else {
+      problem.AddResidualBlock(ba_internal::ReprojectionResidual::Create(obs.normalised, p.focal_px, obs.inv_sigma),
+                               new ceres::HuberLoss(std::sqrt(o.chi2_reprojection)), pose, point);
+    }
+  }
+  for (auto& [id, pose] : x->poses) {
+    if (p.IsFixed(id) && problem.HasParameterBlock(pose.data())) problem.SetParameterBlockConstant(pose.data());
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;  // few keyframes: the reduced camera system is small and dense
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.max_num_iterations = iterations;
+  so.num_threads = 1;  // deterministic, and the other core is the tracker's
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  CancelCallback callback(cancel);
+  so.callbacks.push_back(&callback);
+  ceres::Solve(so, &problem, summary);
+  return summary->termination_type != ceres::FAILURE && summary->termination_type != ceres::USER_FAILURE;
+}
+
+}  // namespace
+
+bool BaProblem::IsFixed(int keyframe_id) const {
+  return std::binary_search(fixed.begin(), fixed.end(), keyframe_id);
+}
+
+BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel) {
+  const Stopwatch sw;
+  BaResult result;
+  result.newest_keyframe = p.newest_keyframe;
+  Parameters x;
+  for (const auto& [id, T] : p.T_origin_kf) PoseToParameters(T.inverse(), x.poses[id].data());
+  for (const auto& [id, pt] : p.landmarks) x.points[id] = {pt.x(), pt.y(), pt.z()};
+  // Observations behind their camera at the start cannot be evaluated: outliers from the outset.
+  std::vector<char> active(p.observations.size(), 1);
+  int num_active = 0;
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    double chi2 = 0.0;
+    active[i] = ObservationChi2(p, o, p.observations[i], x, &chi2) ? 1 : 0;
+    num_active += active[i];
+  }
+  if (num_active == 0 || static_cast<int>(p.fixed.size()) >= static_cast<int>(p.T_origin_kf.size())) {
+    result.failure = "nothing to optimise";
+    result.solve_ms = sw.ElapsedMs();
+    return result;
+  }
+  ceres::Solver::Summary first;
+  if (!RunPass(p, o, active, o.first_pass_iterations, cancel, &x, &first)) {
+    result.failure = "first pass: " + first.message;
+    result.solve_ms = sw.ElapsedMs();
+    return result;
+  }
+  result.initial_cost = first.initial_cost;
+  result.final_cost = first.final_cost;
+  result.iterations = static_cast<int>(first.iterations.size());
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    if (active[i] && IsOutlier(p, o, p.observations[i], x)) active[i] = 0;
+  }
+  if (o.second_pass_iterations > 0 && !(cancel && cancel->load())) {
+    ceres::Solver::Summary second;
+    if (!RunPass(p, o, active, o.second_pass_iterations, cancel, &x, &second)) {
+      result.failure = "second pass: " + second.message;
+      result.solve_ms = sw.ElapsedMs();
+      return result;
+    }
+    result.final_cost = second.final_cost;
+    result.iterations += static_cast<int>(second.iterations.size());
+  }
+  if (cancel && cancel->load()) {
+    result.failure = "cancelled";
+    result.solve_ms = sw.ElapsedMs();
+    return result;
+  }
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    const BaObservation& obs = p.observations[i];
+    if (!active[i] || IsOutlier(p, o, obs, x)) result.outliers.emplace_back(obs.landmark_id, obs.keyframe_id);
+  }
+  for (const auto& [id, params] : x.poses) {
+    if (!p.IsFixed(id)) result.T_origin_kf[id] = ParametersToPose(params.data()).inverse();
+  }
+  for (const auto& [id, pt] : x.points) result.landmarks[id] = Vec3(pt[0], pt[1], pt[2]);
+  result.success = true;
+  result.solve_ms = sw.ElapsedMs();
+  return result;
+}
+
+}  // namespace mmvo

@@ -1,0 +1,3 @@
+# Tests of src/map (one binary per file).
+mmvo_add_test(map ba_residuals_test.cc)
+target_link_libraries(test_map_ba_residuals_test PRIVATE Ceres::ceres)

@@ -1,0 +1,123 @@
+// The window bundle adjustment's residuals: values against a hand computation, and Ceres'
+// automatic Jacobians against central differences, for poses and landmarks around a keyframe.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "map/ba_residuals.h"
+
+namespace mmvo {
+namespace {
+
+using ba_internal::ParametersToPose;
+using ba_internal::PoseToParameters;
+using ba_internal::ReprojectionDepthResidual;
+using ba_internal::ReprojectionResidual;
+
+struct Case {
+  Isometry3 T_kf_origin;
+  Vec3 p_origin;
+};
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases;
+  const Vec3 axes[] = {Vec3(0.1, -0.2, 0.05), Vec3(0.0, 0.0, 0.0), Vec3(1.2, 0.4, -0.8)};
+  const Vec3 points[] = {Vec3(0.3, -0.2, 2.0), Vec3(-1.0, 0.5, 3.5), Vec3(0.05, 0.02, 0.8)};
+  for (int i = 0; i < 3; ++i) {
+    Isometry3 T = Isometry3::Identity();
+    T.linear() = ExpSO3(axes[i]);
+    T.translation() = Vec3(0.1 * i, -0.05, 0.2);
+    // A point in front of the camera, expressed in the origin.
+    cases.push_back({T, T.inverse() * points[i]});
+  }
+  return cases;
+}
+
+// Numeric Jacobians by central differences of the cost function's own residuals.
+void NumericJacobians(const ceres::CostFunction& f, double* pose, double* point, int rows, Eigen::MatrixXd* Jp,
+                      Eigen::MatrixXd* Jx) {
+  const double h = 1e-6;
+  Jp->resize(rows, 6);
+  Jx->resize(rows, 3);
+  double* blocks[2] = {pose, point};
+  Eigen::VectorXd rp(rows), rm(rows);
+  for (int b = 0; b < 2; ++b) {
+    const int n = b == 0 ? 6 : 3;
+    for (int k = 0; k < n; ++k) {
+      const double keep = blocks[b][k];
+      blocks[b][k] = keep + h;
+      ASSERT_TRUE(f.Evaluate(blocks, rp.data(), nullptr));
+      blocks[b][k] = keep - h;
+      ASSERT_TRUE(f.Evaluate(blocks, rm.data(), nullptr));
+      blocks[b][k] = keep;
+      (b == 0 ? *Jp : *Jx).col(k) = (rp - rm) / (2.0 * h);
+    }
+  }
+}
+
+void ExpectJacobiansMatch(const ceres::CostFunction& f, const Case& c, int rows) {
+  double pose[6], point[3] = {c.p_origin.x(), c.p_origin.y(), c.p_origin.z()};
+  PoseToParameters(c.T_kf_origin, pose);
+  double* blocks[2] = {pose, point};
+  Eigen::VectorXd r(rows);
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> Jp(rows, 6);
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> Jx(rows, 3);
+  double* jacobians[2] = {Jp.data(), Jx.data()};
+  ASSERT_TRUE(f.Evaluate(blocks, r.data(), jacobians));
+  Eigen::MatrixXd Np, Nx;
+  NumericJacobians(f, pose, point, rows, &Np, &Nx);
+  const double scale = std::max(1.0, Np.cwiseAbs().maxCoeff());
+  EXPECT_LT((Eigen::MatrixXd(Jp) - Np).cwiseAbs().maxCoeff(), 1e-5 * scale) << "pose\n" << Jp << "\n" << Np;
+  EXPECT_LT((Eigen::MatrixXd(Jx) - Nx).cwiseAbs().maxCoeff(), 1e-5 * scale) << "point\n" << Jx << "\n" << Nx;
+}
+
+TEST(BaResiduals, PoseParametersRoundTrip) {
+  for (const Case& c : Cases()) {
+    double params[6];
+    PoseToParameters(c.T_kf_origin, params);
+    EXPECT_TRUE(ParametersToPose(params).isApprox(c.T_kf_origin, 1e-12));
+  }
+}
+
+TEST(BaResiduals, ValuesAreSigmaScaledPixels) {
+  const Case c = Cases()[0];
+  const Vec3 p = c.T_kf_origin * c.p_origin;
+  const Vec2 m = p.head<2>() / p.z() + Vec2(2.0 / 500.0, -1.0 / 500.0);  // observed 2 px right, 1 px up
+  double pose[6], point[3] = {c.p_origin.x(), c.p_origin.y(), c.p_origin.z()};
+  PoseToParameters(c.T_kf_origin, pose);
+  const double inv_sigma = 1.0 / 1.44;  // octave 2 at scale factor 1.2
+  double r[3];
+  ASSERT_TRUE(ReprojectionDepthResidual(m, 500.0, inv_sigma, p.z() + 0.1, 40.0)(pose, point, r));
+  EXPECT_NEAR(r[0], -2.0 * inv_sigma, 1e-9);
+  EXPECT_NEAR(r[1], 1.0 * inv_sigma, 1e-9);
+  EXPECT_NEAR(r[2], 40.0 * (1.0 / (p.z() + 0.1) - 1.0 / p.z()) * inv_sigma, 1e-9);
+}
+
+TEST(BaResiduals, BehindTheCameraCannotBeEvaluated) {
+  const Case c = Cases()[0];
+  double pose[6], point[3];
+  PoseToParameters(c.T_kf_origin, pose);
+  const Vec3 behind = c.T_kf_origin.inverse() * Vec3(0.1, 0.1, -1.0);
+  for (int k = 0; k < 3; ++k) point[k] = behind(k);
+  double r[3];
+  EXPECT_FALSE(ReprojectionResidual(Vec2::Zero(), 500.0, 1.0)(pose, point, r));
+  EXPECT_FALSE(ReprojectionDepthResidual(Vec2::Zero(), 500.0, 1.0, 1.0, 40.0)(pose, point, r));
+}
+
+TEST(BaResiduals, ReprojectionJacobiansMatchNumeric) {
+  for (const Case& c : Cases()) {
+    const std::unique_ptr<ceres::CostFunction> f(ReprojectionResidual::Create(Vec2(0.01, -0.02), 517.0, 1.0 / 1.2));
+    ExpectJacobiansMatch(*f, c, 2);
+  }
+}
+
+TEST(BaResiduals, ReprojectionDepthJacobiansMatchNumeric) {
+  for (const Case& c : Cases()) {
+    const std::unique_ptr<ceres::CostFunction> f(
+        ReprojectionDepthResidual::Create(Vec2(0.01, -0.02), 517.0, 1.0 / 1.44, 2.1, 40.0));
+    ExpectJacobiansMatch(*f, c, 3);
+  }
+}
+
+}  // namespace
+}  // namespace mmvo
