@@ -17,13 +17,16 @@ namespace {
 constexpr const char* kUsage =
     "usage: mmvo_replay SEQUENCE_DIR [--config NAME|FILE] [--camera FILE|NAME] [--out TRAJ.txt]\n"
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
-    "                   [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
+    "                   [--keyframes-out KEYFRAMES.txt] [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
     "                   [--log-level trace|debug|info|warn|error] [--no-progress]\n"
     "  --config   pipeline configuration (default: full); names are files in config/\n"
     "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
+    "  --keyframes-out  keyframe poses at the end of the run (TUM format), refined by the local map's bundle\n"
+    "             adjustment when the configuration has one (full_map)\n"
     "  --pipelined  extract frame k+1 on a second thread while frame k is tracked (same poses as the default\n"
-    "             sequential mode, less wall time)\n"
+    "             sequential mode, less wall time; with a local map its bundle adjustment runs on its own thread,\n"
+    "             so the poses then differ)\n"
     "  --realtime frames arrive at their recorded timestamps like a live camera; frames still waiting when\n"
     "             the next one arrives are dropped (counted); reports arrival-to-pose latency\n"
     "  --speed    realtime playback speed, > 0 (default 1 = the recorded rate; 0.5 = half as fast)\n"
@@ -35,6 +38,7 @@ struct Args : mmvo_cli::ReplayFlags {
   double speed = 1.0;
   int read_ahead = 256;
   bool realtime_flag_given = false;
+  std::string keyframes;
 };
 
 Args Parse(int argc, char** argv) {
@@ -47,6 +51,8 @@ Args Parse(int argc, char** argv) {
       const mmvo::ReplayMode mode = arg == "--realtime" ? mmvo::ReplayMode::kRealtime : mmvo::ReplayMode::kPipelined;
       if (a.mode != mmvo::ReplayMode::kSequential && a.mode != mode) c.Fail("--pipelined and --realtime exclude each other");
       a.mode = mode;
+    } else if (arg == "--keyframes-out") {
+      a.keyframes = c.Value();
     } else if (arg == "--speed") {
       a.speed = c.Positive();
       a.realtime_flag_given = true;
@@ -75,9 +81,11 @@ int main(int argc, char** argv) {
     options.mode = args.mode;
     options.realtime_speed = args.speed;
     options.realtime_read_ahead = args.read_ahead;
+    options.keyframes_path = args.keyframes;
     const mmvo::ReplaySummary summary = mmvo::RunReplay(*session.reader, tracker, options);
     std::cout << mmvo::ReplaySummaryText(summary);
     args.PrintOutputs();
+    if (!args.keyframes.empty()) std::cout << "keyframes: " << args.keyframes << "\n";
     return 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_replay: error: " << e.what() << "\n";

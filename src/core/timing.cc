@@ -28,6 +28,12 @@ TimingSummary StageTimings::Summary(const std::string& stage) const {
   return s;
 }
 
+double StageTimings::Min(const std::string& stage) const {
+  const auto it = samples_.find(stage);
+  if (it == samples_.end() || it->second.empty()) return 0.0;
+  return *std::min_element(it->second.begin(), it->second.end());
+}
+
 std::vector<std::string> StageTimings::Stages() const {
   std::vector<std::string> out;
   for (const auto& kv : samples_) out.push_back(kv.first);

@@ -127,6 +127,11 @@ MapOptimisationUpdate LocalMapper::Apply(const BaResult& result) {
   }
   u.applied = true;
   u.outliers = static_cast<int>(result.outliers.size());
+  Logger("map")->debug("bundle adjustment up to keyframe {}: {} keyframes ({} fixed), {} landmarks, {} observations, "
+                       "{} outliers, {} iterations, cost {:.1f} -> {:.1f}, {:.1f} ms",
+                       result.newest_keyframe, result.num_keyframes, result.num_fixed, result.landmarks.size(),
+                       result.num_observations, result.outliers.size(), result.iterations, result.initial_cost,
+                       result.final_cost, result.solve_ms);
   u.corrections = ApplyWindowResult(result, &map_);
   return u;
 }

@@ -121,6 +121,9 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
   const Stopwatch sw;
   BaResult result;
   result.newest_keyframe = p.newest_keyframe;
+  result.num_keyframes = static_cast<int>(p.T_origin_kf.size());
+  result.num_fixed = static_cast<int>(p.fixed.size());
+  result.num_observations = static_cast<int>(p.observations.size());
   Parameters x;
   for (const auto& [id, T] : p.T_origin_kf) PoseToParameters(T.inverse(), x.poses[id].data());
   for (const auto& [id, pt] : p.landmarks) x.points[id] = {pt.x(), pt.y(), pt.z()};
@@ -139,7 +142,7 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
   }
   ceres::Solver::Summary first;
   if (!RunPass(p, o, active, o.first_pass_iterations, cancel, &x, &first)) {
-    result.failure = "first pass: " + first.message;
+    result.failure = cancel && cancel->load() ? "cancelled" : "first pass: " + first.message;
     result.solve_ms = sw.ElapsedMs();
     return result;
   }
@@ -152,7 +155,7 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
   if (o.second_pass_iterations > 0 && !(cancel && cancel->load())) {
     ceres::Solver::Summary second;
     if (!RunPass(p, o, active, o.second_pass_iterations, cancel, &x, &second)) {
-      result.failure = "second pass: " + second.message;
+      result.failure = cancel && cancel->load() ? "cancelled" : "second pass: " + second.message;
       result.solve_ms = sw.ElapsedMs();
       return result;
     }

@@ -31,6 +31,20 @@ void Count(const FrameResult& r, ReplaySummary* s) {
   if (r.new_origin) ++s->origins;
   if (r.new_keyframe_index >= 0) ++s->keyframes;
   for (const auto& kv : r.stage_ms) s->timings.Add(kv.first, kv.second);
+  if (r.stage_ms.count("map") && r.HasPose() && !r.new_origin) s->map.Add("map_matches", r.num_map_matches);
+  if (r.ba_applied) s->map.Add("ba_solve", r.ba_solve_ms);
+}
+
+void WriteKeyframes(const std::string& path, const std::vector<KeyframePose>& keyframes) {
+  TumTrajectoryWriter out(path, "keyframe poses at the end of the run (T_origin_kf; '# origin N' starts an origin)");
+  int origin = -1;
+  for (const KeyframePose& k : keyframes) {
+    if (k.origin_id != origin) {
+      out.WriteComment("origin " + std::to_string(k.origin_id));
+      origin = k.origin_id;
+    }
+    out.Write({k.timestamp_s, k.T_origin_kf});
+  }
 }
 
 void WriteJsonIfWanted(const ReplayOptions& options, const ReplaySummary& summary) {
@@ -84,6 +98,8 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
                             " (T_origin_cam; '# origin N' starts a coordinate origin)");
   ProgressReporter progress("replay", total, stderr, options.progress);
   Stopwatch wall;  // in realtime mode it includes the camera's read-ahead before its clock starts
+  // Only the sequential mode may spend a frame's time on the local map's bundle adjustment.
+  tracker.SetConcurrentMapping(options.mode != ReplayMode::kSequential);
   // Declared after `outputs`: on an error its threads are joined before the outputs close.
   std::unique_ptr<FrameSource> source = MakeFrameSource(options, reader, tracker, total);
   ReplayItem item;
@@ -126,6 +142,10 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
     log->info("realtime: {} of {} frames dropped (the pipeline was still busy when a newer frame arrived)",
               summary.dropped_frames, summary.frames + summary.dropped_frames);
   }
+  if (!options.keyframes_path.empty()) {
+    tracker.FinishMapping();
+    WriteKeyframes(options.keyframes_path, tracker.KeyframePoses());
+  }
   WriteJsonIfWanted(options, summary);
   return summary;
 }
@@ -155,6 +175,18 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   w.Key("p95_ms").Value(latency.p95_ms);
   w.Key("max_ms").Value(latency.max_ms);
   w.EndObject();
+  if (!s.map.Empty()) {
+    const TimingSummary m = s.map.Summary("map_matches");
+    const TimingSummary ba = s.map.Summary("ba_solve");
+    w.Key("map").BeginObject();
+    w.Key("matches_mean").Value(m.mean_ms);
+    w.Key("matches_min").Value(m.count > 0 ? s.map.Min("map_matches") : 0.0);
+    w.Key("ba_runs").Value(ba.count);
+    w.Key("ba_mean_ms").Value(ba.mean_ms);
+    w.Key("ba_p95_ms").Value(ba.p95_ms);
+    w.Key("ba_max_ms").Value(ba.max_ms);
+    w.EndObject();
+  }
   WriteStagesJson(s.timings, &w);
   w.EndObject();
   return w.str() + "\n";
@@ -178,6 +210,13 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   std::snprintf(buf, sizeof(buf), "latency (arrival to pose): mean %.1f ms, p95 %.1f ms, max %.1f ms\n", l.mean_ms,
                 l.p95_ms, l.max_ms);
   os << buf;
+  if (!s.map.Empty()) {
+    const TimingSummary m = s.map.Summary("map_matches");
+    const TimingSummary ba = s.map.Summary("ba_solve");
+    std::snprintf(buf, sizeof(buf), "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
+                  m.mean_ms, ba.count, ba.mean_ms, ba.p95_ms);
+    os << buf;
+  }
   return os.str();
 }
 

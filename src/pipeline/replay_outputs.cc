@@ -7,8 +7,9 @@
 namespace mmvo {
 
 namespace {
-const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "total"};
-constexpr size_t kMeasuredColumns = 13;  // the columns after index,timestamp,state, before the stages
+// "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline.
+const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map", "ba", "total"};
+constexpr size_t kMeasuredColumns = 14;  // the columns after index,timestamp,state, before the stages
 }
 
 ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path,
@@ -18,7 +19,7 @@ ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::stri
   frames_.open(frames_path);
   if (!frames_) throw IoError(frames_path, 0, "cannot open per-frame report for writing");
   frames_ << "index,timestamp,state,origin,keyframe,is_keyframe,new_keyframe,new_origin,loss_event,features,matches,"
-             "correspondences,inliers,inlier_rmse_px,lines,line_matches";
+             "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches";
   for (const char* s : kStages) frames_ << "," << s << "_ms";
   frames_ << "\n";
 }
@@ -36,12 +37,12 @@ void ReplayOutputs::Write(const FrameResult& r) {
     trajectory_.WriteComment(buf);
   }
   if (!frames_.is_open()) return;
-  char head[192];
-  std::snprintf(head, sizeof(head), "%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d", r.frame_index, r.timestamp_s,
+  char head[224];
+  std::snprintf(head, sizeof(head), "%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d", r.frame_index, r.timestamp_s,
                 ToString(r.state), r.origin_id, r.keyframe_index, r.is_keyframe ? 1 : 0, r.new_keyframe_index,
                 r.new_origin ? 1 : 0,
                 r.loss_event ? 1 : 0, r.num_features, r.num_matches, r.num_correspondences, r.num_inliers,
-                r.inlier_rmse_px, r.num_lines, r.num_line_matches);
+                r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches);
   frames_ << head;
   for (const char* s : kStages) {
     const auto it = r.stage_ms.find(s);

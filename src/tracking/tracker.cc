@@ -330,6 +330,10 @@ void Tracker::State::TrackMap(const FrameFeatures& features, const std::vector<s
     return;
   }
   r->num_map_matches = static_cast<int>(report.inliers.size());
+  log->debug("frame {}: map: {} local keyframes, {} landmarks, {} in view, {} matched, {} inliers, moved {:.1f} mm",
+             r->frame_index, report.num_local_keyframes, report.num_local_landmarks, report.in_view.size(),
+             report.num_candidates, report.inliers.size(),
+             1000.0 * (report.T_origin_cam.translation() - r->T_origin_cam.translation()).norm());
   r->T_origin_cam = report.T_origin_cam;
   r->T_keyframe_cam = T_origin_kf.inverse() * report.T_origin_cam;
   *matches = std::move(report.inliers);

@@ -175,7 +175,7 @@ TEST(ReplayModes, RealtimeAccountsForEveryFrameAndReportsLatency) {
     if (rows[i][2] == "dropped") {
       ++dropped_rows;
       dropped_stamps.insert(rows[i][1]);
-      EXPECT_EQ(rows[i].size(), 22u);  // all columns present, the measured ones empty
+      EXPECT_EQ(rows[i].size(), 25u);  // all columns present, the measured ones empty
       EXPECT_EQ(rows[i][9], "");       // features
     }
   }

@@ -31,6 +31,7 @@ class StageTimings {
  public:
   void Add(const std::string& stage, double ms) { samples_[stage].push_back(ms); }
   TimingSummary Summary(const std::string& stage) const;
+  double Min(const std::string& stage) const;  // 0 for a stage without samples
   std::vector<std::string> Stages() const;
   bool Empty() const { return samples_.empty(); }
 

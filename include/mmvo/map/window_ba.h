@@ -49,6 +49,9 @@ struct BaResult {
   std::map<int, Isometry3> T_origin_kf;  // the optimised (window) keyframes
   std::map<int, Vec3> landmarks;
   std::vector<std::pair<int, int>> outliers;  // (landmark id, keyframe id)
+  int num_keyframes = 0;                 // in the problem, fixed included
+  int num_fixed = 0;
+  int num_observations = 0;
   int iterations = 0;
   double initial_cost = 0.0;             // Ceres cost at the start of the first pass
   double final_cost = 0.0;               // ... at the end of the last pass

@@ -6,7 +6,9 @@
 //   sequential  read, Prepare and Track one frame after the other on the calling thread;
 //   pipelined   a reader thread reads and Prepares (extracts) frame k+1 while the calling thread
 //               Tracks frame k; a bounded queue (2 prepared frames) in between. The poses are
-//               bit-for-bit those of the sequential mode (see the Tracker's thread-safety note);
+//               bit-for-bit those of the sequential mode (see the Tracker's thread-safety note),
+//               unless a local map's bundle adjustment runs on its own thread (tracker.map.ba.thread
+//               `auto` or `background`: the modes other than sequential tell the tracker so);
 //   realtime    a live camera: frames arrive at wall start + (t_k - t_0) / realtime_speed. A camera
 //               thread decodes ahead (realtime_read_ahead frames, before its clock starts: decoding
 //               is the camera's job, not latency) and at arrival puts the frame into a one-frame
@@ -37,6 +39,9 @@ struct ReplayOptions {
   std::string trajectory_path;     // TUM trajectory output (required)
   std::string frames_path;         // per-frame CSV report ("" = none)
   std::string json_path;           // summary JSON ("" = none)
+  // Keyframe poses at the end of the run (TUM format, `# origin N` before each origin's first),
+  // refined by the local map's bundle adjustment where the configuration has one ("" = none).
+  std::string keyframes_path;
   int max_frames = 0;              // stop after this many frames (0 = all)
   bool progress = true;            // progress line on stderr
   bool stop_on_corrupt = false;    // a corrupt frame stops the run (otherwise it is skipped)
@@ -71,6 +76,9 @@ struct ReplaySummary {
   double wall_s = 0.0;
   StageTimings timings;            // per stage, milliseconds per frame
   StageTimings latency;            // stage "latency": arrival to pose, milliseconds per tracked frame
+  // Local map: landmark inliers per frame with a pose (stage "map_matches") and the solve time
+  // of each bundle adjustment taken into the map (stage "ba_solve", milliseconds, any thread).
+  StageTimings map;
 };
 
 // Runs the whole sequence (or max_frames) in options.mode. A corrupt frame is logged and skipped,
@@ -79,6 +87,8 @@ struct ReplaySummary {
 ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOptions& options);
 
 // The summary as JSON: mode, frames, tracked_frames, lost_events, ..., dropped_frames and
+// `map` ({"matches_mean", "matches_min", "ba_runs", "ba_mean_ms", "ba_p95_ms", "ba_max_ms"}, only
+// with a local map),
 // late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
 // `stages` ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
 std::string ReplaySummaryJson(const ReplaySummary& summary);

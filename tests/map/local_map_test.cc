@@ -1,0 +1,211 @@
+// The local map's bookkeeping on exact synthetic views: landmark creation from depth, association
+// from tracking matches, fusion of duplicates, covisibility, culling and the keyframe bound.
+#include "mmvo/map/local_map.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "map/map_scenes.h"
+#include "mmvo/map/projection_search.h"
+
+namespace mmvo {
+namespace {
+
+using test::AsKeyframe;
+using test::MakePointScene;
+using test::MakeView;
+using test::Translation;
+using test::View;
+
+MapOptions Options() {
+  MapOptions o;
+  o.enabled = true;
+  return o;
+}
+
+// scene point -> landmark id, from what keyframe `id` observes.
+std::map<int, int> LandmarkOfPoint(const LocalMap& map, int id, const View& v) {
+  std::map<int, int> out;
+  const MapKeyframe* kf = map.FindKeyframe(id);
+  for (size_t i = 0; i < v.point_of.size(); ++i) {
+    if (kf->landmark_ids[0][i] >= 0) out[v.point_of[i]] = kf->landmark_ids[0][i];
+  }
+  return out;
+}
+
+// Matches of view `v`'s features to the landmarks of the points in `known` (every `step`-th).
+std::vector<LandmarkMatch> MatchesFor(const View& v, const std::map<int, int>& known, int step = 1) {
+  std::vector<LandmarkMatch> out;
+  for (size_t i = 0; i < v.point_of.size(); i += step) {
+    const auto it = known.find(v.point_of[i]);
+    if (it != known.end()) out.push_back({it->second, {0, static_cast<int>(i)}, 0});
+  }
+  return out;
+}
+
+bool Sees(const View& v, int point) { return std::find(v.point_of.begin(), v.point_of.end(), point) != v.point_of.end(); }
+
+TEST(LocalMap, CreatesALandmarkPerDepthValidFeature) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(300);
+  View v = MakeView(scene, Isometry3::Identity(), camera, 1);
+  const int n = static_cast<int>(v.point_of.size());
+  ASSERT_GT(n, 200);
+  for (int i = 0; i < 10; ++i) v.points_cam[0][i] = Vec3::Zero();  // no depth there
+  LocalMap map(Options(), camera, PyramidScale{});
+  const KeyframeInsertionReport r = map.AddKeyframe(AsKeyframe(v, 0));
+  EXPECT_EQ(r.created, n - 10);
+  EXPECT_EQ(r.associated, 0);
+  EXPECT_EQ(static_cast<int>(map.landmarks().size()), n - 10);
+  for (const auto& [id, lm] : map.landmarks()) {
+    ASSERT_EQ(lm.observations.size(), 1u);
+    const int feature = lm.observations[0].feature.feature;
+    EXPECT_GE(feature, 10);
+    EXPECT_LT((lm.p_origin - scene.points[v.point_of[feature]]).norm(), 1e-9);
+    EXPECT_EQ(lm.created_keyframe, 0);
+    EXPECT_EQ(DescriptorDistance(lm.descriptor, v.features.points[0].descriptors.row(feature)), 0);
+    EXPECT_GT(lm.max_distance_m, lm.min_distance_m);
+  }
+  EXPECT_EQ(map.FindKeyframe(0)->NumLandmarks(), n - 10);
+}
+
+TEST(LocalMap, AssociatesTrackingMatchesAndFusesTheDuplicates) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(300);
+  const View v0 = MakeView(scene, Isometry3::Identity(), camera, 1);
+  const View v1 = MakeView(scene, Translation(0.15, 0.0, 0.05), camera, 2);
+  LocalMap map(Options(), camera, PyramidScale{});
+  map.AddKeyframe(AsKeyframe(v0, 0));
+  const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
+  // Tracking found every other landmark; the rest of v1's features start as new landmarks,
+  // which fusion recognises as duplicates of keyframe 0's.
+  const std::vector<LandmarkMatch> matches = MatchesFor(v1, known, 2);
+  const KeyframeInsertionReport r = map.AddKeyframe(AsKeyframe(v1, 1, matches));
+  EXPECT_EQ(r.associated, static_cast<int>(matches.size()));
+  int both = 0;
+  for (const int p : v1.point_of) both += known.count(p) ? 1 : 0;
+  EXPECT_GE(r.fused, (both - r.associated) * 9 / 10) << "most duplicates fused";
+  // One landmark per scene point, seen by both keyframes where both see the point.
+  const std::map<int, int> in1 = LandmarkOfPoint(map, 1, v1);
+  int shared = 0;
+  for (const auto& [point, id] : in1) {
+    const Landmark* lm = map.FindLandmark(id);
+    ASSERT_NE(lm, nullptr);
+    EXPECT_LT((lm->p_origin - scene.points[point]).norm(), 1e-9);
+    if (lm->observations.size() == 2) ++shared;
+  }
+  EXPECT_GE(shared, both * 9 / 10);
+  const auto covisible = map.Covisibility(1);
+  ASSERT_EQ(covisible.size(), 1u);
+  EXPECT_EQ(covisible[0].first, 0);
+  EXPECT_EQ(covisible[0].second, shared);
+  EXPECT_EQ(map.LocalKeyframes(1), (std::vector<int>{1, 0}));
+}
+
+TEST(LocalMap, CullsLandmarksNoLaterKeyframeObserved) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(300);
+  std::vector<char> hidden(300, 0);
+  for (int i = 0; i < 50; ++i) hidden[i] = 1;  // seen by keyframe 0 only
+  const View v0 = MakeView(scene, Isometry3::Identity(), camera, 1);
+  const View v1 = MakeView(scene, Translation(0.05, 0.0, 0.0), camera, 2, hidden);
+  const View v2 = MakeView(scene, Translation(0.10, 0.0, 0.0), camera, 3, hidden);
+  LocalMap map(Options(), camera, PyramidScale{});
+  map.AddKeyframe(AsKeyframe(v0, 0));
+  const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
+  map.AddKeyframe(AsKeyframe(v1, 1, MatchesFor(v1, known)));
+  for (int i = 0; i < 50; ++i) {
+    if (known.count(i)) {
+      EXPECT_NE(map.FindLandmark(known.at(i)), nullptr) << "one keyframe later it stays";
+    }
+  }
+  const KeyframeInsertionReport r = map.AddKeyframe(AsKeyframe(v2, 2, MatchesFor(v2, known)));
+  int culled = 0;
+  for (const auto& [point, id] : known) {
+    const bool gone = map.FindLandmark(id) == nullptr;
+    EXPECT_EQ(gone, !Sees(v1, point) && !Sees(v2, point)) << "point " << point;
+    EXPECT_TRUE(point >= 50 || gone) << "point " << point;
+    culled += gone ? 1 : 0;
+  }
+  EXPECT_EQ(r.culled, culled);
+}
+
+TEST(LocalMap, CullsLandmarksRarelyFoundWhereVisible) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(100);
+  const View v0 = MakeView(scene, Isometry3::Identity(), camera, 1);
+  const View v1 = MakeView(scene, Translation(0.05, 0.0, 0.0), camera, 2);
+  LocalMap map(Options(), camera, PyramidScale{});
+  map.AddKeyframe(AsKeyframe(v0, 0));
+  const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
+  const int poor = known.begin()->second, good = std::next(known.begin())->second;
+  for (int k = 0; k < 4; ++k) map.MarkVisible({poor, good});  // 1 found of 5 visible: 0.2 < 0.25
+  map.MarkFound({{good, {0, 1}, 0}, {good, {0, 1}, 0}});      // 3 of 5
+  map.AddKeyframe(AsKeyframe(v1, 1, MatchesFor(v1, known)));
+  EXPECT_EQ(map.FindLandmark(poor), nullptr);
+  EXPECT_NE(map.FindLandmark(good), nullptr);
+}
+
+TEST(LocalMap, KeepsAtMostMaxKeyframesAndTheirLandmarks) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(300);
+  std::vector<char> hidden(300, 0);
+  for (int i = 0; i < 50; ++i) hidden[i] = 1;
+  MapOptions o = Options();
+  o.max_keyframes = 2;
+  o.ba.window_keyframes = 2;
+  o.culling.after_keyframes = 100;  // only the keyframe bound removes landmarks here
+  LocalMap map(o, camera, PyramidScale{});
+  const View v0 = MakeView(scene, Isometry3::Identity(), camera, 1);
+  map.AddKeyframe(AsKeyframe(v0, 0));
+  const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
+  std::vector<View> views;
+  for (int k = 1; k <= 3; ++k) views.push_back(MakeView(scene, Translation(0.05 * k, 0.0, 0.0), camera, 10 + k, hidden));
+  for (int k = 1; k <= 3; ++k) {
+    const KeyframeInsertionReport r = map.AddKeyframe(AsKeyframe(views[k - 1], k, MatchesFor(views[k - 1], known)));
+    EXPECT_EQ(r.removed_keyframes, k >= 2 ? 1 : 0);
+    EXPECT_LE(map.keyframes().size(), 2u);
+  }
+  EXPECT_EQ(map.FindKeyframe(0), nullptr);
+  EXPECT_EQ(map.FindKeyframe(1), nullptr);
+  for (const auto& [point, id] : known) {
+    EXPECT_EQ(map.FindLandmark(id) == nullptr, !Sees(views[1], point) && !Sees(views[2], point)) << "point " << point;
+  }
+  for (const auto& [id, lm] : map.landmarks()) {
+    for (const LandmarkObservation& obs : lm.observations) EXPECT_NE(map.FindKeyframe(obs.keyframe_id), nullptr);
+  }
+  map.Clear();
+  EXPECT_TRUE(map.landmarks().empty());
+  EXPECT_TRUE(map.keyframes().empty());
+}
+
+TEST(ProjectionSearch, FindsEachLandmarkAtItsFeature) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(300);
+  const View v0 = MakeView(scene, Isometry3::Identity(), camera, 1);
+  const View v1 = MakeView(scene, Translation(0.1, -0.05, 0.1), camera, 2);
+  LocalMap map(Options(), camera, PyramidScale{});
+  map.AddKeyframe(AsKeyframe(v0, 0));
+  const FeatureGrid grid(v1.features, 640, 480);
+  ProjectionSearchInput in;
+  in.features = &v1.features;
+  in.grid = &grid;
+  // A pose 1 cm off: within the level-0 radius of 4 px at 3 m (~0.7 px per cm).
+  in.T_cam_origin = (v1.T_origin_cam * Translation(0.01, 0.0, 0.0)).inverse();
+  ProjectionSearchReport report;
+  const auto matches = SearchByProjection(map.LandmarksOf({0}), in, camera, map.pyramid(), map.options().search, &report);
+  const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
+  int correct = 0;
+  for (const LandmarkMatch& m : matches) {
+    correct += known.at(v1.point_of[m.feature.feature]) == m.landmark_id ? 1 : 0;
+  }
+  int both = 0;
+  for (const int p : v1.point_of) both += known.count(p) ? 1 : 0;
+  EXPECT_GE(static_cast<int>(report.in_view.size()), both * 9 / 10);
+  EXPECT_GE(correct, both * 9 / 10);
+  EXPECT_EQ(correct, static_cast<int>(matches.size())) << "random descriptors: no wrong match";
+}
+
+}  // namespace
+}  // namespace mmvo

@@ -1,0 +1,150 @@
+// Window bundle adjustment on exact synthetic views: perturbed keyframe poses and landmarks return
+// to the truth, the gauge is held by the keyframes outside the window (or the oldest), gross
+// outliers are reported, and the same problem gives the same result.
+#include "mmvo/map/window_ba.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "map/map_scenes.h"
+
+namespace mmvo {
+namespace {
+
+using test::AsKeyframe;
+using test::MakePointScene;
+using test::MakeView;
+using test::View;
+
+Isometry3 Pose(double x, double yaw) {
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = ExpSO3(Vec3(0.0, yaw, 0.0));
+  T.translation() = Vec3(x, 0.02 * x, 0.0);
+  return T;
+}
+
+Isometry3 Perturb(const Isometry3& T, double mm, double mrad, int k) {
+  Isometry3 D = Isometry3::Identity();
+  D.linear() = ExpSO3(Vec3(0.3, -0.5, 0.8).normalized() * mrad * 1e-3 * (k % 2 ? 1 : -1));
+  D.translation() = Vec3(1.0, -0.6, 0.4).normalized() * mm * 1e-3;
+  return D * T;
+}
+
+// A map of `n` keyframes 8 cm apart along x, each associated with every landmark it sees.
+struct Fixture {
+  PinholeCamera camera = test::SceneCamera();
+  test::PointScene scene = MakePointScene(400);
+  std::vector<View> views;
+  std::vector<Isometry3> truth;
+  LocalMap map;
+
+  explicit Fixture(int n, int window) : map(MakeOptions(window), camera, PyramidScale{}) {
+    std::map<int, int> landmark_of_point;
+    for (int k = 0; k < n; ++k) {
+      truth.push_back(Pose(0.08 * k, 0.03 * k));
+      views.push_back(MakeView(scene, truth.back(), camera, 100 + k, {}, 4));
+    }
+    for (int k = 0; k < n; ++k) {
+      std::vector<LandmarkMatch> matches;
+      for (size_t i = 0; i < views[k].point_of.size(); ++i) {
+        const auto it = landmark_of_point.find(views[k].point_of[i]);
+        if (it != landmark_of_point.end()) matches.push_back({it->second, {0, static_cast<int>(i)}, 0});
+      }
+      map.AddKeyframe(AsKeyframe(views[k], k, matches));
+      const MapKeyframe* kf = map.FindKeyframe(k);
+      for (size_t i = 0; i < views[k].point_of.size(); ++i) {
+        if (kf->landmark_ids[0][i] >= 0) landmark_of_point.emplace(views[k].point_of[i], kf->landmark_ids[0][i]);
+      }
+    }
+  }
+  static MapOptions MakeOptions(int window) {
+    MapOptions o;
+    o.enabled = true;
+    o.ba.window_keyframes = window;
+    return o;
+  }
+};
+
+double TranslationError(const Isometry3& a, const Isometry3& b) { return (a.translation() - b.translation()).norm(); }
+
+TEST(WindowBa, RecoversPerturbedPosesWithTheOldestKeyframeFixed) {
+  Fixture f(4, 8);
+  for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
+  const BaProblem p = BuildWindowProblem(f.map, f.camera);
+  ASSERT_EQ(p.T_origin_kf.size(), 4u);
+  EXPECT_EQ(p.fixed, std::vector<int>{0});  // no observer outside the window: the oldest holds the gauge
+  EXPECT_GT(p.landmarks.size(), 200u);
+  const BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_LT(r.final_cost, 1e-3 * r.initial_cost);
+  EXPECT_EQ(r.T_origin_kf.count(0), 0u);
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_LT(TranslationError(r.T_origin_kf.at(k), f.truth[k]), 2e-4) << "keyframe " << k;
+    EXPECT_LT(RotationAngle(r.T_origin_kf.at(k).inverse() * f.truth[k]), 1e-4) << "keyframe " << k;
+  }
+  EXPECT_TRUE(r.outliers.empty());
+  const auto corrections = ApplyWindowResult(r, &f.map);
+  EXPECT_EQ(corrections.size(), 3u);
+  for (int k = 1; k < 4; ++k) EXPECT_LT(TranslationError(f.map.FindKeyframe(k)->T_origin_kf, f.truth[k]), 2e-4);
+}
+
+TEST(WindowBa, KeyframesOutsideTheWindowAreFixed) {
+  Fixture f(5, 2);
+  const BaProblem p = BuildWindowProblem(f.map, f.camera);
+  EXPECT_EQ(p.newest_keyframe, 4);
+  // Keyframes 3 and 4 are optimised; the older ones that observe their landmarks are fixed.
+  EXPECT_EQ(p.fixed, (std::vector<int>{0, 1, 2}));
+  const BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_EQ(r.T_origin_kf.size(), 2u);
+  for (const auto& [id, T] : r.T_origin_kf) EXPECT_LT(TranslationError(T, f.truth[id]), 1e-4);
+}
+
+TEST(WindowBa, ReportsGrossOutliersAndDropsThemFromTheMap) {
+  Fixture f(4, 8);
+  // Ten landmarks of keyframe 3 get a wrong feature: its observation lies 40 px away.
+  BaProblem p = BuildWindowProblem(f.map, f.camera);
+  int corrupted = 0;
+  std::vector<std::pair<int, int>> expected;
+  for (BaObservation& o : p.observations) {
+    if (o.keyframe_id != 3 || corrupted >= 10) continue;
+    o.normalised += Vec2(40.0 / 525.0, 0.0);
+    expected.emplace_back(o.landmark_id, o.keyframe_id);
+    ++corrupted;
+  }
+  const BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  ASSERT_TRUE(r.success) << r.failure;
+  for (const auto& e : expected) {
+    EXPECT_NE(std::find(r.outliers.begin(), r.outliers.end(), e), r.outliers.end());
+  }
+  EXPECT_EQ(r.outliers.size(), expected.size());
+  for (int k = 1; k < 4; ++k) EXPECT_LT(TranslationError(r.T_origin_kf.at(k), f.truth[k]), 2e-4);
+  ApplyWindowResult(r, &f.map);
+  for (const auto& [landmark, keyframe] : expected) {
+    const Landmark* lm = f.map.FindLandmark(landmark);
+    ASSERT_NE(lm, nullptr);
+    EXPECT_FALSE(lm->ObservedBy(keyframe));
+  }
+}
+
+TEST(WindowBa, TheSameProblemGivesTheSameResult) {
+  Fixture f(4, 8);
+  for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 15.0, 5.0, k));
+  const BaProblem p = BuildWindowProblem(f.map, f.camera);
+  const BaResult a = SolveWindowBa(MapOptions{}.ba, p), b = SolveWindowBa(MapOptions{}.ba, p);
+  ASSERT_TRUE(a.success && b.success);
+  for (const auto& [id, T] : a.T_origin_kf) EXPECT_TRUE(T.matrix() == b.T_origin_kf.at(id).matrix());
+  for (const auto& [id, x] : a.landmarks) EXPECT_TRUE(x == b.landmarks.at(id));
+}
+
+TEST(WindowBa, ACancelledSolveReportsNoResult) {
+  Fixture f(3, 8);
+  const std::atomic<bool> cancel{true};
+  const BaResult r = SolveWindowBa(MapOptions{}.ba, BuildWindowProblem(f.map, f.camera), &cancel);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failure, "cancelled");
+}
+
+}  // namespace
+}  // namespace mmvo
