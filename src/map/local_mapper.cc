@@ -133,6 +133,11 @@ MapOptimisationUpdate LocalMapper::Apply(const BaResult& result) {
                        result.num_observations, result.outliers.size(), result.iterations, result.initial_cost,
                        result.final_cost, result.solve_ms);
   u.corrections = ApplyWindowResult(result, &map_);
+  const auto newest = u.corrections.find(result.newest_keyframe);
+  if (newest != u.corrections.end()) {
+    Logger("map")->debug("bundle adjustment moved keyframe {} by {:.2f} mm, {:.3f} deg", result.newest_keyframe,
+                         1000.0 * newest->second.translation().norm(), RotationAngle(newest->second) * 57.2957795);
+  }
   return u;
 }
 

@@ -474,6 +474,7 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
     if (s.inline_ba_ms > 0.0) r.stage_ms["ba"] = s.inline_ba_ms;
   }
   if (r.HasPose()) s.motion.Add(frame.timestamp_s, r.T_origin_cam);
+  if (s.mapper) r.ba_in_flight = s.mapper->SolveRunning();
   // End to end, extraction included (measured in Prepare, possibly on another thread).
   r.stage_ms["total"] = total.ElapsedMs() + r.stage_ms["extraction"];
   return r;

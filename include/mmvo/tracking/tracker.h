@@ -106,11 +106,13 @@ struct FrameResult {
   // Local map (tracker.map.enabled): landmarks predicted visible in this frame, landmark inliers of
   // the map refinement that gave the pose (0: the frame -> keyframe pose was kept), and whether a
   // bundle adjustment result was taken into the map at the start of this frame (its solve time,
-  // on whichever thread it ran).
+  // on whichever thread it ran), and whether a background solve was still running when the frame
+  // was done (the frame did not wait for it).
   int num_map_in_view = 0;
   int num_map_matches = 0;
   bool ba_applied = false;
   double ba_solve_ms = 0.0;
+  bool ba_in_flight = false;
   std::map<std::string, double> stage_ms;  // per-stage wall time, "total" included
 
   bool HasPose() const { return origin_id >= 0; }
