@@ -67,6 +67,34 @@ struct ReprojectionDepthResidual {
   double bf_scale;
 };
 
+// The same residuals with analytic Jacobians (what the solve uses; the functors above are their
+// reference in the tests): for p = R(w) X + t, dp/dw = -R [X]x Jr(w) with Jr the right Jacobian
+// of SO(3), dp/dt = I, dp/dX = R.
+class AnalyticReprojectionCost : public ceres::SizedCostFunction<2, 6, 3> {
+ public:
+  AnalyticReprojectionCost(const Vec2& normalised, double focal_px, double inv_sigma)
+      : m_(normalised), scale_(focal_px * inv_sigma) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Vec2 m_;
+  double scale_;
+};
+
+class AnalyticReprojectionDepthCost : public ceres::SizedCostFunction<3, 6, 3> {
+ public:
+  AnalyticReprojectionDepthCost(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
+                                double bf_px_m)
+      : m_(normalised), scale_(focal_px * inv_sigma), inv_depth_(1.0 / depth_m), bf_scale_(bf_px_m * inv_sigma) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Vec2 m_;
+  double scale_;
+  double inv_depth_;
+  double bf_scale_;
+};
+
 // T_kf_origin <-> the 6 pose parameters.
 void PoseToParameters(const Isometry3& T_kf_origin, double* params);
 Isometry3 ParametersToPose(const double* params);

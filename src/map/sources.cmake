@@ -1,5 +1,6 @@
 list(APPEND MMVO_SOURCES
   src/map/ba_problem.cc
+  src/map/ba_residuals.cc
   src/map/local_map.cc
   src/map/local_map_insert.cc
   src/map/local_mapper.cc

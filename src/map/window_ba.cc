@@ -1,6 +1,7 @@
 #include "mmvo/map/window_ba.h"
 
 #include <ceres/ceres.h>
+#include <spdlog/spdlog.h>
 #include <ceres/rotation.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cmath>
 
 #include "map/ba_residuals.h"
+#include "mmvo/core/logging.h"
 #include "mmvo/core/timing.h"
 
 namespace mmvo {
@@ -77,27 +79,34 @@ bool IsOutlier(const BaProblem& p, const MapBaOptions& o, const BaObservation& o
   return chi2 > (obs.depth_m > 0.0 ? o.chi2_reprojection_depth : o.chi2_reprojection);
 }
 
-// One LM pass over the active observations. Returns false when Ceres reports a failure.
-bool RunPass(const BaProblem& p, const MapBaOptions& o, const std::vector<char>& active, int iterations,
-             const std::atomic<bool>* cancel, Parameters* x, ceres::Solver::Summary* summary) {
-  ceres::Problem problem;
+// The problem over the active observations; residual block ids in `blocks` (null where inactive).
+void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<char>& active, Parameters* x,
+                  ceres::Problem* problem, std::vector<ceres::ResidualBlockId>* blocks) {
+  blocks->assign(p.observations.size(), nullptr);
   for (size_t i = 0; i < p.observations.size(); ++i) {
     if (!active[i]) continue;
     const BaObservation& obs = p.observations[i];
     double* pose = x->poses.at(obs.keyframe_id).data();
     double* point = x->points.at(obs.landmark_id).data();
     if (obs.depth_m > 0.0) {
-      problem.AddResidualBlock(ba_internal::ReprojectionDepthResidual::Create(obs.normalised, p.focal_px, obs.inv_sigma,
-                                                                              obs.depth_m, o.depth_bf_px_m),
-                               new ceres::HuberLoss(std::sqrt(o.chi2_reprojection_depth)), pose, point);
+      (*blocks)[i] = problem->AddResidualBlock(
+          new ba_internal::AnalyticReprojectionDepthCost(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m,
+                                                         o.depth_bf_px_m),
+          new ceres::HuberLoss(std::sqrt(o.chi2_reprojection_depth)), pose, point);
     } else {
-      problem.AddResidualBlock(ba_internal::ReprojectionResidual::Create(obs.normalised, p.focal_px, obs.inv_sigma),
-                               new ceres::HuberLoss(std::sqrt(o.chi2_reprojection)), pose, point);
+      (*blocks)[i] = problem->AddResidualBlock(
+          new ba_internal::AnalyticReprojectionCost(obs.normalised, p.focal_px, obs.inv_sigma),
+          new ceres::HuberLoss(std::sqrt(o.chi2_reprojection)), pose, point);
     }
   }
   for (auto& [id, pose] : x->poses) {
-    if (p.IsFixed(id) && problem.HasParameterBlock(pose.data())) problem.SetParameterBlockConstant(pose.data());
+    if (p.IsFixed(id) && problem->HasParameterBlock(pose.data())) problem->SetParameterBlockConstant(pose.data());
   }
+}
+
+// Levenberg–Marquardt on the problem. Returns false when Ceres reports a failure.
+bool RunPass(int iterations, const std::atomic<bool>* cancel, ceres::Problem* problem,
+             ceres::Solver::Summary* summary) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;  // few keyframes: the reduced camera system is small and dense
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -107,7 +116,8 @@ bool RunPass(const BaProblem& p, const MapBaOptions& o, const std::vector<char>&
   so.minimizer_progress_to_stdout = false;
   CancelCallback callback(cancel);
   so.callbacks.push_back(&callback);
-  ceres::Solve(so, &problem, summary);
+  ceres::Solve(so, problem, summary);
+  Logger("map")->trace("BA pass: {}", summary->FullReport());
   return summary->termination_type != ceres::FAILURE && summary->termination_type != ceres::USER_FAILURE;
 }
 
@@ -140,27 +150,38 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
     result.solve_ms = sw.ElapsedMs();
     return result;
   }
+  ceres::Problem::Options po;
+  po.enable_fast_removal = true;  // the second pass removes the outliers' blocks
+  ceres::Problem problem(po);
+  std::vector<ceres::ResidualBlockId> blocks;
+  BuildProblem(p, o, active, &x, &problem, &blocks);
   ceres::Solver::Summary first;
-  if (!RunPass(p, o, active, o.first_pass_iterations, cancel, &x, &first)) {
+  if (!RunPass(o.first_pass_iterations, cancel, &problem, &first)) {
     result.failure = cancel && cancel->load() ? "cancelled" : "first pass: " + first.message;
     result.solve_ms = sw.ElapsedMs();
     return result;
   }
   result.initial_cost = first.initial_cost;
   result.final_cost = first.final_cost;
-  result.iterations = static_cast<int>(first.iterations.size());
+  result.iterations = static_cast<int>(first.iterations.size()) - 1;  // iterations[0] is the start
+  int removed = 0;
   for (size_t i = 0; i < p.observations.size(); ++i) {
-    if (active[i] && IsOutlier(p, o, p.observations[i], x)) active[i] = 0;
+    if (!active[i] || !IsOutlier(p, o, p.observations[i], x)) continue;
+    active[i] = 0;
+    problem.RemoveResidualBlock(blocks[i]);
+    ++removed;
   }
-  if (o.second_pass_iterations > 0 && !(cancel && cancel->load())) {
+  // Without outliers the first pass has converged or used its iterations: the second continues it.
+  if (o.second_pass_iterations > 0 && !(cancel && cancel->load()) &&
+      (removed > 0 || first.termination_type == ceres::NO_CONVERGENCE)) {
     ceres::Solver::Summary second;
-    if (!RunPass(p, o, active, o.second_pass_iterations, cancel, &x, &second)) {
+    if (!RunPass(o.second_pass_iterations, cancel, &problem, &second)) {
       result.failure = cancel && cancel->load() ? "cancelled" : "second pass: " + second.message;
       result.solve_ms = sw.ElapsedMs();
       return result;
     }
     result.final_cost = second.final_cost;
-    result.iterations += static_cast<int>(second.iterations.size());
+    result.iterations += static_cast<int>(second.iterations.size()) - 1;
   }
   if (cancel && cancel->load()) {
     result.failure = "cancelled";

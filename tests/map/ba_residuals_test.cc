@@ -21,9 +21,9 @@ struct Case {
 
 std::vector<Case> Cases() {
   std::vector<Case> cases;
-  const Vec3 axes[] = {Vec3(0.1, -0.2, 0.05), Vec3(0.0, 0.0, 0.0), Vec3(1.2, 0.4, -0.8)};
-  const Vec3 points[] = {Vec3(0.3, -0.2, 2.0), Vec3(-1.0, 0.5, 3.5), Vec3(0.05, 0.02, 0.8)};
-  for (int i = 0; i < 3; ++i) {
+  const Vec3 axes[] = {Vec3(0.1, -0.2, 0.05), Vec3(0.0, 0.0, 0.0), Vec3(1.2, 0.4, -0.8), Vec3(1e-7, 2e-7, 0.0)};
+  const Vec3 points[] = {Vec3(0.3, -0.2, 2.0), Vec3(-1.0, 0.5, 3.5), Vec3(0.05, 0.02, 0.8), Vec3(0.5, 0.4, 1.5)};
+  for (int i = 0; i < 4; ++i) {
     Isometry3 T = Isometry3::Identity();
     T.linear() = ExpSO3(axes[i]);
     T.translation() = Vec3(0.1 * i, -0.05, 0.2);
@@ -116,6 +116,41 @@ TEST(BaResiduals, ReprojectionDepthJacobiansMatchNumeric) {
     const std::unique_ptr<ceres::CostFunction> f(
         ReprojectionDepthResidual::Create(Vec2(0.01, -0.02), 517.0, 1.0 / 1.44, 2.1, 40.0));
     ExpectJacobiansMatch(*f, c, 3);
+  }
+}
+
+// The solve's analytic Jacobians (the rotation through the right Jacobian of SO(3)), at the same
+// poses, including a rotation of nearly 90° and the identity.
+TEST(BaResiduals, AnalyticReprojectionJacobiansMatchNumeric) {
+  for (const Case& c : Cases()) {
+    ba_internal::AnalyticReprojectionCost f(Vec2(0.01, -0.02), 517.0, 1.0 / 1.2);
+    ExpectJacobiansMatch(f, c, 2);
+  }
+}
+
+TEST(BaResiduals, AnalyticReprojectionDepthJacobiansMatchNumeric) {
+  for (const Case& c : Cases()) {
+    ba_internal::AnalyticReprojectionDepthCost f(Vec2(0.01, -0.02), 517.0, 1.0 / 1.44, 2.1, 40.0);
+    ExpectJacobiansMatch(f, c, 3);
+  }
+}
+
+TEST(BaResiduals, AnalyticAndAutomaticAgree) {
+  for (const Case& c : Cases()) {
+    double pose[6], point[3] = {c.p_origin.x(), c.p_origin.y(), c.p_origin.z()};
+    PoseToParameters(c.T_kf_origin, pose);
+    double* blocks[2] = {pose, point};
+    const std::unique_ptr<ceres::CostFunction> automatic(
+        ReprojectionDepthResidual::Create(Vec2(0.03, 0.01), 525.0, 1.0 / 1.2, 1.9, 40.0));
+    ba_internal::AnalyticReprojectionDepthCost analytic(Vec2(0.03, 0.01), 525.0, 1.0 / 1.2, 1.9, 40.0);
+    double ra[3], rb[3], Ja[18], Jb[18], Xa[9], Xb[9];
+    double* ja[2] = {Ja, Xa};
+    double* jb[2] = {Jb, Xb};
+    ASSERT_TRUE(automatic->Evaluate(blocks, ra, ja));
+    ASSERT_TRUE(analytic.Evaluate(blocks, rb, jb));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(ra[k], rb[k], 1e-9);
+    for (int k = 0; k < 18; ++k) EXPECT_NEAR(Ja[k], Jb[k], 1e-6 * std::max(1.0, std::abs(Ja[k])));
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(Xa[k], Xb[k], 1e-6 * std::max(1.0, std::abs(Xa[k])));
   }
 }
 
