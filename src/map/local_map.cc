@@ -62,11 +62,26 @@ std::vector<std::pair<int, int>> LocalMap::Covisibility(int keyframe_id) const {
 
 std::vector<int> LocalMap::LocalKeyframes(int reference_id) const {
   std::vector<int> out;
-  if (FindKeyframe(reference_id) == nullptr) return out;
+  const MapKeyframe* ref = FindKeyframe(reference_id);
+  if (ref == nullptr) return out;
   out.push_back(reference_id);
   for (const auto& [id, n] : Covisibility(reference_id)) {
     if (static_cast<int>(out.size()) >= options_.local_keyframes) break;
     out.push_back(id);
+  }
+  if (options_.nearby_keyframes == 0) return out;
+  const Vec3 center = ref->T_origin_kf.translation();
+  const Vec3 axis = ref->T_origin_kf.linear().col(2);
+  const double min_cos = std::cos(options_.nearby_angle_deg * 3.14159265358979323846 / 180.0);
+  std::vector<std::pair<double, int>> nearby;
+  for (const auto& [id, kf] : keyframes_) {
+    if (std::find(out.begin(), out.end(), id) != out.end()) continue;
+    const double d = (kf.T_origin_kf.translation() - center).norm();
+    if (d <= options_.nearby_distance_m && kf.T_origin_kf.linear().col(2).dot(axis) >= min_cos) nearby.emplace_back(d, id);
+  }
+  std::sort(nearby.begin(), nearby.end());
+  for (size_t i = 0; i < nearby.size() && static_cast<int>(i) < options_.nearby_keyframes; ++i) {
+    out.push_back(nearby[i].second);
   }
   return out;
 }

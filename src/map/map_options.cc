@@ -49,7 +49,14 @@ void MapOptions::Visit(OptionVisitor& v) {
           Range::Closed(1, 1000));
   v.Field("min_covisible_landmarks", &min_covisible_landmarks, "shared landmarks that make keyframes covisible",
           Range::AtLeast(1));
+  v.Field("nearby_keyframes", &nearby_keyframes, "non-covisible keyframes at the same place added to the local map",
+          Range::Closed(0, 1000));
+  v.Field("nearby_distance_m", &nearby_distance_m, "camera centre distance of a nearby keyframe [m]",
+          Range::Positive());
+  v.Field("nearby_angle_deg", &nearby_angle_deg, "optical axis angle of a nearby keyframe [deg]",
+          Range::Closed(0.0, 180.0));
   v.Field("min_matches", &min_matches, "landmark inliers the map refinement needs", Range::AtLeast(6));
+  v.Field("refine_gate_px", &refine_gate_px, "map refinement gate after the wide pass [sigma px]", Range::Positive());
   v.Nested("search", &search);
   v.Nested("ba", &ba);
   v.Nested("culling", &culling);

@@ -7,11 +7,11 @@ namespace mmvo {
 namespace {
 
 // CME's refinement in the joint arrangement, started at the frame -> keyframe pose.
-bool Refine(const CmeOptions& cme, const CmeInput& all, const PinholeCamera& camera, Isometry3* T_cam_origin,
-            std::vector<int>* inlier_points, CmeReport* report) {
+bool Refine(const CmeOptions& cme, double gate_px, const CmeInput& all, const PinholeCamera& camera,
+            Isometry3* T_cam_origin, std::vector<int>* inlier_points, CmeReport* report) {
   CmeOptions wide = cme;
   wide.loss_scale_px = cme.loss_scale_px * cme.wide_scale_factor;
-  wide.inlier_threshold_px = cme.gate_px;  // the gate: what passes it enters the final pass
+  wide.inlier_threshold_px = gate_px;  // the gate: what passes it enters the final pass
   Isometry3 T = *T_cam_origin;
   CmeReport gate;
   if (!RefinePoseCme(wide, all, camera, &T, &gate)) {
@@ -76,7 +76,7 @@ bool TrackLocalMap(const LocalMap& map, const MapTrackingInput& in, const Pinhol
   }
   Isometry3 T_cam_origin = search.T_cam_origin;
   std::vector<int> inliers;
-  if (!Refine(cme, input, camera, &T_cam_origin, &inliers, &r->refinement)) {
+  if (!Refine(cme, map.options().refine_gate_px, input, camera, &T_cam_origin, &inliers, &r->refinement)) {
     r->failure = "refinement: " + r->refinement.failure;
     return false;
   }

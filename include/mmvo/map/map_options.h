@@ -72,9 +72,21 @@ struct MapOptions {
   // covisible ones (shared landmarks), at most this many.
   int local_keyframes = 10;
   int min_covisible_landmarks = 15;     // keyframes sharing fewer landmarks are not covisible (ORB-SLAM2: 15)
+  // Beyond the covisible ones, up to this many keyframes that look at the same place — camera
+  // centre within nearby_distance_m of the reference keyframe's, optical axes within
+  // nearby_angle_deg — nearest first: how a camera that comes back finds the landmarks it left
+  // (no shared landmark links them yet). 0: covisibility only.
+  int nearby_keyframes = 0;
+  double nearby_distance_m = 0.5;
+  double nearby_angle_deg = 30.0;
   // The motion-only refinement over the landmark matches replaces the frame -> keyframe pose only
   // with at least this many inliers (ORB-SLAM2 counts tracking as good from 30).
   int min_matches = 30;
+  // The refinement's gate after its wide pass [px, in units of the keypoint's sigma]: matches
+  // farther off leave before the final pass. CME's joint-mode gate (tracker.cme.gate_px); measured
+  // on fr1/rpy against ORB-SLAM2's sqrt(5.991) = 2.45 (RPE 0.0354, ATE 0.0310) and 4 (0.0341,
+  // 0.0288): 6 gives 0.0331, 0.0282; fr1/xyz does not change.
+  double refine_gate_px = 6.0;
   MapSearchOptions search;
   MapBaOptions ba;
   MapCullingOptions culling;
