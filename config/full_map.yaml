@@ -58,11 +58,20 @@ tracker:
     max_predicted_s: 0.5
   map:
     enabled: true
-    max_keyframes: 30
-    local_keyframes: 10
+    # Memory bound: the oldest keyframe leaves first (with the landmarks only it saw). 60 hold one
+    # loop of the synthetic hand-held room walk (~34 keyframes) and 12 s of fr1 (a keyframe per
+    # ~6 frames), at ~0.3 MB a keyframe.
+    max_keyframes: 60
+    local_keyframes: 10       # the reference keyframe and its 9 most covisible ones
+    # ... plus up to 5 keyframes at the same place that share no landmark yet: a camera coming
+    # back finds what it mapped before. Measured on 1500 synthetic frames (2.7 loops): ATE 2.4 mm
+    # against 3.7 mm without them (full: 8.8 mm); fr1 clips unchanged within their noise.
+    nearby_keyframes: 5
+    nearby_distance_m: 0.5
+    nearby_angle_deg: 30.0
     min_matches: 30
     search:
-      radius_px: 4.0
+      radius_px: 4.0          # ORB-SLAM2's, times 1.2^level, plus 3 sigma of the pose uncertainty
     ba:
       window_keyframes: 8
       thread: auto            # inline in sequential replay (deterministic), own thread when live or pipelined
