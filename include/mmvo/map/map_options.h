@@ -85,7 +85,8 @@ struct MapOptions {
   // The refinement's gate after its wide pass [px, in units of the keypoint's sigma]: matches
   // farther off leave before the final pass. CME's joint-mode gate (tracker.cme.gate_px); measured
   // on fr1/rpy against ORB-SLAM2's sqrt(5.991) = 2.45 (RPE 0.0354, ATE 0.0310) and 4 (0.0341,
-  // 0.0288): 6 gives 0.0331, 0.0282; fr1/xyz does not change.
+  // 0.0288): 6 gives 0.0331, 0.0282; fr1/xyz does not change. (Gating once at the frame ->
+  // keyframe pose and a single pass saves ~1 ms a frame but gave fr1/rpy RPE 0.0389.)
   double refine_gate_px = 6.0;
   MapSearchOptions search;
   MapBaOptions ba;
