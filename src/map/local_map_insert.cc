@@ -55,8 +55,13 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
     UpdateDescriptor(&landmarks_.at(id));
     UpdateGeometry(id);
   }
-  // 2. New landmarks from the unmatched features with depth.
+  // 2. New landmarks from the unmatched features with depth (of the mapped detectors).
   for (size_t s = 0; s < kf.points_kf.size(); ++s) {
+    const auto& mapped = options_.detectors;
+    if (!mapped.empty() &&
+        std::find(mapped.begin(), mapped.end(), kf.features.points[s].detector) == mapped.end()) {
+      continue;
+    }
     for (size_t i = 0; i < kf.points_kf[s].size(); ++i) {
       if (kf.points_kf[s][i].z() <= 0.0 || kf.landmark_ids[s][i] >= 0) continue;
       CreateLandmark(&kf, {static_cast<int>(s), static_cast<int>(i)});

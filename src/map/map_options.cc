@@ -45,6 +45,7 @@ void MapCullingOptions::Visit(OptionVisitor& v) {
 void MapOptions::Visit(OptionVisitor& v) {
   v.Field("enabled", &enabled, "track against a local map with window bundle adjustment");
   v.Field("max_keyframes", &max_keyframes, "keyframes the map keeps", Range::Closed(2, 1000));
+  v.Field("detectors", &detectors, "point detectors whose features become landmarks (empty: all)");
   v.Field("local_keyframes", &local_keyframes, "keyframes whose landmarks are projected into a frame",
           Range::Closed(1, 1000));
   v.Field("min_covisible_landmarks", &min_covisible_landmarks, "shared landmarks that make keyframes covisible",

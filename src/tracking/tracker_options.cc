@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "mmvo/config/yaml_options.h"
@@ -68,6 +70,11 @@ void TrackerOptions::Validate() const {
   depth.Validate();
   loss.Validate();
   map.Validate();
+  for (const std::string& d : map.detectors) {
+    if (std::find(features.detectors.begin(), features.detectors.end(), d) == features.detectors.end()) {
+      throw ConfigError("tracker.map.detectors: '" + d + "' is not one of tracker.features.detectors");
+    }
+  }
 }
 
 const char* ToString(TrackingState state) {

@@ -70,6 +70,18 @@ TEST(LocalMap, CreatesALandmarkPerDepthValidFeature) {
   EXPECT_EQ(map.FindKeyframe(0)->NumLandmarks(), n - 10);
 }
 
+TEST(LocalMap, MapsOnlyTheConfiguredDetectors) {
+  const auto camera = test::SceneCamera();
+  const View v = MakeView(MakePointScene(100), Isometry3::Identity(), camera, 1);  // one "orb" set
+  MapOptions o = Options();
+  o.detectors = {"gftt"};
+  LocalMap map(o, camera, PyramidScale{});
+  EXPECT_EQ(map.AddKeyframe(AsKeyframe(v, 0)).created, 0);
+  o.detectors = {"orb"};
+  LocalMap orb(o, camera, PyramidScale{});
+  EXPECT_EQ(orb.AddKeyframe(AsKeyframe(v, 0)).created, static_cast<int>(v.point_of.size()));
+}
+
 TEST(LocalMap, AssociatesTrackingMatchesAndFusesTheDuplicates) {
   const auto camera = test::SceneCamera();
   const auto scene = MakePointScene(300);

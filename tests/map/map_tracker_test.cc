@@ -6,6 +6,7 @@
 #include <map>
 
 #include "common/test_support.h"
+#include "mmvo/core/error.h"
 #include "mmvo/eval/evaluate.h"
 #include "mmvo/io/trajectory_io.h"
 #include "mmvo/pipeline/pipeline_config.h"
@@ -57,6 +58,20 @@ TEST(MapTracker, FullMapEnablesTheMapWithInlineBundleAdjustmentInSequentialRepla
   EXPECT_TRUE(o.map.ba.enabled);
   EXPECT_EQ(o.map.ba.thread, "auto");
   EXPECT_FALSE(LoadPipelineConfig("full").tracker.map.enabled);  // `full` stays the thesis system
+}
+
+TEST(MapTracker, MappedDetectorsMustBeConfiguredDetectors) {
+  TrackerOptions o = FullMap();
+  o.map.detectors = {"orb", "sift"};
+  try {
+    o.Validate();
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tracker.map.detectors"), std::string::npos) << e.what();
+  }
+  o.map.max_keyframes = 4;  // below the BA window
+  o.map.detectors = {"orb"};
+  EXPECT_THROW(o.Validate(), ConfigError);
 }
 
 TEST(MapTracker, SequentialReplayIsByteIdenticalRunToRun) {

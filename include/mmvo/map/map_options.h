@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "mmvo/config/options.h"
 
@@ -68,6 +69,9 @@ struct MapOptions {
   // Keyframes the map keeps (memory bound); the oldest leaves first, and its landmarks with it
   // when no other keyframe observes them. At least ba.window_keyframes.
   int max_keyframes = 30;
+  // Point detectors (features.detectors names) whose features become landmarks; empty: all. The
+  // map's cost (projection search, refinement, bundle adjustment) grows with its landmarks.
+  std::vector<std::string> detectors;
   // Keyframes whose landmarks are projected into each frame: the reference keyframe and its most
   // covisible ones (shared landmarks), at most this many.
   int local_keyframes = 10;
