@@ -1,6 +1,9 @@
 # MMVO full + local map (SPEC §8, "local optimisation"): the full system (MFC + CME), then each
 # frame is tracked against a local map of landmarks, refined by sliding-window bundle adjustment
-# on every new keyframe.
+# on every new keyframe. Measured on the fr1 xyz / rpy heads (TUM-script RPE 1 s): ATE 0.0103 /
+# 0.0284 m against full's 0.0154 / 0.0303, RPE 0.0161 / 0.0347 against 0.0157 / 0.0334 m/s; on
+# 1500 synthetic frames ATE 0.27x full's. Not the default: RPE is not better on either clip, and
+# it costs ~25 ms a frame more on 2 cores (map tracking, keyframe insertion, bundle adjustment).
 name: full_map
 description: "full + local map: landmark tracking and sliding-window bundle adjustment"
 dataset:
