@@ -49,7 +49,7 @@ function(mmvo_add_test module file)
   endif()
 endfunction()
 
-foreach(module core config io eval synth features fef2 tracking baseline pipeline)
+foreach(module core config io eval synth features fef2 tracking map baseline pipeline)
   add_subdirectory(${module})
 endforeach()
 

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "mmvo/config/yaml_options.h"
@@ -54,6 +56,7 @@ void TrackerOptions::Visit(OptionVisitor& v) {
   v.Nested("keyframe", &keyframe);
   v.Nested("depth", &depth);
   v.Nested("loss", &loss);
+  v.Nested("map", &map);
 }
 
 void TrackerOptions::Validate() const {
@@ -66,6 +69,12 @@ void TrackerOptions::Validate() const {
   keyframe.Validate();
   depth.Validate();
   loss.Validate();
+  map.Validate();
+  for (const std::string& d : map.detectors) {
+    if (std::find(features.detectors.begin(), features.detectors.end(), d) == features.detectors.end()) {
+      throw ConfigError("tracker.map.detectors: '" + d + "' is not one of tracker.features.detectors");
+    }
+  }
 }
 
 const char* ToString(TrackingState state) {
