@@ -77,9 +77,9 @@ TEST(ReplaySynthetic, OrbTracksHandheldSequence) {
 
 // The benchmark's robustness sequence (`synthetic_robust` in scripts/benchmark.sh): the hand-held
 // path 1.5x faster, 30 ms exposure blur, a x2 exposure jump for 4 frames every 50, black frames
-// 120-122 and 240. The default configuration keeps one origin and a pose on every frame; bounds are
-// 1.15 x what it measures with this build (RPE 0.00617 m/s, ATE 0.00828 m).
-TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) {
+// 120-122 and 240. Each configuration must keep one origin and a pose on every frame, within 1.15 x
+// the RPE and ATE it measures with this build.
+SyntheticOptions RobustnessSequence() {
   SyntheticOptions o;
   o.frames = 300;
   o.seed = 2;
@@ -91,18 +91,32 @@ TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) {
   o.exposure_jumps.duration_frames = 4;
   o.exposure_jumps.gain = 2.0;
   o.black_frames = {"120-122", "240"};
-  SyntheticSequence seq(o);
-  const ReplayRun run = Replay(seq, seq.camera(), kDefaultConfigName, "replay-robust");
+  return o;
+}
+
+struct RobustCase {
+  const char* config;
+  double max_rpe_m, max_ate_m;
+};
+
+void RunRobustnessSequence(const RobustCase& c) {
+  SyntheticSequence seq(RobustnessSequence());
+  const ReplayRun run = Replay(seq, seq.camera(), c.config, "replay-robust");
   EXPECT_EQ(run.summary.frames, 300);
   EXPECT_EQ(run.summary.lost_events, 0);
   EXPECT_EQ(run.summary.origins, 1);
   EXPECT_EQ(run.summary.tracked_frames + run.summary.predicted_frames, 300);
   const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
-  std::printf("%s on the robustness sequence: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m\n", kDefaultConfigName,
+  std::printf("%s on the robustness sequence: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m\n", c.config,
               r.rpe.trans_m.rmse, r.ate_m.rmse);
-  EXPECT_LT(r.rpe.trans_m.rmse, 0.0071);
-  EXPECT_LT(r.ate_m.rmse, 0.0096);
+  EXPECT_LT(r.rpe.trans_m.rmse, c.max_rpe_m);
+  EXPECT_LT(r.ate_m.rmse, c.max_ate_m);
 }
+
+// The default: measured 0.00617 m/s, 0.00828 m.
+TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) { RunRobustnessSequence({kDefaultConfigName, 0.0071, 0.0096}); }
+// full_map (work in progress, not the default): measured 0.00793 m/s, 0.00696 m; bounds 1.15 x.
+TEST(ReplaySynthetic, FullMapOnTheRobustnessSequence) { RunRobustnessSequence({"full_map", 0.0092, 0.0080}); }
 
 TEST(ReplaySynthetic, BlackOutStartsNewOriginThenTracksAgain) {
   SyntheticOptions o;
