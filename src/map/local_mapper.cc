@@ -147,28 +147,26 @@ void LocalMapper::StartBackgroundSolve() {
   solve_wanted_ = false;
 }
 
-MapOptimisationUpdate LocalMapper::TakeOptimisation() {
+MapOptimisationUpdate LocalMapper::TakeResult(bool wait) {
   MapOptimisationUpdate u;
   if (inline_result_) {
     u = Apply(*inline_result_);
     inline_result_.reset();
   } else if (worker_) {
-    const std::unique_ptr<BaResult> result = worker_->Take(generation_, false);
+    const std::unique_ptr<BaResult> result = worker_->Take(generation_, wait);
     if (result) u = Apply(*result);
   }
+  return u;
+}
+
+MapOptimisationUpdate LocalMapper::TakeOptimisation() {
+  MapOptimisationUpdate u = TakeResult(false);
   if (solve_wanted_ && worker_ && worker_->Idle()) StartBackgroundSolve();
   return u;
 }
 
 MapOptimisationUpdate LocalMapper::Finish() {
-  MapOptimisationUpdate u;
-  if (inline_result_) {
-    u = Apply(*inline_result_);
-    inline_result_.reset();
-  } else if (worker_) {
-    const std::unique_ptr<BaResult> result = worker_->Take(generation_, true);
-    if (result) u = Apply(*result);
-  }
+  MapOptimisationUpdate u = TakeResult(true);
   solve_wanted_ = false;
   return u;
 }

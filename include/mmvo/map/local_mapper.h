@@ -64,6 +64,8 @@ class LocalMapper {
  private:
   class Worker;
   MapOptimisationUpdate Apply(const BaResult& result);
+  // The inline result, or the background one (waiting for it when `wait`), applied.
+  MapOptimisationUpdate TakeResult(bool wait);
   void StartBackgroundSolve();
 
   MapOptions options_;
