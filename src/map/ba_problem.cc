@@ -4,7 +4,6 @@
 #include <set>
 
 #include "mmvo/map/window_ba.h"
-#include "tracking/cme_residuals.h"
 
 namespace mmvo {
 
@@ -33,7 +32,7 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera) {
       BaObservation b;
       b.keyframe_id = o.keyframe_id;
       b.landmark_id = lm->id;
-      b.normalised = cme_internal::Normalise(camera, Vec2(k.pt.x, k.pt.y));
+      b.normalised = kf.normalised[o.feature.set][o.feature.feature];
       b.inv_sigma = 1.0 / std::pow(map.pyramid().scale_factor, k.octave);
       b.depth_m = kf.points_kf[o.feature.set][o.feature.feature].z();
       p.observations.push_back(b);

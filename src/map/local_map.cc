@@ -9,6 +9,7 @@ LocalMap::LocalMap(const MapOptions& options, const PinholeCamera& camera, const
     : options_(options), camera_(camera), pyramid_(pyramid) {}
 
 void LocalMap::Clear() {
+  ++revision_;
   keyframes_.clear();
   grids_.clear();
   landmarks_.clear();
@@ -105,12 +106,21 @@ std::vector<const Landmark*> LocalMap::LandmarksOf(const std::vector<int>& keyfr
   return out;
 }
 
+LocalWindow LocalMap::Window(int reference_id) const {
+  LocalWindow w;
+  w.keyframes = LocalKeyframes(reference_id);
+  w.landmarks = LandmarksOf(w.keyframes);
+  return w;
+}
+
 void LocalMap::SetKeyframePose(int keyframe_id, const Isometry3& T_origin_kf) {
+  ++revision_;
   const auto it = keyframes_.find(keyframe_id);
   if (it != keyframes_.end()) it->second.T_origin_kf = T_origin_kf;
 }
 
 void LocalMap::SetLandmarkPosition(int landmark_id, const Vec3& p_origin) {
+  ++revision_;
   const auto it = landmarks_.find(landmark_id);
   if (it != landmarks_.end()) it->second.p_origin = p_origin;
 }
@@ -126,6 +136,7 @@ void LocalMap::AddObservation(Landmark* lm, MapKeyframe* kf, const FeatureRef& f
 }
 
 void LocalMap::EraseObservation(int landmark_id, int keyframe_id) {
+  ++revision_;
   const auto it = landmarks_.find(landmark_id);
   if (it == landmarks_.end()) return;
   Landmark& lm = it->second;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mmvo/map/local_map.h"
+#include "tracking/cme_residuals.h"
 
 namespace mmvo {
 
@@ -27,6 +28,7 @@ bool Consistent(const MapKeyframe& kf, const FeatureRef& f, const Vec3& p_kf, co
 }  // namespace
 
 KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
+  ++revision_;
   KeyframeInsertionReport report;
   const int previous_id = keyframes_.empty() ? -1 : keyframes_.rbegin()->first;
   MapKeyframe& kf = keyframes_[nk.id];
@@ -37,8 +39,13 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
   kf.features.points = nk.features->points;  // lines are not mapped
   kf.points_kf = *nk.points_kf;
   kf.landmark_ids.resize(kf.features.points.size());
+  kf.normalised.resize(kf.features.points.size());
   for (size_t s = 0; s < kf.features.points.size(); ++s) {
-    kf.landmark_ids[s].assign(kf.features.points[s].keypoints.size(), -1);
+    const std::vector<cv::KeyPoint>& keypoints = kf.features.points[s].keypoints;
+    kf.landmark_ids[s].assign(keypoints.size(), -1);
+    // Undistorted once here rather than in every bundle adjustment that sees the keyframe.
+    kf.normalised[s].reserve(keypoints.size());
+    for (const cv::KeyPoint& k : keypoints) kf.normalised[s].push_back(cme_internal::Normalise(camera_, Vec2(k.pt.x, k.pt.y)));
   }
   grids_[nk.id] = FeatureGrid(kf.features, camera_.width(), camera_.height());
 
@@ -70,8 +77,11 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
   }
   // 3. Duplicates with the covisible keyframes (and the previous one, which tracking may have
   //    failed to connect): the new keyframe's landmarks into them, theirs into it.
-  std::vector<int> neighbours = LocalKeyframes(kf.id);
-  neighbours.erase(std::remove(neighbours.begin(), neighbours.end(), kf.id), neighbours.end());
+  std::vector<int> neighbours;
+  for (const auto& [id, shared] : Covisibility(kf.id)) {
+    if (static_cast<int>(neighbours.size()) >= options_.fuse_keyframes) break;
+    neighbours.push_back(id);
+  }
   if (previous_id >= 0 && std::find(neighbours.begin(), neighbours.end(), previous_id) == neighbours.end()) {
     neighbours.push_back(previous_id);
   }

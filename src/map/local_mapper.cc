@@ -7,9 +7,35 @@
 #include <mutex>
 #include <thread>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#endif
+
 #include "mmvo/core/logging.h"
 
 namespace mmvo {
+
+namespace {
+
+// Linux: a thread's niceness is set through its thread id (errors leave it as it is: the solve
+// still runs, only with the frame threads' priority).
+void LowerThreadPriority(int nice) {
+#ifdef __linux__
+  if (nice <= 0) return;
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice) != 0) {
+    Logger("map")->debug("bundle adjustment thread: setpriority({}) failed: {}", nice, std::strerror(errno));
+  }
+#else
+  (void)nice;
+#endif
+}
+
+}  // namespace
 
 // One background solve at a time. A problem carries the map generation it was built in; results
 // of an older generation (the map was reset meanwhile) are dropped.
@@ -62,6 +88,7 @@ class LocalMapper::Worker {
 
  private:
   void Run() {
+    LowerThreadPriority(options_.thread_nice);
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       cv_.wait(lock, [&] { return stop_ || job_; });
@@ -172,7 +199,15 @@ MapOptimisationUpdate LocalMapper::Finish() {
 }
 
 bool LocalMapper::Track(const MapTrackingInput& input, MapTrackingReport* report) {
-  const bool ok = TrackLocalMap(map_, input, camera_, cme_, report);
+  // Frames between two keyframes share their window while the map does not change.
+  if (window_reference_ != input.reference_keyframe || window_revision_ != map_.revision()) {
+    window_ = map_.Window(input.reference_keyframe);
+    window_reference_ = input.reference_keyframe;
+    window_revision_ = map_.revision();
+  }
+  MapTrackingInput in = input;
+  in.window = &window_;
+  const bool ok = TrackLocalMap(map_, in, camera_, cme_, report);
   map_.MarkVisible(report->in_view);
   if (ok) map_.MarkFound(report->inliers);
   return ok;

@@ -32,6 +32,8 @@ void MapBaOptions::Visit(OptionVisitor& v) {
           Range::Positive());
   v.Field("depth_bf_px_m", &depth_bf_px_m, "depth residual: focal x virtual baseline [px m]", Range::Positive());
   v.Field("thread", &thread, "where BA runs", {"auto", "inline", "background"});
+  v.Field("thread_nice", &thread_nice, "scheduling niceness of the background BA thread (Linux)",
+          Range::Closed(0, 19));
 }
 
 void MapCullingOptions::Visit(OptionVisitor& v) {
@@ -56,6 +58,8 @@ void MapOptions::Visit(OptionVisitor& v) {
           Range::Positive());
   v.Field("nearby_angle_deg", &nearby_angle_deg, "optical axis angle of a nearby keyframe [deg]",
           Range::Closed(0.0, 180.0));
+  v.Field("fuse_keyframes", &fuse_keyframes, "most covisible keyframes searched for duplicates of a new keyframe's",
+          Range::Closed(0, 1000));
   v.Field("min_matches", &min_matches, "landmark inliers the map refinement needs", Range::AtLeast(6));
   v.Field("refine_gate_px", &refine_gate_px, "map refinement gate after the wide pass [sigma px]", Range::Positive());
   v.Nested("search", &search);

@@ -40,9 +40,11 @@ bool TrackLocalMap(const LocalMap& map, const MapTrackingInput& in, const Pinhol
                    const CmeOptions& cme, MapTrackingReport* r) {
   *r = MapTrackingReport{};
   r->T_origin_cam = in.T_origin_cam;
-  const std::vector<int> local = map.LocalKeyframes(in.reference_keyframe);
-  r->num_local_keyframes = static_cast<int>(local.size());
-  const std::vector<const Landmark*> landmarks = map.LandmarksOf(local);
+  LocalWindow computed;
+  if (in.window == nullptr) computed = map.Window(in.reference_keyframe);
+  const LocalWindow& window = in.window != nullptr ? *in.window : computed;
+  r->num_local_keyframes = static_cast<int>(window.keyframes.size());
+  const std::vector<const Landmark*>& landmarks = window.landmarks;
   r->num_local_landmarks = static_cast<int>(landmarks.size());
   if (landmarks.empty()) {
     r->failure = "no local landmarks";

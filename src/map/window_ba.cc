@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 
 #include "map/ba_residuals.h"
 #include "mmvo/core/logging.h"
@@ -79,9 +80,21 @@ bool IsOutlier(const BaProblem& p, const MapBaOptions& o, const BaObservation& o
   return chi2 > (obs.depth_m > 0.0 ? o.chi2_reprojection_depth : o.chi2_reprojection);
 }
 
+// The cost objects of one solve, owned here rather than by the problem: one allocation for all
+// of them and one robust loss per kind instead of one per observation.
+struct CostStore {
+  explicit CostStore(const MapBaOptions& o)
+      : reprojection_loss(std::sqrt(o.chi2_reprojection)), depth_loss(std::sqrt(o.chi2_reprojection_depth)) {}
+  // Deques: elements never move, and they are allocated in chunks.
+  std::deque<ba_internal::AnalyticReprojectionCost> reprojection;
+  std::deque<ba_internal::AnalyticReprojectionDepthCost> depth;
+  ceres::HuberLoss reprojection_loss;
+  ceres::HuberLoss depth_loss;
+};
+
 // The problem over the active observations; residual block ids in `blocks` (null where inactive).
 void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<char>& active, Parameters* x,
-                  ceres::Problem* problem, std::vector<ceres::ResidualBlockId>* blocks) {
+                  CostStore* costs, ceres::Problem* problem, std::vector<ceres::ResidualBlockId>* blocks) {
   blocks->assign(p.observations.size(), nullptr);
   for (size_t i = 0; i < p.observations.size(); ++i) {
     if (!active[i]) continue;
@@ -89,16 +102,15 @@ void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<c
     double* pose = x->poses.at(obs.keyframe_id).data();
     double* point = x->points.at(obs.landmark_id).data();
     if (obs.depth_m > 0.0) {
-      (*blocks)[i] = problem->AddResidualBlock(
-          new ba_internal::AnalyticReprojectionDepthCost(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m,
-                                                         o.depth_bf_px_m),
-          new ceres::HuberLoss(std::sqrt(o.chi2_reprojection_depth)), pose, point);
+      costs->depth.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m, o.depth_bf_px_m);
+      (*blocks)[i] = problem->AddResidualBlock(&costs->depth.back(), &costs->depth_loss, pose, point);
     } else {
-      (*blocks)[i] = problem->AddResidualBlock(
-          new ba_internal::AnalyticReprojectionCost(obs.normalised, p.focal_px, obs.inv_sigma),
-          new ceres::HuberLoss(std::sqrt(o.chi2_reprojection)), pose, point);
+      costs->reprojection.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma);
+      (*blocks)[i] = problem->AddResidualBlock(&costs->reprojection.back(), &costs->reprojection_loss, pose, point);
     }
   }
+  // Ceres finds the Schur ordering itself, from the blocks' insertion order: deterministic (an
+  // explicit ParameterBlockOrdering orders each group by address, which varies between runs).
   for (auto& [id, pose] : x->poses) {
     if (p.IsFixed(id) && problem->HasParameterBlock(pose.data())) problem->SetParameterBlockConstant(pose.data());
   }
@@ -127,9 +139,11 @@ bool BaProblem::IsFixed(int keyframe_id) const {
   return std::binary_search(fixed.begin(), fixed.end(), keyframe_id);
 }
 
-BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel) {
-  const Stopwatch sw;
-  BaResult result;
+namespace {
+
+// The solve; the problem and its cost objects end with this scope, inside the timed region.
+void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel, BaResult* out) {
+  BaResult& result = *out;
   result.newest_keyframe = p.newest_keyframe;
   result.num_keyframes = static_cast<int>(p.T_origin_kf.size());
   result.num_fixed = static_cast<int>(p.fixed.size());
@@ -147,19 +161,20 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
   }
   if (num_active == 0 || static_cast<int>(p.fixed.size()) >= static_cast<int>(p.T_origin_kf.size())) {
     result.failure = "nothing to optimise";
-    result.solve_ms = sw.ElapsedMs();
-    return result;
+    return;
   }
   ceres::Problem::Options po;
   po.enable_fast_removal = true;  // the second pass removes the outliers' blocks
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // CostStore owns them
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  CostStore costs(o);  // outlives the problem, which is destroyed first
   ceres::Problem problem(po);
   std::vector<ceres::ResidualBlockId> blocks;
-  BuildProblem(p, o, active, &x, &problem, &blocks);
+  BuildProblem(p, o, active, &x, &costs, &problem, &blocks);
   ceres::Solver::Summary first;
   if (!RunPass(o.first_pass_iterations, cancel, &problem, &first)) {
     result.failure = cancel && cancel->load() ? "cancelled" : "first pass: " + first.message;
-    result.solve_ms = sw.ElapsedMs();
-    return result;
+    return;
   }
   result.initial_cost = first.initial_cost;
   result.final_cost = first.final_cost;
@@ -177,16 +192,14 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
     ceres::Solver::Summary second;
     if (!RunPass(o.second_pass_iterations, cancel, &problem, &second)) {
       result.failure = cancel && cancel->load() ? "cancelled" : "second pass: " + second.message;
-      result.solve_ms = sw.ElapsedMs();
-      return result;
+      return;
     }
     result.final_cost = second.final_cost;
     result.iterations += static_cast<int>(second.iterations.size()) - 1;
   }
   if (cancel && cancel->load()) {
     result.failure = "cancelled";
-    result.solve_ms = sw.ElapsedMs();
-    return result;
+    return;
   }
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const BaObservation& obs = p.observations[i];
@@ -197,6 +210,14 @@ BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::ato
   }
   for (const auto& [id, pt] : x.points) result.landmarks[id] = Vec3(pt[0], pt[1], pt[2]);
   result.success = true;
+}
+
+}  // namespace
+
+BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel) {
+  const Stopwatch sw;
+  BaResult result;
+  Solve(o, p, cancel, &result);
   result.solve_ms = sw.ElapsedMs();
   return result;
 }

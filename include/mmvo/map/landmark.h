@@ -55,6 +55,7 @@ struct MapKeyframe {
   Isometry3 T_origin_kf = Isometry3::Identity();
   FrameFeatures features;                // point sets only (keypoints and descriptors)
   std::vector<std::vector<Vec3>> points_kf;    // depth back-projection per feature (z = 0: none)
+  std::vector<std::vector<Vec2>> normalised;   // per feature: undistorted normalised image coordinates
   std::vector<std::vector<int>> landmark_ids;  // per feature: the landmark it observes (-1: none)
 
   int LandmarkAt(const FeatureRef& f) const { return landmark_ids[f.set][f.feature]; }

@@ -42,6 +42,12 @@ struct KeyframeInsertionReport {
   int removed_keyframes = 0; // keyframes beyond max_keyframes
 };
 
+// The keyframes and landmarks a frame is tracked against (see LocalMap::Window).
+struct LocalWindow {
+  std::vector<int> keyframes;               // the reference keyframe first
+  std::vector<const Landmark*> landmarks;   // valid until the map's revision changes
+};
+
 class LocalMap {
  public:
   LocalMap(const MapOptions& options, const PinholeCamera& camera, const PyramidScale& pyramid);
@@ -60,6 +66,11 @@ class LocalMap {
   std::vector<int> LocalKeyframes(int reference_id) const;
   // Landmarks observed by any of the keyframes, each once, by landmark id.
   std::vector<const Landmark*> LandmarksOf(const std::vector<int>& keyframe_ids) const;
+  // LocalKeyframes(reference_id) and their landmarks.
+  LocalWindow Window(int reference_id) const;
+  // Changes with every change of keyframes, landmarks, observations, poses or positions (not with
+  // the quality records): a LocalWindow of the same revision is still the map's.
+  long revision() const { return revision_; }
 
   const Landmark* FindLandmark(int id) const;
   const MapKeyframe* FindKeyframe(int id) const;
@@ -94,6 +105,7 @@ class LocalMap {
   std::map<int, FeatureGrid> grids_;  // per keyframe, for fusion
   std::map<int, Landmark> landmarks_;
   int next_landmark_id_ = 0;
+  long revision_ = 0;
 };
 
 }  // namespace mmvo

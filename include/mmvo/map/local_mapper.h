@@ -77,6 +77,9 @@ class LocalMapper {
   bool solve_wanted_ = false;   // a keyframe arrived while a solve was running
   std::unique_ptr<BaResult> inline_result_;  // inline: solved in AddKeyframe, applied at the next boundary
   std::unique_ptr<Worker> worker_;
+  LocalWindow window_;          // of window_reference_ at map revision window_revision_
+  int window_reference_ = -1;
+  long window_revision_ = -1;
 };
 
 }  // namespace mmvo

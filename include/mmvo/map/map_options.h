@@ -49,6 +49,10 @@ struct MapBaOptions {
   // thread, result taken at a frame boundary: never delays a frame) or auto (background when the
   // tracker is told its feed is live or pipelined, Tracker::SetConcurrentMapping, else inline).
   std::string thread = "auto";
+  // The background thread's niceness (Linux: setpriority of the thread; elsewhere ignored). It
+  // only uses the CPU the frame threads leave: on two cores, extraction and tracking keep theirs
+  // and the solve takes longer instead of delaying frames. 0: the frame threads' priority.
+  int thread_nice = 10;
 
   void Visit(OptionVisitor& v);
 };
@@ -83,6 +87,10 @@ struct MapOptions {
   int nearby_keyframes = 0;
   double nearby_distance_m = 0.5;
   double nearby_angle_deg = 30.0;
+  // Fusion of a new keyframe's duplicates searches its most covisible keyframes, at most this
+  // many, and the previous keyframe (ORB-SLAM2 searches 10 for RGB-D, in its mapping thread). Each
+  // one costs ~0.7 ms of the keyframe's frame.
+  int fuse_keyframes = 2;
   // The motion-only refinement over the landmark matches replaces the frame -> keyframe pose only
   // with at least this many inliers (ORB-SLAM2 counts tracking as good from 30).
   int min_matches = 30;

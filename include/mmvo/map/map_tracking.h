@@ -24,6 +24,9 @@ struct MapTrackingInput {
   Isometry3 T_origin_cam = Isometry3::Identity(); // the frame -> keyframe estimate
   PoseCovariance covariance = PoseCovariance::Zero();  // of T_cam_origin's left perturbation (CME's)
   int reference_keyframe = -1;
+  // The reference keyframe's local window when the caller keeps it (LocalMap::Window of the map's
+  // current revision); null: computed here.
+  const LocalWindow* window = nullptr;
 };
 
 struct MapTrackingReport {
