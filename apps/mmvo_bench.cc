@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR [--config NAME|FILE] [--camera FILE|NAME] [--frames N] [--warmup N]\n"
     "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
     "  common:         [--set KEY=VALUE]... [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
-    "  --config        pipeline configuration (default: full)\n"
+    "  --config        pipeline configuration (default: full_map)\n"
     "  --set           overrides one configuration option (dotted KEY, YAML VALUE), as in mmvo_replay\n"
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
     "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n";

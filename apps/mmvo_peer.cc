@@ -29,7 +29,7 @@ constexpr const char* kUsage =
     "  --options  YAML with a top-level `baseline:` map of odometry parameters (--method wins)\n"
     "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
-    "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: full),\n"
+    "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: full_map),\n"
     "             so that the frames are the ones mmvo_replay sees\n";
 
 struct Args : mmvo_cli::ReplayFlags {

@@ -19,7 +19,7 @@ constexpr const char* kUsage =
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
     "                   [--keyframes-out KEYFRAMES.txt] [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
     "                   [--log-level trace|debug|info|warn|error] [--no-progress]\n"
-    "  --config   pipeline configuration (default: full); names are files in config/\n"
+    "  --config   pipeline configuration (default: full_map); names are files in config/\n"
     "  --set      overrides one option of the configuration, KEY a dotted path and VALUE in YAML syntax\n"
     "             (e.g. --set tracker.cme.mode=sequential --set tracker.features.detectors=[orb,gftt])\n"
     "  --camera   calibration; default: the sequence's camera.yaml, else the TUM camera of the folder name\n"

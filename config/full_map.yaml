@@ -1,7 +1,7 @@
-# MMVO full + local map (SPEC §8, "local optimisation"): `full`, then each frame is also tracked
-# against a local map of landmarks, refined by sliding-window bundle adjustment on every new
-# keyframe. Work in progress of the local-map issue: not the default, and not yet in the
-# benchmark's tables. Everything outside `map:` is `full`'s (see config/full.yaml).
+# MMVO full + local map (SPEC §8, "local optimisation"), the default of the tools: `full`, then each
+# frame is also tracked against a local map of landmarks, refined by sliding-window bundle
+# adjustment on every new keyframe. Everything outside `map:` is `full`'s (see config/full.yaml),
+# which stays the thesis system; docs/BENCHMARKS.md compares the two.
 name: full_map
 description: "full + local map: landmark tracking and sliding-window bundle adjustment"
 dataset:
@@ -74,9 +74,14 @@ tracker:
     nearby_keyframes: 5
     nearby_distance_m: 0.5
     nearby_angle_deg: 30.0
+    # Duplicates of a new keyframe's landmarks are searched in its 2 most covisible keyframes and
+    # the previous one (6 and 10: not better on either clip or the rendered sequences, ~3 ms more
+    # per keyframe; docs/BENCHMARKS.md notes).
+    fuse_keyframes: 2
     min_matches: 30
     search:
       radius_px: 4.0          # ORB-SLAM2's, times 1.2^level, plus 3 sigma of the pose uncertainty
     ba:
       window_keyframes: 8
       thread: auto            # inline in sequential replay (deterministic), own thread when live or pipelined
+      thread_nice: 10         # the own thread yields the CPU to extraction and tracking

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates docs/BENCHMARKS.md and docs/benchmarks/*.png:
-#   ./scripts/benchmark.sh [--runs N] [--configs "orb mf mfc cme full thesis"] [--experiments FILE|none]
+#   ./scripts/benchmark.sh [--runs N] [--configs "orb mf mfc cme full full_map thesis"] [--experiments FILE|none]
 #                          [--quick] [--memory-frames N] [--report-dir DIR] [SEQUENCE_DIR ...]
 # Default sequences: every folder under ../shared/data with an rgb.txt, plus rendered synthetic
 # hand-held, planar and robustness (blur, exposure jumps, black frames) sequences (out/benchmark/).
 # Every configuration and the OpenCV peer (mmvo_peer --method rgbd|icp) runs N times (default 2) on
 # every sequence, with config/ snapshotted at the start; mmvo_eval scores each run; every variant of
-# scripts/experiments.tsv (the comparisons the docs quote) runs once per sequence; full runs with
-# --realtime on the recorded sequences; a 5,000-frame in-memory synthetic run samples the resident
-# memory. --quick: 1 run (unless --runs), 60 frames each, no memory run, report in
-# out/benchmark/quick/ (docs/ is left alone unless --report-dir docs).
+# scripts/experiments.tsv (the comparisons the docs quote) runs once per sequence; full and full_map
+# run with --realtime on the recorded sequences; a 5,000-frame in-memory synthetic run of full_map
+# samples the resident memory. --quick: 1 run (unless --runs), 60 frames each, no memory run, report
+# in out/benchmark/quick/ (docs/ is left alone unless --report-dir docs).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -18,7 +18,7 @@ command_line="./scripts/benchmark.sh"
 for a in "$@"; do command_line+=" $(printf '%q' "$a")"; done
 
 runs=""
-configs="orb mf mfc cme full thesis"
+configs="orb mf mfc cme full full_map thesis"
 experiments_file="$MMVO_ROOT/scripts/experiments.tsv"
 quick=0
 memory_frames=5000
@@ -268,33 +268,39 @@ for cfg in $configs; do
   record features "$stage_seq" "$cfg" 1 "$stem" ok "$stem.log"
 done
 
-# Real-time replay of full on each recorded sequence (frames arrive at their timestamps).
+# Real-time replay of full (the thesis system) and full_map (the default) on each recorded sequence
+# (frames arrive at their timestamps).
+realtime_configs="full full_map"
 for seq in ${real_sequences[@]+"${real_sequences[@]}"}; do
   name="$(basename "$seq")"
-  stem="$out/runs/$name/full.realtime"
-  mmvo_log "real-time replay: $name full"
-  if "$bin/mmvo_replay" "$seq" --config full --realtime --out "$stem.txt" --json "$stem.stats.json" \
-      --frames-report "$stem.frames.csv" --no-progress --log-level warn ${max_frames_args[@]+"${max_frames_args[@]}"} \
-      > "$stem.log" 2>&1; then
-    status="$(evaluate "$seq" "$stem.txt" "$stem.eval.json")"
-  elif grep -q -- "unknown option '--realtime'" "$stem.log"; then
-    status=unavailable
-    mmvo_log "WARNING: mmvo_replay has no --realtime: real-time section marked unavailable"
-  else
-    status=failed
-    mmvo_log "WARNING: real-time replay failed on $name: see $stem.log"
-  fi
-  record realtime "$seq" full 1 "$stem" "$status" "$stem.log"
+  for cfg in $realtime_configs; do
+    stem="$out/runs/$name/$cfg.realtime"
+    mmvo_log "real-time replay: $name $cfg"
+    if "$bin/mmvo_replay" "$seq" --config "$cfg" --realtime --out "$stem.txt" --json "$stem.stats.json" \
+        --frames-report "$stem.frames.csv" --no-progress --log-level warn ${max_frames_args[@]+"${max_frames_args[@]}"} \
+        > "$stem.log" 2>&1; then
+      status="$(evaluate "$seq" "$stem.txt" "$stem.eval.json")"
+    elif grep -q -- "unknown option '--realtime'" "$stem.log"; then
+      status=unavailable
+      mmvo_log "WARNING: mmvo_replay has no --realtime: real-time section marked unavailable"
+    else
+      status=failed
+      mmvo_log "WARNING: real-time replay failed on $name ($cfg): see $stem.log"
+    fi
+    record realtime "$seq" "$cfg" 1 "$stem" "$status" "$stem.log"
+  done
 done
 
-# Memory: resident set over a long in-memory synthetic run (no PNGs written).
+# Memory: resident set over a long in-memory synthetic run (no PNGs written) of the default
+# configuration, whose local map is the part that grows with the run.
+memory_config=full_map
 if [ "$quick" -eq 0 ] && [ "$memory_frames" -gt 0 ]; then
-  stem="$out/runs/memory_full"
-  mmvo_log "memory: $memory_frames synthetic frames, config full (takes minutes)"
-  "$bin/mmvo_bench" --synthetic "$memory_frames" --trajectory handheld --config full --rss-every "$rss_every" \
+  stem="$out/runs/memory_$memory_config"
+  mmvo_log "memory: $memory_frames synthetic frames, config $memory_config (takes minutes)"
+  "$bin/mmvo_bench" --synthetic "$memory_frames" --trajectory handheld --config "$memory_config" --rss-every "$rss_every" \
     --json "$stem.json" --no-progress > "$stem.log" 2>&1 ||
     { mmvo_log "error: mmvo_bench memory run failed: see $stem.log"; exit 1; }
-  record memory synthetic full 1 "$stem" ok "$stem.log"
+  record memory synthetic "$memory_config" 1 "$stem" ok "$stem.log"
 fi
 
 # --- report ----------------------------------------------------------------------------------------

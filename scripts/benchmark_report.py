@@ -23,7 +23,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 PEER_LABELS = {"peer_rgbd": "OpenCV RgbdOdometry", "peer_icp": "OpenCV RgbdICPOdometry",
                "peer_orbslam2": "ORB-SLAM2, no loop closing (recorded trajectory)"}
 STAGE_ORDER = ["images", "detect.orb", "detect.gftt", "detect.censure", "detect.lsd", "describe.rbrief",
-               "describe.lbd", "sizes", "extraction", "matching", "scoring", "motion", "cme", "keyframe", "prepare", "odometry", "total"]
+               "describe.lbd", "sizes", "extraction", "matching", "scoring", "motion", "cme", "keyframe", "map", "ba", "prepare",
+               "odometry", "total"]
+# Time per frame the targets hold `full` and `full_map` to (30 Hz with headroom): mean, p95 [ms].
+FRAME_BUDGET_MS = (33.0, 50.0)
 
 
 # --- trajectories: association, Umeyama SE(3), RPE (the rules of mmvo_eval, see src/eval/) -------
@@ -473,15 +476,16 @@ def realtime_section(special):
     if all(r["status"] == "unavailable" for r in rows):
         return ["**real-time replay not available in this build** (`mmvo_replay --realtime` was rejected; "
                 f"see `{os.path.relpath(rows[0]['log'])}`)."]
-    out = ["| sequence | frames tracked | dropped frames | latency mean [ms] | p95 | max | ms/frame mean | "
-           "RPE RMSE [m/s] | ATE RMSE [m] | completeness |", "|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| sequence | configuration | frames tracked | dropped frames | latency mean [ms] | p95 | max | "
+           "ms/frame mean | RPE RMSE [m/s] | ATE RMSE [m] | completeness |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] in ("failed", "unavailable"):
-            out.append(f"| {r['sequence']} | {r['status']}: see `{os.path.relpath(r['log'])}` |" + " |" * 8)
+            out.append(f"| {r['sequence']} | {label(r['config'])} | {r['status']}: see `{os.path.relpath(r['log'])}` |"
+                       + " |" * 8)
             continue
         s, ev = r["stats"] or {}, r["eval"] or {}
         lat = s.get("latency") or {}
-        out.append(f"| {r['sequence']} | {s.get('frames', '—')} | {s.get('dropped_frames', '—')} | "
+        out.append(f"| {r['sequence']} | {label(r['config'])} | {s.get('frames', '—')} | {s.get('dropped_frames', '—')} | "
                    f"{fmt(lat.get('mean_ms'), 1)} | {fmt(lat.get('p95_ms'), 1)} | {fmt(lat.get('max_ms'), 1)} | "
                    f"{fmt(s.get('stages', {}).get('total', {}).get('mean_ms'), 1)} | "
                    f"{fmt(ev.get('rpe_trans_rmse_m'))} | {fmt(ev.get('ate_rmse_m'))} | {fmt(ev.get('completeness'), 3)} |")
@@ -512,7 +516,8 @@ def memory_section(special, plots_dir, plots_rel, meta):
     fig.savefig(os.path.join(plots_dir, "memory_rss.png"), dpi=110)
     plt.close(fig)
     total = m["stages"]["total"]
-    out = [f"`mmvo_bench --synthetic {meta.get('memory_frames')} --trajectory handheld --config full --rss-every "
+    m["record_config"] = rows[0]["config"]  # the configuration the run used, for the targets table
+    out = [f"`mmvo_bench --synthetic {meta.get('memory_frames')} --trajectory handheld --config {rows[0]['config']} --rss-every "
            f"{meta.get('rss_every')}` rendered (640×480, sensor noise) and tracked "
            f"{samples[-1]['frame']} frames in memory in {m['wall_s']:.0f} s wall ({m['wall_s'] / samples[-1]['frame'] * 1000:.0f} "
            f"ms/frame including rendering; tracking alone {total['mean_ms']:.1f} ms mean, p95 {total['p95_ms']:.1f}).", "",
@@ -527,38 +532,104 @@ def memory_section(special, plots_dir, plots_rel, meta):
     return out, m
 
 
+def realtime_configs(special):
+    """The configurations that ran with --realtime, in the order they ran."""
+    return list(dict.fromkeys(r["config"] for r in special if r["kind"] == "realtime"))
+
+
 def targets_section(entries, special, real_seqs, mem):
-    out = ["| target (issue 5) | measured here | met |", "|---|---|---|"]
+    """Issue 5's targets for `full` (the thesis system) and the local map's for `full_map`, all from the
+    measured data; a row is left out when its measurement is missing from this run."""
+    out = ["| target | measured here | met |", "|---|---|---|"]
+    budget_mean, budget_p95 = FRAME_BUDGET_MS
 
     def row(text, value, ok):
         out.append(f"| {text} | {value} | {'yes' if ok else '**no**'} |" if ok is not None else f"| {text} | {value} | — |")
 
+    def first_eval(e):
+        return e.first()["eval"] if e and e.runs and e.first()["eval"] else None
+
+    def dropped_rows(cfgs, tag):
+        for r in special:
+            if r["kind"] == "realtime" and r["config"] in cfgs and r["stats"] and "dropped_frames" in r["stats"]:
+                row(f"{tag} zero dropped frames, `{r['config']}` `--realtime` ({r['sequence']})",
+                    str(r["stats"]["dropped_frames"]), r["stats"]["dropped_frames"] == 0)
+
+    # Issue 5: `full`.
+    tag = "(issue 5)"
     for seq in real_seqs:
         full = entries.get((seq, "full"))
-        if full:
-            row(f"`full` mean ≤ 33 ms, p95 ≤ 50 ms ({seq})",
+        if full and full.totals():
+            row(f"{tag} `full` mean ≤ {budget_mean:.0f} ms, p95 ≤ {budget_p95:.0f} ms ({seq})",
                 f"{spread(full.totals())} / {spread(full.totals('p95_ms'))} ms",
-                statistics.mean(full.totals()) <= 33 and statistics.mean(full.totals("p95_ms")) <= 50)
+                statistics.mean(full.totals()) <= budget_mean and statistics.mean(full.totals("p95_ms")) <= budget_p95)
         orb = entries.get((seq, "orb"))
-        if orb:
-            row(f"`orb` mean ≤ 10 ms ({seq})", f"{spread(orb.totals())} ms", statistics.mean(orb.totals()) <= 10)
+        if orb and orb.totals():
+            row(f"{tag} `orb` mean ≤ 10 ms ({seq})", f"{spread(orb.totals())} ms", statistics.mean(orb.totals()) <= 10)
         peer = entries.get((seq, "peer_rgbd"))
-        if full and peer and peer.totals():
-            row(f"`full` time ≤ RgbdOdometry ({seq})", f"{spread(full.totals())} vs {spread(peer.totals())} ms",
+        if full and full.totals() and peer and peer.totals():
+            row(f"{tag} `full` time ≤ RgbdOdometry ({seq})", f"{spread(full.totals())} vs {spread(peer.totals())} ms",
                 statistics.mean(full.totals()) <= statistics.mean(peer.totals()))
         for p in ("peer_rgbd", "peer_icp"):
-            pe = entries.get((seq, p))
-            if full and pe and full.first()["eval"] and pe.first()["eval"]:
-                a, b = full.first()["eval"]["rpe_trans_rmse_m"], pe.first()["eval"]["rpe_trans_rmse_m"]
-                row(f"`full` RPE < {label(p)} ({seq})", f"{a:.4f} vs {b:.4f} m/s", a < b)
-    for r in special:
-        if r["kind"] == "realtime" and r["stats"] and "dropped_frames" in r["stats"]:
-            row(f"zero dropped frames, `--realtime` ({r['sequence']})", str(r["stats"]["dropped_frames"]),
-                r["stats"]["dropped_frames"] == 0)
+            a, b = first_eval(full), first_eval(entries.get((seq, p)))
+            if a and b:
+                a, b = a["rpe_trans_rmse_m"], b["rpe_trans_rmse_m"]
+                row(f"{tag} `full` RPE < {label(p)} ({seq})", f"{a:.4f} vs {b:.4f} m/s", a < b)
+    dropped_rows(("full",), tag)
     if mem:
-        row("peak RSS ≤ 300 MB over ≥ 5,000 frames",
+        cfg = mem.get("record_config") or mem.get("config") or "?"
+        row(f"{tag} peak RSS ≤ 300 MB over ≥ 5,000 frames (`{cfg}`)",
             f"{mem['memory']['peak_rss_mb']:.1f} MiB over {mem['memory']['samples'][-1]['frame']} frames",
             mem["memory"]["peak_rss_mb"] * 1.048576 <= 300 and mem["memory"]["samples"][-1]["frame"] >= 5000)
+
+    # The local map: `full_map` against `full` and the recorded ORB-SLAM2 trajectory, its time per
+    # frame, its bundle adjustment per keyframe and its real-time replay.
+    tag = "(local map)"
+    for seq in real_seqs:
+        fm = entries.get((seq, "full_map"))
+        if not fm:
+            continue
+        fm_ev, full_ev = first_eval(fm), first_eval(entries.get((seq, "full")))
+        for key, what, unit in (("ate_rmse_m", "ATE RMSE", "m"), ("rpe_trans_rmse_m", "RPE RMSE", "m/s")):
+            if fm_ev and fm_ev.get(key) is not None:
+                if full_ev and full_ev.get(key) is not None:
+                    row(f"{tag} `full_map` {what} ≤ `full` ({seq})",
+                        f"{fm_ev[key]:.4f} vs {full_ev[key]:.4f} {unit}", fm_ev[key] <= full_ev[key])
+                else:
+                    row(f"{tag} `full_map` {what} ({seq})", f"{fm_ev[key]:.4f} {unit}", None)
+        orb_ev = first_eval(entries.get((seq, "peer_orbslam2")))
+        if fm_ev and orb_ev and fm_ev.get("ate_rmse_m") is not None and orb_ev.get("ate_rmse_m") is not None:
+            row(f"{tag} `full_map` ATE ≤ ORB-SLAM2 ATE ({seq})",
+                f"{fm_ev['ate_rmse_m']:.4f} vs {orb_ev['ate_rmse_m']:.4f} m", fm_ev["ate_rmse_m"] <= orb_ev["ate_rmse_m"])
+        if fm_ev and orb_ev and fm_ev.get("rpe_trans_rmse_m") is not None and orb_ev.get("rpe_trans_rmse_m") is not None:
+            row(f"{tag} `full_map` RPE ≤ ORB-SLAM2 RPE ({seq})",
+                f"{fm_ev['rpe_trans_rmse_m']:.4f} vs {orb_ev['rpe_trans_rmse_m']:.4f} m/s",
+                fm_ev["rpe_trans_rmse_m"] <= orb_ev["rpe_trans_rmse_m"])
+        # Tracking-thread time: what the tracking thread does per frame in the pipelined and real-time
+        # arrangements (extraction runs on the other thread, bundle adjustment on its own), from the
+        # per-frame CSV of the sequential runs: total - extraction - inline BA. Beside it the whole
+        # frame without BA (one thread doing both halves).
+        track, whole = [], []
+        for r in fm.runs:
+            tot, ext, ba = (csv_column(r["frames_csv"], c) for c in ("total_ms", "extraction_ms", "ba_ms"))
+            if tot and len(tot) == len(ext) == len(ba):
+                track.append(np.array(tot) - np.array(ext) - np.array(ba))
+                whole.append(np.array(tot) - np.array(ba))
+        if track:
+            t_mean, t_p95 = [float(np.mean(t)) for t in track], [float(np.percentile(t, 95)) for t in track]
+            w_mean, w_p95 = [float(np.mean(t)) for t in whole], [float(np.percentile(t, 95)) for t in whole]
+            row(f"{tag} `full_map` tracking-thread time per frame mean ≤ 30 ms, p95 ≤ 40 ms ({seq})",
+                f"{spread(t_mean)} / {spread(t_p95)} ms (whole frame without BA: {spread(w_mean)} / {spread(w_p95)} ms)",
+                statistics.mean(t_mean) <= 30 and statistics.mean(t_p95) <= 40)
+        # Bundle adjustment per keyframe: the replay's `map` summary (every BA taken into the map).
+        maps = [(r["stats"] or {}).get("map") or {} for r in fm.runs]
+        maps = [m for m in maps if m.get("ba_runs")]
+        if maps:
+            inline = all("ba" in ((r["stats"] or {}).get("stages") or {}) for r in fm.runs if r["stats"])
+            row(f"{tag} `full_map` bundle adjustment per keyframe, mean / p95 ({seq})",
+                f"{spread([m['ba_mean_ms'] for m in maps])} / {spread([m['ba_p95_ms'] for m in maps])} ms "
+                f"({spread([m['ba_runs'] for m in maps], 0)} BAs per run{', inline' if inline else ''})", None)
+    dropped_rows([c for c in realtime_configs(special) if c != "full"], tag)
     return out
 
 
@@ -678,10 +749,13 @@ def main():
            "runs), from the replay JSON `stages`. Detectors run concurrently, so `detect.*` add up to more "
            "than `extraction`. Features per detector: `mmvo_bench` over the same frames (mean per frame).", ""]
     md += stage_table(entries, order, special, stage_seq) + [""]
-    md += ["## Real-time replay (`full`, frames fed at their recorded timestamps)", "",
-           "`mmvo_replay SEQ --config full --realtime`: a frame still waiting when the next one arrives is "
-           "dropped; latency is arrival to pose. Accuracy and completeness are over the frames that were "
-           "not dropped.", ""] + realtime_section(special) + [""]
+    rt_cfgs = [f"`{c}`" for c in realtime_configs(special)]
+    rt_names = ", ".join(rt_cfgs[:-1]) + " and " + rt_cfgs[-1] if len(rt_cfgs) > 1 else "".join(rt_cfgs)
+    md += [f"## Real-time replay ({rt_names + ', ' if rt_names else ''}frames fed at their recorded timestamps)", "",
+           f"`mmvo_replay SEQ --config CFG --realtime`{' with CFG ' + rt_names if rt_names else ''}, one row per "
+           "sequence and configuration: a frame still waiting when the next one arrives is dropped; latency is "
+           "arrival to pose. Accuracy and completeness are over the frames that were not dropped.", ""] \
+        + realtime_section(special) + [""]
     mem_lines, mem = memory_section(special, args.plots, plots_rel, meta)
     md += ["## Memory", ""] + mem_lines + [""]
     if mem:  # the targets table needs the memory result: rebuild it now that it is known

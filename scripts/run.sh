@@ -7,7 +7,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 sequence=""
-config="full"   # the tools' default, kDefaultConfigName in include/mmvo/pipeline/pipeline_config.h
+config="full_map"   # the tools' default, kDefaultConfigName in include/mmvo/pipeline/pipeline_config.h
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in

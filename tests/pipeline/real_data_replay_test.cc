@@ -1,5 +1,5 @@
 // Regression on the real TUM clips in ../shared/data (label `dataset`): the default configuration
-// (what mmvo_replay runs), `full_map` and the `orb` baseline must track every associated frame, and their error
+// (what mmvo_replay runs: full_map), `full` (the thesis system) and the `orb` baseline must track every associated frame, and their error
 // must stay within 15 % of what they measure today (RPE over 1 s and ATE, evo convention, as in
 // docs/BENCHMARKS.md). A bound moves only in the commit that re-measures it.
 #include <gtest/gtest.h>
@@ -46,14 +46,14 @@ void RunCase(const Case& c) {
               r.rpe.trans_m.rmse, r.ate_m.rmse, r.completeness->ratio, s.timings.Summary("total").mean_ms);
 }
 
-// Measured with this commit's build: orb 0.02059 / 0.02104 m/s / m (xyz RPE / ATE), 0.06237 / 0.08126 (rpy);
-// default (full) 0.01664 / 0.01538 (xyz), 0.03317 / 0.03034 (rpy). Bounds: 1.15 x, rounded up.
-TEST(RealDataReplay, DefaultTracksFr1Xyz) { RunCase({kDefaultConfigName, "tum_fr1_xyz_head", 0.0191, 0.0177}); }
-TEST(RealDataReplay, DefaultTracksFr1Rpy) { RunCase({kDefaultConfigName, "tum_fr1_rpy_head", 0.0381, 0.0349}); }
-// full_map (the local map, work in progress; not the default): 0.01702 / 0.01031 (xyz), 0.03428 /
-// 0.02839 (rpy), measured when it was merged. Bounds: 1.15 x.
-TEST(RealDataReplay, FullMapTracksFr1Xyz) { RunCase({"full_map", "tum_fr1_xyz_head", 0.0196, 0.0119}); }
-TEST(RealDataReplay, FullMapTracksFr1Rpy) { RunCase({"full_map", "tum_fr1_rpy_head", 0.0395, 0.0327}); }
+// Measured with this commit's build (bounds 1.15 x, rounded up): the default (full_map) 0.01701 /
+// 0.01030 m/s / m (xyz RPE / ATE), 0.02942 / 0.01820 (rpy); full (the thesis system, measured when
+// it was the default) 0.01664 / 0.01538 (xyz), 0.03317 / 0.03034 (rpy); orb 0.02059 / 0.02104 (xyz),
+// 0.06237 / 0.08126 (rpy).
+TEST(RealDataReplay, DefaultTracksFr1Xyz) { RunCase({kDefaultConfigName, "tum_fr1_xyz_head", 0.0196, 0.0119}); }
+TEST(RealDataReplay, DefaultTracksFr1Rpy) { RunCase({kDefaultConfigName, "tum_fr1_rpy_head", 0.0339, 0.0210}); }
+TEST(RealDataReplay, FullTracksFr1Xyz) { RunCase({"full", "tum_fr1_xyz_head", 0.0191, 0.0177}); }
+TEST(RealDataReplay, FullTracksFr1Rpy) { RunCase({"full", "tum_fr1_rpy_head", 0.0381, 0.0349}); }
 TEST(RealDataReplay, OrbTracksFr1Xyz) { RunCase({"orb", "tum_fr1_xyz_head", 0.0237, 0.0242}); }
 TEST(RealDataReplay, OrbTracksFr1Rpy) { RunCase({"orb", "tum_fr1_rpy_head", 0.0717, 0.0934}); }
 

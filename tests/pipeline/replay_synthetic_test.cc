@@ -113,10 +113,10 @@ void RunRobustnessSequence(const RobustCase& c) {
   EXPECT_LT(r.ate_m.rmse, c.max_ate_m);
 }
 
-// The default: measured 0.00617 m/s, 0.00828 m.
-TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) { RunRobustnessSequence({kDefaultConfigName, 0.0071, 0.0096}); }
-// full_map (work in progress, not the default): measured 0.00793 m/s, 0.00696 m; bounds 1.15 x.
-TEST(ReplaySynthetic, FullMapOnTheRobustnessSequence) { RunRobustnessSequence({"full_map", 0.0092, 0.0080}); }
+// The default (full_map): measured 0.00812 m/s, 0.00710 m; full (the thesis system): 0.00617 m/s,
+// 0.00828 m. Bounds 1.15 x.
+TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) { RunRobustnessSequence({kDefaultConfigName, 0.0094, 0.0082}); }
+TEST(ReplaySynthetic, FullOnTheRobustnessSequence) { RunRobustnessSequence({"full", 0.0071, 0.0096}); }
 
 TEST(ReplaySynthetic, BlackOutStartsNewOriginThenTracksAgain) {
   SyntheticOptions o;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <utility>
 
 #include "mmvo/eval/evaluate.h"
 #include "mmvo/pipeline/pipeline_config.h"
@@ -155,28 +156,38 @@ TEST(TrackerFullRobustness, BlurExposureJumpsAndBlackFramesWithoutLoss) {
   EXPECT_LT(e.rpe.trans_m.rmse, 0.016);  // measured 0.0053
 }
 
-// The default configuration's accuracy rests on CME and on the lines: on the rendered hand-held
-// sequence it must beat the same configuration without CME clearly, use line correspondences on
-// every tracked frame and stay within 15 % of what it measures today. Measured (this build):
-// default RPE(1 s) 0.00214 m/s, without CME 0.00347 m/s.
+// The thesis system's accuracy rests on CME and on the lines, and the default configuration (full
+// plus the local map, whose refinement is CME's) keeps both: on the rendered hand-held sequence
+// `full` must beat itself without CME clearly, the default must still gain from CME's frame ->
+// keyframe estimate, use line correspondences on almost every frame and stay within 15 % of what it
+// measures today. Measured (this build): full 0.00214 m/s, without CME 0.00347; the default
+// 0.00218, without CME 0.00243.
 TEST(TrackerDefaultConfiguration, CmeAndLinesCarryItsAccuracy) {
   SyntheticOptions o;
   o.frames = 150;
-  const TrackerOptions options = LoadPipelineConfig(kDefaultConfigName).tracker;
-  SyntheticSequence a(o);
-  const std::vector<FrameResult> with = TrackAll(a, options);
-  TrackerOptions no_cme = options;
-  no_cme.cme.enabled = false;
-  SyntheticSequence b(o);
-  const std::vector<FrameResult> without = TrackAll(b, no_cme);
-  int frames_with_lines = 0;
-  for (const FrameResult& f : with) frames_with_lines += f.num_line_correspondences >= 10 ? 1 : 0;
-  const double rpe = Evaluate(a, with).rpe.trans_m.rmse, rpe_no_cme = Evaluate(b, without).rpe.trans_m.rmse;
-  std::printf("default: RPE(1 s) %.5f m/s; without CME %.5f m/s; %d of 150 frames with >= 10 line correspondences\n",
-              rpe, rpe_no_cme, frames_with_lines);
-  EXPECT_GE(frames_with_lines, 140) << "the default configuration must extract, match and use lines";
-  EXPECT_LT(rpe, 0.75 * rpe_no_cme) << "CME must carry the default configuration's accuracy";
-  EXPECT_LT(rpe, 0.0025);
+  const auto rpe_with_and_without_cme = [&](const TrackerOptions& options, int* frames_with_lines) {
+    SyntheticSequence a(o);
+    const std::vector<FrameResult> with = TrackAll(a, options);
+    TrackerOptions no_cme = options;
+    no_cme.cme.enabled = false;
+    SyntheticSequence b(o);
+    const std::vector<FrameResult> without = TrackAll(b, no_cme);
+    *frames_with_lines = 0;
+    for (const FrameResult& f : with) *frames_with_lines += f.num_line_correspondences >= 10 ? 1 : 0;
+    return std::make_pair(Evaluate(a, with).rpe.trans_m.rmse, Evaluate(b, without).rpe.trans_m.rmse);
+  };
+  int full_lines = 0, default_lines = 0;
+  const auto [full, full_no_cme] = rpe_with_and_without_cme(LoadPipelineConfig("full").tracker, &full_lines);
+  const auto [dflt, dflt_no_cme] = rpe_with_and_without_cme(LoadPipelineConfig(kDefaultConfigName).tracker, &default_lines);
+  std::printf("full: RPE(1 s) %.5f m/s, without CME %.5f; default (%s): %.5f, without CME %.5f; %d of 150 frames "
+              "with >= 10 line correspondences\n", full, full_no_cme, kDefaultConfigName, dflt, dflt_no_cme,
+              default_lines);
+  EXPECT_LT(full, 0.75 * full_no_cme) << "CME must carry the thesis system's accuracy";
+  EXPECT_LT(dflt, 0.95 * dflt_no_cme) << "the default must still gain from CME's frame -> keyframe estimate";
+  EXPECT_GE(full_lines, 140);
+  EXPECT_GE(default_lines, 140) << "the default configuration must extract, match and use lines";
+  EXPECT_LT(full, 0.0025);
+  EXPECT_LT(dflt, 0.0026);
 }
 
 // The two-stage selector (SPEC §7) chooses its keyframe a posteriori: when the frame it picks is
@@ -187,7 +198,9 @@ TEST(TrackerTwoStage, PastCandidateBecomesTheKeyframe) {
   o.frames = 200;
   o.trajectory.speed_scale = 1.5;
   SyntheticSequence seq(o);
-  TrackerOptions options = LoadPipelineConfig(kDefaultConfigName).tracker;
+  // `full`: without a local map the chosen frame keeps exactly the pose it was given (with one,
+  // bundle adjustment refines it).
+  TrackerOptions options = LoadPipelineConfig("full").tracker;
   options.keyframe.selector = "two_stage";
   const std::vector<FrameResult> r = TrackAll(seq, options);
   int past_choices = 0;

@@ -12,7 +12,7 @@ namespace mmvo {
 
 // The configuration the tools (mmvo_replay, mmvo_bench, mmvo_peer, scripts/run.sh) use when none is
 // named; the regression tests track it.
-inline constexpr const char kDefaultConfigName[] = "full";
+inline constexpr const char kDefaultConfigName[] = "full_map";
 
 struct PipelineConfig {
   std::string name = "orb";        // configuration name (informational)
