@@ -75,8 +75,7 @@ tracker:
     nearby_distance_m: 0.5
     nearby_angle_deg: 30.0
     # Duplicates of a new keyframe's landmarks are searched in its 2 most covisible keyframes and
-    # the previous one (6 and 10: not better on either clip or the rendered sequences, ~3 ms more
-    # per keyframe; docs/BENCHMARKS.md notes).
+    # the previous one: ~0.7 ms a keyframe each (6 and 10: experiments fuse_6, fuse_10).
     fuse_keyframes: 2
     min_matches: 30
     search:
