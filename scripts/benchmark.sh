@@ -309,6 +309,7 @@ meta="$out/meta.tsv"
   printf 'command\t%s\n' "$command_line"
   printf 'date\t%s\n' "$(date -u -d "@$start_epoch" '+%Y-%m-%d %H:%M UTC')"
   printf 'start_epoch\t%s\n' "$start_epoch"
+  printf 'runs_end_epoch\t%s\n' "$(date +%s)"   # the report can be regenerated later from this folder
   printf 'commit\t%s\n' "$(git -C "$MMVO_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
   printf 'dirty\t%s\n' "$(git -C "$MMVO_ROOT" status --porcelain 2>/dev/null | wc -l)"
   printf 'cpu\t%s\n' "$(lscpu | sed -n 's/^Model name: *//p' | head -1)"

@@ -722,7 +722,7 @@ def main():
                   if meta.get("peer_status") != "ok" else ""), ""]
     md += ["## Run", ""] + machine_section(meta, all_rows)
     md += [f"- wall time of the whole benchmark (build check to report): "
-           f"{(time.time() - float(meta['start_epoch'])) / 60:.1f} min", ""]
+           f"{(float(meta.get('runs_end_epoch', time.time())) - float(meta['start_epoch'])) / 60:.1f} min", ""]
     md += ["Accuracy: RPE is the translational relative pose error over Δ = 1 s (evo convention, "
            "`mmvo_eval --delta 1s`), in m per second of motion; rotational RPE in ° per 1 s; ATE after "
            "Umeyama SE(3) alignment per coordinate origin; completeness = estimated poses / frames with "
