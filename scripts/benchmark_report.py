@@ -577,7 +577,7 @@ def targets_section(entries, special, real_seqs, mem):
                 row(f"{tag} `full` RPE < {label(p)} ({seq})", f"{a:.4f} vs {b:.4f} m/s", a < b)
     dropped_rows(("full",), tag)
     if mem:
-        cfg = mem.get("record_config") or mem.get("config") or "?"
+        cfg = mem["record_config"]
         row(f"{tag} peak RSS ≤ 300 MB over ≥ 5,000 frames (`{cfg}`)",
             f"{mem['memory']['peak_rss_mb']:.1f} MiB over {mem['memory']['samples'][-1]['frame']} frames",
             mem["memory"]["peak_rss_mb"] * 1.048576 <= 300 and mem["memory"]["samples"][-1]["frame"] >= 5000)
@@ -589,22 +589,17 @@ def targets_section(entries, special, real_seqs, mem):
         fm = entries.get((seq, "full_map"))
         if not fm:
             continue
-        fm_ev, full_ev = first_eval(fm), first_eval(entries.get((seq, "full")))
-        for key, what, unit in (("ate_rmse_m", "ATE RMSE", "m"), ("rpe_trans_rmse_m", "RPE RMSE", "m/s")):
-            if fm_ev and fm_ev.get(key) is not None:
-                if full_ev and full_ev.get(key) is not None:
-                    row(f"{tag} `full_map` {what} ≤ `full` ({seq})",
-                        f"{fm_ev[key]:.4f} vs {full_ev[key]:.4f} {unit}", fm_ev[key] <= full_ev[key])
-                else:
+        fm_ev = first_eval(fm)
+        for ref, ref_label in (("full", "`full`"), ("peer_orbslam2", "ORB-SLAM2")):
+            ref_ev = first_eval(entries.get((seq, ref)))
+            for key, what, unit in (("ate_rmse_m", "ATE RMSE", "m"), ("rpe_trans_rmse_m", "RPE RMSE", "m/s")):
+                if not fm_ev or fm_ev.get(key) is None:
+                    continue
+                if ref_ev and ref_ev.get(key) is not None:
+                    row(f"{tag} `full_map` {what} ≤ {ref_label} ({seq})",
+                        f"{fm_ev[key]:.4f} vs {ref_ev[key]:.4f} {unit}", fm_ev[key] <= ref_ev[key])
+                elif ref == "full":
                     row(f"{tag} `full_map` {what} ({seq})", f"{fm_ev[key]:.4f} {unit}", None)
-        orb_ev = first_eval(entries.get((seq, "peer_orbslam2")))
-        if fm_ev and orb_ev and fm_ev.get("ate_rmse_m") is not None and orb_ev.get("ate_rmse_m") is not None:
-            row(f"{tag} `full_map` ATE ≤ ORB-SLAM2 ATE ({seq})",
-                f"{fm_ev['ate_rmse_m']:.4f} vs {orb_ev['ate_rmse_m']:.4f} m", fm_ev["ate_rmse_m"] <= orb_ev["ate_rmse_m"])
-        if fm_ev and orb_ev and fm_ev.get("rpe_trans_rmse_m") is not None and orb_ev.get("rpe_trans_rmse_m") is not None:
-            row(f"{tag} `full_map` RPE ≤ ORB-SLAM2 RPE ({seq})",
-                f"{fm_ev['rpe_trans_rmse_m']:.4f} vs {orb_ev['rpe_trans_rmse_m']:.4f} m/s",
-                fm_ev["rpe_trans_rmse_m"] <= orb_ev["rpe_trans_rmse_m"])
         # Tracking-thread time: what the tracking thread does per frame in the pipelined and real-time
         # arrangements (extraction runs on the other thread, bundle adjustment on its own), from the
         # per-frame CSV of the sequential runs: total - extraction - inline BA. Beside it the whole

@@ -205,9 +205,7 @@ bool LocalMapper::Track(const MapTrackingInput& input, MapTrackingReport* report
     window_reference_ = input.reference_keyframe;
     window_revision_ = map_.revision();
   }
-  MapTrackingInput in = input;
-  in.window = &window_;
-  const bool ok = TrackLocalMap(map_, in, camera_, cme_, report);
+  const bool ok = TrackLocalMap(map_, window_, input, camera_, cme_, report);
   map_.MarkVisible(report->in_view);
   if (ok) map_.MarkFound(report->inliers);
   return ok;

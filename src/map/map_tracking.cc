@@ -36,13 +36,10 @@ bool Refine(const CmeOptions& cme, double gate_px, const CmeInput& all, const Pi
 
 }  // namespace
 
-bool TrackLocalMap(const LocalMap& map, const MapTrackingInput& in, const PinholeCamera& camera,
-                   const CmeOptions& cme, MapTrackingReport* r) {
+bool TrackLocalMap(const LocalMap& map, const LocalWindow& window, const MapTrackingInput& in,
+                   const PinholeCamera& camera, const CmeOptions& cme, MapTrackingReport* r) {
   *r = MapTrackingReport{};
   r->T_origin_cam = in.T_origin_cam;
-  LocalWindow computed;
-  if (in.window == nullptr) computed = map.Window(in.reference_keyframe);
-  const LocalWindow& window = in.window != nullptr ? *in.window : computed;
   r->num_local_keyframes = static_cast<int>(window.keyframes.size());
   const std::vector<const Landmark*>& landmarks = window.landmarks;
   r->num_local_landmarks = static_cast<int>(landmarks.size());

@@ -24,9 +24,6 @@ struct MapTrackingInput {
   Isometry3 T_origin_cam = Isometry3::Identity(); // the frame -> keyframe estimate
   PoseCovariance covariance = PoseCovariance::Zero();  // of T_cam_origin's left perturbation (CME's)
   int reference_keyframe = -1;
-  // The reference keyframe's local window when the caller keeps it (LocalMap::Window of the map's
-  // current revision); null: computed here.
-  const LocalWindow* window = nullptr;
 };
 
 struct MapTrackingReport {
@@ -42,7 +39,9 @@ struct MapTrackingReport {
 };
 
 // Returns report->success; the refinement needs MapOptions::min_matches inlier points.
-bool TrackLocalMap(const LocalMap& map, const MapTrackingInput& input, const PinholeCamera& camera,
-                   const CmeOptions& cme, MapTrackingReport* report);
+// `window`: map.Window(input.reference_keyframe) at the map's current revision (a caller may keep
+// it between frames while the revision does not change).
+bool TrackLocalMap(const LocalMap& map, const LocalWindow& window, const MapTrackingInput& input,
+                   const PinholeCamera& camera, const CmeOptions& cme, MapTrackingReport* report);
 
 }  // namespace mmvo
