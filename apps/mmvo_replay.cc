@@ -1,5 +1,7 @@
 // mmvo_replay: runs the tracker over a recorded sequence (TUM RGB-D or IndoorMCD folder) and writes
 // the trajectory, a per-frame report and a JSON summary. The logic lives in libmmvo (pipeline/).
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +15,31 @@
 #include "mmvo/pipeline/session.h"
 
 namespace {
+
+// SIGINT / SIGTERM: the replay stops at the next frame boundary and completes its outputs; a
+// second signal ends the process at once (the default action).
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from a signal handler");
+
+extern "C" void OnSignal(int sig) {
+  if (g_stop.load()) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+void InstallSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 constexpr const char* kUsage =
     "usage: mmvo_replay SEQUENCE_DIR [--config NAME|FILE] [--set KEY=VALUE]... [--camera FILE|NAME] [--out TRAJ.txt]\n"
@@ -87,10 +114,17 @@ int main(int argc, char** argv) {
     options.realtime_speed = args.speed;
     options.realtime_read_ahead = args.read_ahead;
     options.keyframes_path = args.keyframes;
+    options.stop = &g_stop;
+    InstallSignalHandlers();
     const mmvo::ReplaySummary summary = mmvo::RunReplay(*session.reader, tracker, options);
     std::cout << mmvo::ReplaySummaryText(summary);
     args.PrintOutputs();
     if (!args.keyframes.empty()) std::cout << "keyframes: " << args.keyframes << "\n";
+    if (summary.interrupted) {
+      std::cerr << "mmvo_replay: interrupted by signal " << static_cast<int>(g_signal) << " after " << summary.frames
+                << " frames; the outputs hold them\n";
+      return 128 + static_cast<int>(g_signal);
+    }
     return 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_replay: error: " << e.what() << "\n";

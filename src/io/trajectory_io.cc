@@ -1,6 +1,8 @@
 #include "mmvo/io/trajectory_io.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <sstream>
 
@@ -34,16 +36,17 @@ std::string FormatTumLine(const StampedPose& pose) {
 
 TumTrajectoryWriter::TumTrajectoryWriter(const std::string& path, const std::string& header_comment)
     : path_(path), out_(path) {
-  if (!out_) throw IoError(path, 0, "cannot open trajectory file for writing");
+  if (!out_) throw IoError(path, 0, std::string("cannot open trajectory file for writing: ") + std::strerror(errno));
   if (!header_comment.empty()) out_ << "# " << header_comment << "\n";
   out_ << "# timestamp tx ty tz qx qy qz qw\n";
   out_.flush();
+  if (!out_) throw IoError(path, 0, "write failed (disk full?)");
 }
 
 void TumTrajectoryWriter::Write(const StampedPose& pose) {
   out_ << FormatTumLine(pose) << "\n";
   out_.flush();
-  if (!out_) throw IoError(path_, 0, "write failed");
+  if (!out_) throw IoError(path_, 0, "write failed (disk full?)");
 }
 
 void TumTrajectoryWriter::WriteComment(const std::string& text) {
@@ -53,7 +56,7 @@ void TumTrajectoryWriter::WriteComment(const std::string& text) {
   }
   out_ << "# " << line << "\n";
   out_.flush();
-  if (!out_) throw IoError(path_, 0, "write failed");
+  if (!out_) throw IoError(path_, 0, "write failed (disk full?)");
 }
 
 void WriteTumTrajectory(const std::string& path, const Trajectory& trajectory) {

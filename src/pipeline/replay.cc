@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "mmvo/core/error.h"
@@ -35,8 +36,7 @@ void Count(const FrameResult& r, ReplaySummary* s) {
   if (r.ba_applied) s->map.Add("ba_solve", r.ba_solve_ms);
 }
 
-void WriteKeyframes(const std::string& path, const std::vector<KeyframePose>& keyframes) {
-  TumTrajectoryWriter out(path, "keyframe poses at the end of the run (T_origin_kf; '# origin N' starts an origin)");
+void WriteKeyframes(TumTrajectoryWriter& out, const std::vector<KeyframePose>& keyframes) {
   int origin = -1;
   for (const KeyframePose& k : keyframes) {
     if (k.origin_id != origin) {
@@ -47,8 +47,8 @@ void WriteKeyframes(const std::string& path, const std::vector<KeyframePose>& ke
   }
 }
 
-void WriteJsonIfWanted(const ReplayOptions& options, const ReplaySummary& summary) {
-  if (!options.json_path.empty()) WriteTextFile(options.json_path, ReplaySummaryJson(summary));
+void WriteJsonIfWanted(std::optional<TextFileOutput>& json, const ReplaySummary& summary) {
+  if (json) json->Write(ReplaySummaryJson(summary));
 }
 
 }  // namespace
@@ -92,6 +92,14 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
   summary.sequence_frames = reader.NumFrames();
   const int total = options.max_frames > 0 ? std::min(options.max_frames, reader.NumFrames()) : reader.NumFrames();
 
+  // Every output is opened before the first frame: a path that cannot be written fails now.
+  std::optional<TextFileOutput> json;
+  if (!options.json_path.empty()) json.emplace(options.json_path);
+  std::optional<TumTrajectoryWriter> keyframes_out;
+  if (!options.keyframes_path.empty()) {
+    keyframes_out.emplace(options.keyframes_path,
+                          "keyframe poses at the end of the run (T_origin_kf; '# origin N' starts an origin)");
+  }
   // The header does not name the mode: the trajectories of the modes compare byte for byte.
   ReplayOutputs outputs(options.trajectory_path, options.frames_path,
                         "mmvo_replay " + reader.Name() + " config=" + options.config_name +
@@ -104,6 +112,11 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
   std::unique_ptr<FrameSource> source = MakeFrameSource(options, reader, tracker, total);
   ReplayItem item;
   while (source->Next(&item)) {
+    if (options.stop != nullptr && options.stop->load()) {
+      summary.interrupted = true;  // at a frame boundary: this frame is neither tracked nor written
+      log->warn("interrupted: stopping after {} frames", summary.frames);
+      break;
+    }
     char extra[96] = "";
     if (item.kind == ReplayItem::Kind::kCorrupt) {
       ++summary.corrupt_frames;
@@ -111,7 +124,7 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
       if (options.stop_on_corrupt) {
         source.reset();
         summary.wall_s = wall.ElapsedMs() / 1000.0;
-        WriteJsonIfWanted(options, summary);
+        WriteJsonIfWanted(json, summary);
         throw FrameError(item.error + " (stopping: dataset.on_corrupt_frame is 'stop')");
       }
       log->warn("skipping corrupt frame: {}", item.error);
@@ -142,11 +155,11 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
     log->info("realtime: {} of {} frames dropped (the pipeline was still busy when a newer frame arrived)",
               summary.dropped_frames, summary.frames + summary.dropped_frames);
   }
-  if (!options.keyframes_path.empty()) {
+  if (keyframes_out) {
     tracker.FinishMapping();
-    WriteKeyframes(options.keyframes_path, tracker.KeyframePoses());
+    WriteKeyframes(*keyframes_out, tracker.KeyframePoses());
   }
-  WriteJsonIfWanted(options, summary);
+  WriteJsonIfWanted(json, summary);
   return summary;
 }
 
@@ -156,6 +169,7 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   w.Key("sequence").Value(s.sequence);
   w.Key("config").Value(s.config);
   w.Key("mode").Value(s.mode);
+  w.Key("interrupted").Value(s.interrupted);
   w.Key("frames").Value(s.frames);
   w.Key("sequence_frames").Value(s.sequence_frames);
   w.Key("tracked_frames").Value(s.tracked_frames);
@@ -201,6 +215,7 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
      << " keyframes, " << s.corrupt_frames << " corrupt frames skipped, " << s.dropped_frames
      << " dropped";
   if (s.late_arrivals > 0) os << " (" << s.late_arrivals << " late arrivals)";
+  if (s.interrupted) os << " — interrupted";
   os << "\n";
   char buf[160];
   std::snprintf(buf, sizeof(buf), "time per frame: mean %.1f ms, p95 %.1f ms, max %.1f ms (wall %.1f s)\n", t.mean_ms,

@@ -1,6 +1,8 @@
 #include "pipeline/replay_outputs.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include "mmvo/core/error.h"
 
@@ -17,11 +19,14 @@ ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::stri
     : trajectory_(trajectory_path, header), frames_path_(frames_path) {
   if (frames_path.empty()) return;
   frames_.open(frames_path);
-  if (!frames_) throw IoError(frames_path, 0, "cannot open per-frame report for writing");
+  if (!frames_) {
+    throw IoError(frames_path, 0, std::string("cannot open per-frame report for writing: ") + std::strerror(errno));
+  }
   frames_ << "index,timestamp,state,origin,keyframe,is_keyframe,new_keyframe,new_origin,loss_event,features,matches,"
              "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches";
   for (const char* s : kStages) frames_ << "," << s << "_ms";
   frames_ << "\n";
+  Flush();
 }
 
 void ReplayOutputs::Write(const FrameResult& r) {
@@ -51,7 +56,12 @@ void ReplayOutputs::Write(const FrameResult& r) {
     frames_ << v;
   }
   frames_ << "\n";
+  Flush();
+}
+
+void ReplayOutputs::Flush() {
   frames_.flush();
+  if (!frames_) throw IoError(frames_path_, 0, "write failed (disk full?)");
 }
 
 void ReplayOutputs::NoteCorrupt(int index, double timestamp_s, const std::string& error) {
@@ -67,7 +77,7 @@ void ReplayOutputs::WriteUntrackedLine(int index, double timestamp_s, const char
   char head[64];
   std::snprintf(head, sizeof(head), "%d,%.6f,%s", index, timestamp_s, state);
   frames_ << head << std::string(kMeasuredColumns + sizeof(kStages) / sizeof(kStages[0]), ',') << "\n";
-  frames_.flush();
+  Flush();
 }
 
 }  // namespace mmvo

@@ -21,6 +21,7 @@ class ReplayOutputs {
 
  private:
   void WriteUntrackedLine(int index, double timestamp_s, const char* state);
+  void Flush();  // throws IoError when the report could not be written
 
   TumTrajectoryWriter trajectory_;
   std::string frames_path_;

@@ -5,3 +5,4 @@ mmvo_add_test(pipeline real_data_replay_test.cc LABELS dataset SKIPPABLE TIMEOUT
 mmvo_add_test(pipeline replay_synthetic_test.cc)
 mmvo_add_test(pipeline benchmark_test.cc)
 mmvo_add_test(pipeline replay_modes_test.cc LABELS synth)
+mmvo_add_test(pipeline replay_interruption_test.cc LABELS synth)

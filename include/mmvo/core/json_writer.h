@@ -8,6 +8,7 @@
 //   std::string text = w.str();
 #pragma once
 
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,7 +41,22 @@ class JsonWriter {
 // Escapes a string for JSON (quotes included).
 std::string JsonQuote(const std::string& s);
 
-// Writes `text` to `path` atomically enough for reports (write then rename); throws IoError.
+// Writes `text` to `path` atomically enough for reports (write then rename; a path that exists and
+// is not a regular file, such as a device, is written directly); throws IoError naming the path.
 void WriteTextFile(const std::string& path, const std::string& text);
+
+// An output file opened (created, truncated) when constructed, so that a path that cannot be
+// written fails before the work whose result it will hold; Write writes and flushes. Both throw
+// IoError naming the path and the system's reason.
+class TextFileOutput {
+ public:
+  explicit TextFileOutput(const std::string& path);
+  void Write(const std::string& text);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
 
 }  // namespace mmvo

@@ -23,6 +23,7 @@
 // outputs written so far stay written.
 #pragma once
 
+#include <atomic>
 #include <string>
 
 #include "mmvo/core/timing.h"
@@ -53,6 +54,10 @@ struct ReplayOptions {
   // frames: the default keeps PNG decoding (~10 ms of CPU a frame here) out of clips of up to 256
   // frames, such as the TUM heads; a small value measures with the decoder competing for the cores.
   int realtime_read_ahead = 256;
+  // When set (from another thread or a signal handler), the replay stops at the next frame
+  // boundary: every output is completed with what was tracked so far and the summary says
+  // `interrupted` (null = run to the end).
+  const std::atomic<bool>* stop = nullptr;
 
   void Validate() const;           // throws ConfigError naming the option
 };
@@ -73,6 +78,7 @@ struct ReplaySummary {
   int dropped_frames = 0;          // realtime: frames replaced in the mailbox before extraction took them
   int late_arrivals = 0;           // realtime: frames the replay's decoder had ready only after their
                                    // arrival time (the replay machine was behind, not the pipeline)
+  bool interrupted = false;        // ReplayOptions::stop ended the run before the last frame
   double wall_s = 0.0;
   StageTimings timings;            // per stage, milliseconds per frame
   StageTimings latency;            // stage "latency": arrival to pose, milliseconds per tracked frame
@@ -81,12 +87,14 @@ struct ReplaySummary {
   StageTimings map;
 };
 
-// Runs the whole sequence (or max_frames) in options.mode. A corrupt frame is logged and skipped,
+// Runs the whole sequence (or max_frames) in options.mode. Every output file is opened before the
+// first frame (IoError naming a path that cannot be written); a write failure during the run is an
+// IoError naming the file. A corrupt frame is logged and skipped,
 // or — with stop_on_corrupt — ends the run with a FrameError after the outputs so far are written.
 // frames + corrupt_frames + dropped_frames = frames visited.
 ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOptions& options);
 
-// The summary as JSON: mode, frames, tracked_frames, lost_events, ..., dropped_frames and
+// The summary as JSON: mode, interrupted, frames, tracked_frames, lost_events, ..., dropped_frames and
 // `map` ({"matches_mean", "matches_min", "ba_runs", "ba_mean_ms", "ba_p95_ms", "ba_max_ms"}, only
 // with a local map),
 // late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
