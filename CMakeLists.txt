@@ -11,6 +11,29 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(MMVO_BUILD_TESTS "Build the test suite" ON)
 option(MMVO_BUILD_APPS "Build the command-line tools" ON)
+# Sanitizer variants (./scripts/check.sh builds them next to the Release build):
+#   address: AddressSanitizer + UndefinedBehaviorSanitizer (any undefined behaviour aborts);
+#   thread:  ThreadSanitizer.
+set(MMVO_SANITIZE "" CACHE STRING "'' (none), 'address' (ASan + UBSan) or 'thread' (TSan)")
+option(MMVO_BUILD_FUZZERS "Build the libFuzzer targets tests/fuzz (clang)" OFF)
+if(MMVO_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(MMVO_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT MMVO_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "MMVO_SANITIZE: unknown value '${MMVO_SANITIZE}' (address, thread or empty)")
+endif()
+if(MMVO_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MMVO_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(NOT MMVO_BUILD_TESTS)
+    message(FATAL_ERROR "MMVO_BUILD_FUZZERS needs MMVO_BUILD_TESTS (the targets live in tests/fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer; the binaries link -fsanitize=fuzzer
+endif()
 
 include(GNUInstallDirs)
 

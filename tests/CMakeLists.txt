@@ -32,6 +32,9 @@ function(mmvo_add_test module file)
   if(ARG_TIMEOUT)
     set(timeout ${ARG_TIMEOUT})
   endif()
+  if(MMVO_SANITIZE)
+    math(EXPR timeout "${timeout} * 10")  # sanitizer builds run several times slower
+  endif()
   set(skip_regex "\\[  SKIPPED \\]")
   if(ARG_DATASET_CASES)
     add_test(NAME ${module}/${name} COMMAND ${target} --gtest_filter=-${ARG_DATASET_CASES}
@@ -49,7 +52,7 @@ function(mmvo_add_test module file)
   endif()
 endfunction()
 
-foreach(module core config io eval synth features fef2 tracking map baseline pipeline)
+foreach(module core config io eval synth features fef2 tracking map baseline pipeline fuzz)
   add_subdirectory(${module})
 endforeach()
 

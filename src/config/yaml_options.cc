@@ -105,7 +105,12 @@ class YamlReader final : public OptionVisitor {
 
   void RejectUnknown() const {
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {  // `? [a, b]: 1` or `{x: 1}: 2`: YAML allows it, options never
+        throw ConfigError(source_ + ":" + std::to_string(kv.first.Mark().line + 1) + ": " +
+                          (prefix_.empty() ? std::string() : prefix_ + ": ") +
+                          "a key must be a plain name, not a list or a map");
+      }
+      const std::string k = kv.first.Scalar();
       if (!used_.count(k)) {
         throw ConfigError(source_ + ": unknown key '" + KeyPath(prefix_, k.c_str()) + "'" +
                           (known_.empty() ? "" : " (known here: " + Join(known_) + ")"));

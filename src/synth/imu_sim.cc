@@ -8,6 +8,18 @@
 
 namespace mmvo {
 
+namespace {
+
+template <typename Normal, typename Rng>
+Vec3 NormalVec3(Normal& normal, Rng& rng) {
+  const double z = normal(rng);
+  const double y = normal(rng);
+  const double x = normal(rng);
+  return Vec3(x, y, z);
+}
+
+}  // namespace
+
 void ImuSimOptions::Visit(OptionVisitor& v) {
   v.Field("enabled", &enabled, "simulate an IMU");
   v.Field("rate_hz", &rate_hz, "IMU sample rate [Hz]", Range::Closed(10.0, 2000.0));
@@ -55,8 +67,10 @@ ImuSamples SimulateImu(const SyntheticTrajectory& trajectory, double t_begin_s, 
     const double t = t_begin_s + std::round(k * 1e6 / options.rate_hz) * 1e-6;
     ImuSample s = IdealImuSample(trajectory, t);
     if (options.noise) {
-      const Vec3 ng(normal(rng), normal(rng), normal(rng));
-      const Vec3 na(normal(rng), normal(rng), normal(rng));
+      // One draw per statement, z first: the same numbers with every compiler (argument order
+      // is unspecified), in the order GCC gave the sequences made before.
+      const Vec3 ng = NormalVec3(normal, rng);
+      const Vec3 na = NormalVec3(normal, rng);
       s.gyro_rad_s += options.GyroBias() + gyro_sigma * ng;
       s.accel_m_s2 += options.AccelBias() + accel_sigma * na;
     }

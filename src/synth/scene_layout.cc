@@ -35,9 +35,35 @@ class RoomBuilder {
   }
   void AddDecal(int face, const Decal& d) { data_->room_decals[face].push_back(d); }
 
-  Color WoodColor() { return Hsv(Rand(0.05f, 0.1f), Rand(0.45f, 0.7f), Rand(0.4f, 0.62f)); }
-  Color PaintColor() { return Hsv(Rand(), Rand(0.25f, 0.6f), Rand(0.5f, 0.85f)); }
-  Color Accent() { return Hsv(Rand(), Rand(0.45f, 0.8f), Rand(0.3f, 0.65f)); }
+  // Several draws for one call are made one statement each, so that a seed gives the same scene
+  // with every compiler (the order of a call's arguments is unspecified in C++). The order is the
+  // one GCC gave the argument lists the scenes were first made with: the last argument first.
+  Color RandHsv(float h0, float h1, float s0, float s1, float v0, float v1) {
+    const float v = Rand(v0, v1);
+    const float s = Rand(s0, s1);
+    const float h = Rand(h0, h1);
+    return Hsv(h, s, v);
+  }
+  Color WoodColor() { return RandHsv(0.05f, 0.1f, 0.45f, 0.7f, 0.4f, 0.62f); }
+  Color PaintColor() {
+    const float v = Rand(0.5f, 0.85f);
+    const float s = Rand(0.25f, 0.6f);
+    return Hsv(Rand(), s, v);
+  }
+  Color Accent() {
+    const float v = Rand(0.3f, 0.65f);
+    const float s = Rand(0.45f, 0.8f);
+    return Hsv(Rand(), s, v);
+  }
+  // A material of a random colour and a random accent (the accent drawn first, as above).
+  int Wood(Pattern pattern) {
+    const Color accent = Accent();
+    return AddMaterial(pattern, WoodColor(), accent);
+  }
+  int Paint(Pattern pattern) {
+    const Color accent = Accent();
+    return AddMaterial(pattern, PaintColor(), accent);
+  }
 
   void Build();
 
@@ -58,10 +84,13 @@ void RoomBuilder::Shell() {
   const float hue = Rand();
   const int wallpaper_wall = static_cast<int>(Rand() * 4);
   for (int face = 0; face < 4; ++face) {
-    const Color base = Hsv(hue + Rand(-0.08f, 0.08f), Rand(0.1f, 0.3f), Rand(0.7f, 0.85f));
+    const float v = Rand(0.7f, 0.85f);
+    const float sat = Rand(0.1f, 0.3f);
+    const Color base = Hsv(hue + Rand(-0.08f, 0.08f), sat, v);
     const bool paper = face == wallpaper_wall;
-    data_->room_material[face] = AddMaterial(paper ? Pattern::kWallpaper : Pattern::kPlaster, base,
-                                             Accent(), Rand(0.1f, 0.2f));
+    const float scale = Rand(0.1f, 0.2f);
+    const Color accent = Accent();
+    data_->room_material[face] = AddMaterial(paper ? Pattern::kWallpaper : Pattern::kPlaster, base, accent, scale);
     const float length = face < 2 ? Scene::kRoomY : Scene::kRoomX;
     // Baseboard and, on the papered wall, a rail: long straight edges along every wall.
     Decal board;
@@ -70,7 +99,8 @@ void RoomBuilder::Shell() {
     board.v0 = 0.0f;
     board.v1 = 0.08f;
     board.frame_m = 0.006f;
-    board.fill = material(AddMaterial(Pattern::kWood, WoodColor() * 0.7f, Accent()));
+    const Color board_accent = Accent();
+    board.fill = material(AddMaterial(Pattern::kWood, WoodColor() * 0.7f, board_accent));
     AddDecal(face, board);
     if (paper) {
       Decal rail = board;
@@ -80,10 +110,14 @@ void RoomBuilder::Shell() {
     }
   }
   data_->room_material[4] =
-      AddMaterial(Pattern::kTiles, Hsv(Rand(0.04f, 0.14f), Rand(0.15f, 0.35f), Rand(0.5f, 0.65f)),
-                  Accent(), Rand(0.4f, 0.6f));
+      [&] {
+        const float scale = Rand(0.4f, 0.6f);
+        const Color accent = Accent();
+        return AddMaterial(Pattern::kTiles, RandHsv(0.04f, 0.14f, 0.15f, 0.35f, 0.5f, 0.65f), accent, scale);
+      }();
+  const Color ceiling_accent = Accent();
   data_->room_material[5] = AddMaterial(
-      Pattern::kCeiling, Color(0.86f, 0.87f, 0.88f) * Rand(0.93f, 1.0f), Accent(), 0.6f);
+      Pattern::kCeiling, Color(0.86f, 0.87f, 0.88f) * Rand(0.93f, 1.0f), ceiling_accent, 0.6f);
   for (float x0 : {1.8f, 3.6f}) {
     Decal light;
     light.u0 = x0;
@@ -102,12 +136,14 @@ void RoomBuilder::Shell() {
   rug.v1 = 3.0f;
   rug.frame_m = 0.07f;
   rug.frame_color = Accent();
-  rug.fill = material(AddMaterial(Pattern::kWallpaper, PaintColor(), Accent(), Rand(0.08f, 0.16f)));
+  const float rug_scale = Rand(0.08f, 0.16f);
+  const Color rug_accent = Accent();
+  rug.fill = material(AddMaterial(Pattern::kWallpaper, PaintColor(), rug_accent, rug_scale));
   AddDecal(4, rug);
 }
 
 void RoomBuilder::Shelf() {
-  const int wood = AddMaterial(Pattern::kWood, WoodColor(), Accent());
+  const int wood = Wood(Pattern::kWood);
   const double y0 = 1.0, y1 = 2.2, depth = 0.35, height = 2.0;
   AddBox({0, y0, 0}, {0.012, y1, height}, wood);
   AddBox({0, y0, 0}, {depth, y0 + 0.02, height}, wood);
@@ -123,8 +159,12 @@ void RoomBuilder::Shelf() {
       if (y + w > y1 - 0.025) break;
       const double h = Rand(0.18f, 0.33f), d = Rand(0.16f, 0.27f);
       const int book =
-          AddMaterial(Pattern::kBook, Hsv(Rand(), Rand(0.55f, 0.9f), Rand(0.3f, 0.85f)),
-                      Rand() < 0.5f ? Color(0.2f, 0.75f, 0.85f) : Color(0.08f, 0.08f, 0.08f));
+          [&] {
+            const Color accent = Rand() < 0.5f ? Color(0.2f, 0.75f, 0.85f) : Color(0.08f, 0.08f, 0.08f);
+            const float v = Rand(0.3f, 0.85f);
+            const float sat = Rand(0.55f, 0.9f);
+            return AddMaterial(Pattern::kBook, Hsv(Rand(), sat, v), accent);
+          }();
       AddBox({depth - 0.02 - d, y, base}, {depth - 0.02, y + w, base + h}, book);
       y += w + 0.002;
     }
@@ -133,13 +173,13 @@ void RoomBuilder::Shelf() {
   for (int i = 0; i < 3; ++i) {
     const double w = Rand(0.25f, 0.33f);
     AddBox({0.05, y, 1.64}, {0.32, y + w, 1.64 + Rand(0.15f, 0.3f)},
-           AddMaterial(Pattern::kPainted, PaintColor(), Accent()));
+           Paint(Pattern::kPainted));
     y += w + 0.05;
   }
 }
 
 void RoomBuilder::TableAndChair() {
-  const int wood = AddMaterial(Pattern::kWood, WoodColor(), Accent());
+  const int wood = Wood(Pattern::kWood);
   const int metal = AddMaterial(Pattern::kMetal, Color(0.2f, 0.2f, 0.22f), Accent());
   AddBox({3.6, 3.9, 0.71}, {5.0, 4.7, 0.75}, wood);
   for (double x : {3.63, 4.92}) {
@@ -148,10 +188,10 @@ void RoomBuilder::TableAndChair() {
   const int cover = AddMaterial(Pattern::kBook, Hsv(Rand(), 0.7f, 0.6f), Color(0.9f, 0.8f, 0.2f));
   AddBox({3.8, 4.2, 0.75}, {4.1, 4.45, 0.79}, cover);
   AddBox({3.82, 4.22, 0.79}, {4.07, 4.42, 0.82},
-         AddMaterial(Pattern::kBook, PaintColor(), Accent()));
+         Paint(Pattern::kBook));
   AddBox({4.5, 4.3, 0.75}, {4.8, 4.6, 0.95},
-         AddMaterial(Pattern::kPainted, PaintColor(), Accent()));
-  const int seat = AddMaterial(Pattern::kWood, WoodColor(), Accent());
+         Paint(Pattern::kPainted));
+  const int seat = Wood(Pattern::kWood);
   AddBox({5.05, 4.05, 0.43}, {5.5, 4.5, 0.47}, seat);
   AddBox({5.46, 4.05, 0.47}, {5.5, 4.5, 0.95}, seat);
   for (double x : {5.06, 5.46}) {
@@ -160,19 +200,19 @@ void RoomBuilder::TableAndChair() {
 }
 
 void RoomBuilder::Cabinets() {
-  const int top = AddMaterial(Pattern::kWood, WoodColor(), Accent());
-  AddBox({1.5, 0, 0}, {2.5, 0.5, 0.9}, AddMaterial(Pattern::kPainted, PaintColor(), Accent()), top);
+  const int top = Wood(Pattern::kWood);
+  AddBox({1.5, 0, 0}, {2.5, 0.5, 0.9}, Paint(Pattern::kPainted), top);
   AddBox({1.7, 0.1, 0.9}, {2.0, 0.35, 1.15},
-         AddMaterial(Pattern::kPainted, PaintColor(), Accent()));
-  AddBox({2.1, 0.08, 0.9}, {2.4, 0.3, 0.96}, AddMaterial(Pattern::kBook, PaintColor(), Accent()));
-  AddBox({4.2, 0, 0}, {5.6, 0.45, 0.8}, AddMaterial(Pattern::kPainted, PaintColor(), Accent()),
+         Paint(Pattern::kPainted));
+  AddBox({2.1, 0.08, 0.9}, {2.4, 0.3, 0.96}, Paint(Pattern::kBook));
+  AddBox({4.2, 0, 0}, {5.6, 0.45, 0.8}, Paint(Pattern::kPainted),
          top);
   AddBox({5.2, 0.15, 0.8}, {5.35, 0.3, 1.2},
          AddMaterial(Pattern::kMetal, Color(0.3f, 0.3f, 0.32f), Accent()));
-  AddBox({5.45, 1.5, 0}, {6.0, 2.7, 2.1}, AddMaterial(Pattern::kPainted, PaintColor(), Accent()),
+  AddBox({5.45, 1.5, 0}, {6.0, 2.7, 2.1}, Paint(Pattern::kPainted),
          top);
   AddBox({5.55, 1.7, 2.1}, {5.9, 2.3, 2.35},
-         AddMaterial(Pattern::kPainted, PaintColor(), Accent()));
+         Paint(Pattern::kPainted));
 }
 
 void RoomBuilder::DoorAndWindow() {
@@ -181,7 +221,7 @@ void RoomBuilder::DoorAndWindow() {
   door.u1 = 1.9f;
   door.v0 = 0.0f;
   door.v1 = 2.05f;
-  door.fill = material(AddMaterial(Pattern::kWood, WoodColor(), Accent()));
+  door.fill = material(Wood(Pattern::kWood));
   for (float vc : {0.55f, 1.45f}) {
     Shape panel;
     panel.kind = Shape::kOutline;
@@ -215,7 +255,7 @@ void RoomBuilder::DoorAndWindow() {
     building.hy = Rand(0.1f, 0.3f);
     building.cx = Rand(3.1f, 4.3f);
     building.cy = 0.95f + building.hy;
-    building.color = Hsv(Rand(0.0f, 0.1f), Rand(0.1f, 0.4f), Rand(0.35f, 0.6f));
+    building.color = RandHsv(0.0f, 0.1f, 0.1f, 0.4f, 0.35f, 0.6f);
     window.shapes.push_back(building);
   }
   Shape bar;

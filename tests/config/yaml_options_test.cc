@@ -53,6 +53,14 @@ TEST(YamlOptions, UnknownKeyIsAnErrorNamingThePath) {
   EXPECT_NE(e.find("threshold"), std::string::npos) << e;  // lists the known keys
 }
 
+// Found by fuzzing (tests/fuzz/regressions/pipeline_config/non_scalar_key.yaml): a complex key
+// (`? ...` or a flow map as key) escaped as yaml-cpp's conversion exception.
+TEST(YamlOptions, NonScalarKeyIsAnErrorNamingTheLine) {
+  const std::string e = ErrorOf("count: 3\ninner:\n  ? [a, b]\n  : 1\n");
+  EXPECT_NE(e.find("test.yaml:3: inner: a key must be a plain name"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("{x: 1}: 2\n").find("test.yaml:1: a key must be a plain name"), std::string::npos);
+}
+
 TEST(YamlOptions, BadValuesNameTheKey) {
   EXPECT_NE(ErrorOf("count: 0\n").find("count: must be >= 1"), std::string::npos);
   EXPECT_NE(ErrorOf("count: 2.5\n").find("count: must be an integer"), std::string::npos);

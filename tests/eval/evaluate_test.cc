@@ -145,7 +145,9 @@ TEST(Evaluate, PerturbedRealGroundTruth) {
   Trajectory est;
   std::vector<Vec3> n;
   for (size_t k = 0; k < gt.size(); k += 3) {
-    n.emplace_back(noise(rng), noise(rng), noise(rng));
+    const double nz = noise(rng);  // one draw per statement: the same noise with every compiler
+    const double ny = noise(rng);
+    n.emplace_back(noise(rng), ny, nz);
     StampedPose p = gt[k];
     p.timestamp_s += 0.002;
     p.T_world_cam.translation() += n.back();

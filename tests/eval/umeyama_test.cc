@@ -14,7 +14,11 @@ std::vector<Vec3> RandomPoints(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::vector<Vec3> p;
-  for (int k = 0; k < n; ++k) p.emplace_back(u(rng), u(rng), u(rng));
+  for (int k = 0; k < n; ++k) {
+    const double z = u(rng);  // one draw per statement: the same points with every compiler
+    const double y = u(rng);
+    p.emplace_back(u(rng), y, z);
+  }
   return p;
 }
 

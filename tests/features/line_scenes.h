@@ -46,7 +46,11 @@ inline EdgeScene MakeEdgeScene(uint64_t seed = 7, double noise_sigma = 3.0, int 
   };
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < 4; ++col) {
-      const cv::Point2d centre(80 + 160 * col + rng.uniform(-8.0, 8.0), 80 + 160 * row + rng.uniform(-8.0, 8.0));
+      // One draw per statement, y first (argument order is unspecified in C++; this is the order
+      // GCC gave the scenes' thresholds): the same scene with every compiler.
+      const double dy = rng.uniform(-8.0, 8.0);
+      const double dx = rng.uniform(-8.0, 8.0);
+      const cv::Point2d centre(80 + 160 * col + dx, 80 + 160 * row + dy);
       std::vector<cv::Point2d> corners;
       if ((row + col) % 2 == 0) {
         const double angle = rng.uniform(0.0, CV_PI), hw = rng.uniform(30.0, 50.0), hh = rng.uniform(25.0, 42.0);

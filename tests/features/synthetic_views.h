@@ -16,14 +16,34 @@ inline cv::Mat MakeTexturedImage(uint64_t seed = 42) {
   cv::Mat img(480, 640, CV_8UC1);
   rng.fill(img, cv::RNG::NORMAL, 128, 30);
   cv::GaussianBlur(img, img, cv::Size(5, 5), 1.5);
-  auto pt = [&] { return cv::Point(rng.uniform(-20, 660), rng.uniform(-20, 500)); };
+  // One draw per statement, y first (argument order is unspecified in C++; this is the order GCC
+  // gave the views the tests were tuned on): the same image with every compiler.
+  auto pt = [&] {
+    const int y = rng.uniform(-20, 500);
+    const int x = rng.uniform(-20, 660);
+    return cv::Point(x, y);
+  };
   auto grey = [&] { return cv::Scalar(rng.uniform(0, 256)); };
   for (int i = 0; i < 220; ++i) {
     const cv::Point p = pt();
-    cv::rectangle(img, p, p + cv::Point(rng.uniform(6, 70), rng.uniform(6, 70)), grey(), cv::FILLED);
+    const cv::Scalar g = grey();
+    const int h = rng.uniform(6, 70);
+    const int w = rng.uniform(6, 70);
+    cv::rectangle(img, p, p + cv::Point(w, h), g, cv::FILLED);
   }
-  for (int i = 0; i < 160; ++i) cv::circle(img, pt(), rng.uniform(3, 35), grey(), cv::FILLED, cv::LINE_AA);
-  for (int i = 0; i < 80; ++i) cv::line(img, pt(), pt(), grey(), rng.uniform(1, 4), cv::LINE_AA);
+  for (int i = 0; i < 160; ++i) {
+    const cv::Scalar g = grey();
+    const int radius = rng.uniform(3, 35);
+    const cv::Point c = pt();
+    cv::circle(img, c, radius, g, cv::FILLED, cv::LINE_AA);
+  }
+  for (int i = 0; i < 80; ++i) {
+    const int thickness = rng.uniform(1, 4);
+    const cv::Scalar g = grey();
+    const cv::Point b = pt();
+    const cv::Point a = pt();
+    cv::line(img, a, b, g, thickness, cv::LINE_AA);
+  }
   return img;
 }
 

@@ -302,7 +302,11 @@ TEST(Fef2Scorer, TimingFor1500PointsAnd150Lines) {
   const char* names[] = {"orb", "gftt", "censure"};
   for (const char* name : names) {
     std::vector<cv::KeyPoint> kps;
-    for (int i = 0; i < 500; ++i) kps.push_back(Kp(ux(rng), uy(rng), ur(rng), 7.f));
+    for (int i = 0; i < 500; ++i) {
+      const float r = ur(rng);  // one draw per statement: the same key points with every compiler
+      const float y = uy(rng);
+      kps.push_back(Kp(ux(rng), y, r, 7.f));
+    }
     p.source.points.push_back(Points(name, kps));
   }
   std::vector<cv::line_descriptor::KeyLine> kls;
@@ -350,8 +354,7 @@ TEST(Fef2Scorer, TimingFor1500PointsAnd150Lines) {
   EXPECT_EQ(r.input_matches, 1500);
   EXPECT_GT(r.rejected, 0);  // some of the 60 displaced matches land outside their cluster
   EXPECT_EQ(r.selected, (1500 - r.rejected + 1) / 2);
-  // Target < 2 ms; asserted loosely because the test machine is shared (the printed median counts).
-  EXPECT_LT(ms.front(), 10.0);
+  // Target < 2 ms: printed, not asserted (speed is the benchmarks' to measure, docs/BENCHMARKS.md).
 }
 
 }  // namespace

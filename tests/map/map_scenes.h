@@ -35,7 +35,10 @@ inline PointScene MakePointScene(int n, unsigned seed = 7) {
   std::uniform_int_distribution<int> byte(0, 255);
   PointScene s;
   for (int i = 0; i < n; ++i) {
-    s.points.emplace_back(x(rng), y(rng), z(rng));
+    const double pz = z(rng);  // one draw per statement, z first: the same scene with every compiler
+    const double py = y(rng);
+    const double px = x(rng);
+    s.points.emplace_back(px, py, pz);
     cv::Mat d(1, 32, CV_8U);
     for (int b = 0; b < 32; ++b) d.at<uchar>(0, b) = static_cast<uchar>(byte(rng));
     s.descriptors.push_back(d);

@@ -132,13 +132,21 @@ class ReplayInterruption : public ::testing::Test {
     const std::vector<std::string> rows = Lines(csv);
     ASSERT_GE(rows.size(), 2u);
     const int columns = Fields(rows[0], ',');
-    for (const std::string& r : rows) EXPECT_EQ(Fields(r, ','), columns) << "incomplete CSV row: " << r;
-    const int frames = static_cast<int>(rows.size()) - 1;
-    EXPECT_LT(frames, kFrames) << "the run was not interrupted";
+    int frames = 0, dropped = 0;  // real-time mode drops frames when the tracker is busy
+    for (size_t i = 1; i < rows.size(); ++i) {
+      EXPECT_EQ(Fields(rows[i], ','), columns) << "incomplete CSV row: " << rows[i];
+      if (rows[i].find(",dropped,") != std::string::npos) {
+        ++dropped;
+      } else {
+        ++frames;
+      }
+    }
+    EXPECT_LT(frames + dropped, kFrames) << "the run was not interrupted";
     EXPECT_EQ(poses, frames) << "every tracked frame has its pose";
     const std::string json = test::ReadFile(out_ + "/stats.json");
     EXPECT_TRUE(Has(json, "\"interrupted\":true")) << json;
     EXPECT_TRUE(Has(json, "\"frames\":" + std::to_string(frames) + ",")) << json;
+    EXPECT_TRUE(Has(json, "\"dropped_frames\":" + std::to_string(dropped) + ",")) << json;
     EXPECT_TRUE(Has(test::ReadFile(out_ + "/kf.txt"), "# origin 0")) << "keyframes written at the end";
   }
 

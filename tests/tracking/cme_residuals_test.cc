@@ -22,18 +22,29 @@ CameraOptions Fr1() {
 
 Isometry3 RandomPose(std::mt19937* rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const Vec3 axis = Vec3(u(*rng), u(*rng), u(*rng)).normalized();
-  return MakeIsometry(Quat(Eigen::AngleAxisd(0.3 * u(*rng), axis)), 0.2 * Vec3(u(*rng), u(*rng), u(*rng)));
+  // One draw per statement (argument order is unspecified in C++), in GCC's order: the same poses
+  // with every compiler.
+  auto vec = [&] {
+    const double z = u(*rng);
+    const double y = u(*rng);
+    return Vec3(u(*rng), y, z);
+  };
+  const Vec3 axis = vec().normalized();
+  const Vec3 t = 0.2 * vec();
+  return MakeIsometry(Quat(Eigen::AngleAxisd(0.3 * u(*rng), axis)), t);
 }
 
 Vec3 RandomPoint(std::mt19937* rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), z(1.0, 5.0);
-  return Vec3(u(*rng), 0.8 * u(*rng), z(*rng));
+  const double pz = z(*rng);
+  const double py = 0.8 * u(*rng);
+  return Vec3(u(*rng), py, pz);
 }
 
 Vec2 RandomPixel(std::mt19937* rng) {
   std::uniform_real_distribution<double> x(20.0, 620.0), y(20.0, 460.0);
-  return Vec2(x(*rng), y(*rng));
+  const double v = y(*rng);
+  return Vec2(x(*rng), v);
 }
 
 // Central differences of the block residual over the left perturbation, h = 1e-6.
@@ -61,7 +72,8 @@ TEST(CmeResiduals, PointJacobianMatchesCentralDifferences) {
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
     const Isometry3 T = RandomPose(&rng);
-    const auto pt = cme_internal::PreparePoint(cam, RandomPoint(&rng), RandomPixel(&rng));
+    const Vec2 pixel = RandomPixel(&rng);
+    const auto pt = cme_internal::PreparePoint(cam, RandomPoint(&rng), pixel);
     auto f = [&](const Isometry3& X) { return cme_internal::PointBlock(pt, X, 516.9, false); };
     const Block b = cme_internal::PointBlock(pt, T, 516.9, true);
     ASSERT_TRUE(b.valid);
@@ -78,7 +90,8 @@ TEST(CmeResiduals, DepthJacobianMatchesCentralDifferences) {
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
     const Isometry3 T = RandomPose(&rng);
-    const auto pt = cme_internal::PreparePoint(cam, RandomPoint(&rng), RandomPixel(&rng));
+    const Vec2 pixel = RandomPixel(&rng);
+    const auto pt = cme_internal::PreparePoint(cam, RandomPoint(&rng), pixel);
     const double z_meas = z(rng);
     auto f = [&](const Isometry3& X) { return cme_internal::DepthBlock(pt, z_meas, X, 40.0, false); };
     const Block b = cme_internal::DepthBlock(pt, z_meas, T, 40.0, true);

@@ -34,12 +34,22 @@ Problem MakeProblem(const PinholeCamera& cam, int n, double outlier_share, doubl
   p.T_target_source = MakeIsometry(Quat(Eigen::AngleAxisd(0.12, Vec3(0.3, 1.0, -0.2).normalized())),
                                    Vec3(0.08, -0.05, 0.12));
   while (static_cast<int>(p.points.size()) < n) {
-    const Vec3 X(ux(rng), ux(rng) * 0.8, uz(rng));
+    const double z = uz(rng);  // one draw per statement, z first: the same scene with every compiler
+    const double y = ux(rng) * 0.8;
+    const Vec3 X(ux(rng), y, z);
     Vec2 px;
     if (!cam.Project(p.T_target_source * X, &px) || !cam.InImage(px, 5)) continue;
     const bool out = std::uniform_real_distribution<double>(0, 1)(rng) < outlier_share;
     p.points.push_back(X);
-    p.pixels.push_back(out ? Vec2(upx(rng), upy(rng)) : px + Vec2(noise(rng), noise(rng)));
+    Vec2 pixel;
+    if (out) {
+      const double v = upy(rng);
+      pixel = Vec2(upx(rng), v);
+    } else {
+      const double nv = noise(rng);
+      pixel = px + Vec2(noise(rng), nv);
+    }
+    p.pixels.push_back(pixel);
     p.outlier.push_back(out);
   }
   return p;

@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# Sanitizers and fuzzing: ./scripts/check.sh [--fuzz-seconds N] [--quick | --ci] [--soak FRAMES] [--skip-tsan]
+#   build-asan/  clang, AddressSanitizer + UndefinedBehaviorSanitizer, and the libFuzzer targets:
+#                the whole ctest suite runs under ASan/UBSan (--quick: without the `dataset`,
+#                `long` and `benchmark` labels), then every fuzz target for N seconds (default 60).
+#   build-tsan/  clang, ThreadSanitizer: the tests labelled `threads` (pipelined and real-time replay,
+#                the background bundle adjustment, signals during a threaded replay).
+#   --ci         the light variant CI runs after the test suite: only the parsers' tests and the fuzz
+#                targets are built and run under ASan/UBSan (no TSan), then the fuzzing.
+#   --soak FRAMES  also tracks FRAMES synthetic frames with mmvo_bench under ASan (leaks, RSS).
+# Prints `fuzz NAME: E execs, C crashes` per target and exits non-zero on any finding. Findings are
+# kept in build-asan/fuzz-findings/<target>/; copy one into tests/fuzz/regressions/<target>/ with its
+# fix so that the normal suite replays it.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+fuzz_seconds=60
+quick=0
+ci=0
+soak_frames=0
+tsan=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --fuzz-seconds) fuzz_seconds="${2:?--fuzz-seconds needs a number}"; shift 2 ;;
+    --quick) quick=1; shift ;;
+    --ci) ci=1; tsan=0; shift ;;
+    --soak) soak_frames="${2:?--soak needs a frame count}"; shift 2 ;;
+    --skip-tsan) tsan=0; shift ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) mmvo_log "check.sh: unknown option '$1' (see --help)"; exit 2 ;;
+  esac
+done
+[[ "$fuzz_seconds" =~ ^[0-9]+$ ]] || { mmvo_log "check.sh: --fuzz-seconds must be a whole number of seconds"; exit 2; }
+[[ "$soak_frames" =~ ^[0-9]+$ ]] || { mmvo_log "check.sh: --soak must be a whole number of frames"; exit 2; }
+
+# clang 14 is Debian 12's default clang; libclang-rt-14-dev holds its sanitizer and libFuzzer runtimes.
+mmvo_install_deps clang libclang-rt-14-dev
+
+asan_dir="$MMVO_ROOT/build-asan"
+tsan_dir="$MMVO_ROOT/build-tsan"
+failed=0
+start=$(date +%s)
+
+configure() {  # configure DIR SANITIZER [extra cmake args]
+  local dir="$1" sanitizer="$2"; shift 2
+  local generator=()
+  if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
+  if [ ! -f "$dir/CMakeCache.txt" ]; then
+    CC=clang CXX=clang++ cmake -S "$MMVO_ROOT" -B "$dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DMMVO_SANITIZE="$sanitizer" "$@" >/dev/null
+  fi
+}
+
+# Sanitizer reports end the test (abort) so that ctest counts them; LeakSanitizer runs with ASan.
+export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_init_order=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+
+# --- ASan + UBSan: the test suite -----------------------------------------------------------------
+mmvo_log "ASan + UBSan build in $asan_dir"
+configure "$asan_dir" address -DMMVO_BUILD_FUZZERS=ON
+if [ "$ci" -eq 1 ]; then
+  # The parsers' tests (io, config, fuzz corpora) and the fuzz binaries only.
+  mapfile -t ci_targets < <(cmake --build "$asan_dir" --target help | sed -n 's/^\(test_\(io\|config\|fuzz\)_[a-z_]*\|fuzz_[a-z_]*\): .*/\1/p')
+  cmake --build "$asan_dir" --parallel "$(nproc)" --target "${ci_targets[@]}"
+else
+  cmake --build "$asan_dir" --parallel "$(nproc)"
+fi
+# Not `package`: it installs libmmvo and builds a consumer project without sanitizer flags (an
+# install check; the code it runs is the other tests').
+exclude="package"
+if [ "$quick" -eq 1 ] || [ "$ci" -eq 1 ]; then exclude="package|dataset|long|benchmark"; fi
+ctest_args=(--test-dir "$asan_dir" --output-on-failure --parallel "$(nproc)" --timeout 1800 -LE "$exclude")
+if [ "$ci" -eq 1 ]; then ctest_args+=(-R "^(io|config|fuzz)/"); fi
+mmvo_log "ctest under ASan + UBSan (labels excluded: $exclude)"
+if ! ctest "${ctest_args[@]}"; then
+  mmvo_log "ASan/UBSan: test failures (see above)"; failed=1
+fi
+
+# --- TSan: the threaded tests ------------------------------------------------------------------------
+if [ "$tsan" -eq 1 ]; then
+  mmvo_log "TSan build in $tsan_dir"
+  configure "$tsan_dir" thread
+  # Only what the `threads` tests run: their binaries and mmvo_replay (started by the signal tests).
+  mapfile -t tsan_tests < <(ctest --test-dir "$asan_dir" -N -L threads | sed -n 's/^ *Test *#[0-9]*: *//p')
+  targets=(mmvo_replay)
+  for t in "${tsan_tests[@]}"; do targets+=("test_${t/\//_}"); done
+  cmake --build "$tsan_dir" --parallel "$(nproc)" --target "${targets[@]}"
+  mmvo_log "ctest under TSan: ${tsan_tests[*]}"
+  if ! ctest --test-dir "$tsan_dir" --output-on-failure --parallel "$(nproc)" --timeout 1800 -L threads; then
+    mmvo_log "TSan: test failures (see above)"; failed=1
+  fi
+fi
+
+# --- libFuzzer ---------------------------------------------------------------------------------------
+if [ "$fuzz_seconds" -gt 0 ]; then
+  for bin in "$asan_dir"/fuzz/fuzz_*; do
+    name="$(basename "$bin")"; name="${name#fuzz_}"
+    corpus="$asan_dir/fuzz-corpus/$name"       # grows run to run; seeded from the repository
+    findings="$asan_dir/fuzz-findings/$name"
+    mkdir -p "$corpus" "$findings"
+    log="$asan_dir/fuzz-findings/$name.log"
+    dict=()
+    if [ -f "$MMVO_ROOT/tests/fuzz/dict/$name.dict" ]; then dict=(-dict="$MMVO_ROOT/tests/fuzz/dict/$name.dict"); fi
+    before=$(find "$findings" -type f | wc -l)
+    # -timeout: an input running 10 s is a hang; -rss_limit_mb: runaway memory is a finding too.
+    set +e
+    "$bin" "$corpus" "$MMVO_ROOT/tests/fuzz/corpus/$name" "${dict[@]}" -max_total_time="$fuzz_seconds" \
+      -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix="$findings/" \
+      >"$log" 2>&1
+    code=$?
+    set -e
+    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+    crashes=$(( $(find "$findings" -type f | wc -l) - before ))
+    if [ "$code" -ne 0 ] && [ "$crashes" -eq 0 ]; then crashes=1; fi  # died without an artifact
+    echo "fuzz $name: ${execs:-0} execs, $crashes crashes"
+    if [ "$crashes" -gt 0 ]; then
+      failed=1
+      mmvo_log "fuzz $name: findings in $findings (log: $log)"
+      tail -n 30 "$log" >&2
+    fi
+  done
+fi
+
+# --- soak ------------------------------------------------------------------------------------------
+if [ "$soak_frames" -gt 0 ]; then
+  mmvo_log "soak: $soak_frames synthetic frames under ASan (LeakSanitizer at exit)"
+  if ! "$asan_dir/apps/mmvo_bench" --synthetic "$soak_frames" --rss-every 500 --no-progress \
+      --json "$asan_dir/soak.json"; then
+    mmvo_log "soak: mmvo_bench failed under ASan"; failed=1
+  fi
+fi
+
+mmvo_log "check.sh: $(( $(date +%s) - start )) s, $([ "$failed" -eq 0 ] && echo clean || echo FINDINGS)"
+exit "$failed"

@@ -1,0 +1,5 @@
+camera:
+  fx: -1
+  fy: nan
+  width: 0
+  extra: 1
