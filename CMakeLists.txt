@@ -32,7 +32,6 @@ if(MMVO_BUILD_FUZZERS)
   if(NOT MMVO_BUILD_TESTS)
     message(FATAL_ERROR "MMVO_BUILD_FUZZERS needs MMVO_BUILD_TESTS (the targets live in tests/fuzz)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer; the binaries link -fsanitize=fuzzer
 endif()
 
 include(GNUInstallDirs)
@@ -51,6 +50,14 @@ foreach(module core config io eval synth features fef2 tracking map baseline pip
 endforeach()
 
 add_library(mmvo ${MMVO_SOURCES})
+if(MMVO_BUILD_FUZZERS)
+  # libFuzzer's coverage feedback where the fuzz targets' input goes: the parsers (io, config, core,
+  # the pipeline configuration). The rest of the library stays uninstrumented, so that the test
+  # suite in the same build runs at ASan's speed, not slower still.
+  set(MMVO_FUZZED_SOURCES ${MMVO_SOURCES})
+  list(FILTER MMVO_FUZZED_SOURCES INCLUDE REGEX "^src/(io|config|core)/|^src/pipeline/(pipeline_config|camera_selection)")
+  set_source_files_properties(${MMVO_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 add_library(mmvo::mmvo ALIAS mmvo)
 set_target_properties(mmvo PROPERTIES OUTPUT_NAME mmvo VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(mmvo

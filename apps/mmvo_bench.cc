@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -122,10 +123,13 @@ int main(int argc, char** argv) {
       reader = std::move(session.reader);
     }
     mmvo::Tracker tracker(pipeline.tracker, cam);
+    // Opened before the run: a path that cannot be written fails now, not after it.
+    std::optional<mmvo::TextFileOutput> json_out;
+    if (!json.empty()) json_out.emplace(json);
     mmvo::BenchmarkResult result = mmvo::RunBenchmark(*reader, tracker, options);
     result.config = pipeline.name;
     std::cout << mmvo::BenchmarkText(result);
-    if (!json.empty()) mmvo::WriteTextFile(json, mmvo::BenchmarkJson(result));
+    if (json_out) json_out->Write(mmvo::BenchmarkJson(result));
     return 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_bench: error: " << e.what() << "\n";

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd.hpp>
@@ -207,8 +208,11 @@ ReplaySummary RunBaselineReplay(SequenceReader& reader, RgbdBaseline& baseline, 
   summary.config = options.config_name;
   summary.sequence_frames = reader.NumFrames();
   const int total = options.max_frames > 0 ? std::min(options.max_frames, reader.NumFrames()) : reader.NumFrames();
+  // Every output is opened before the first frame (a path that cannot be written fails now).
+  std::optional<TextFileOutput> json;
+  if (!options.json_path.empty()) json.emplace(options.json_path);
   const auto write_json = [&]() {
-    if (!options.json_path.empty()) WriteTextFile(options.json_path, ReplaySummaryJson(summary));
+    if (json) json->Write(ReplaySummaryJson(summary));
   };
 
   ReplayOutputs outputs(options.trajectory_path, options.frames_path,

@@ -8,6 +8,7 @@ mmvo_add_test(fuzz corpus_replay_test.cc)
 target_link_libraries(test_fuzz_corpus_replay_test PRIVATE mmvo_fuzz_targets)
 
 if(MMVO_BUILD_FUZZERS)
+  target_compile_options(mmvo_fuzz_targets PRIVATE -fsanitize=fuzzer-no-link)
   foreach(pair TumList:tum_list Trajectory:trajectory Imu:imu PipelineConfig:pipeline_config
                ConfigOverride:config_override CameraYaml:camera_yaml Png:png NanosecondNames:nanosecond_names)
     string(REPLACE ":" ";" pair ${pair})
