@@ -8,6 +8,8 @@
 #include <iostream>
 #include <string>
 
+#include <opencv2/core/utility.hpp>
+
 #include "cli.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
@@ -45,7 +47,7 @@ constexpr const char* kUsage =
     "usage: mmvo_replay SEQUENCE_DIR [--config NAME|FILE] [--set KEY=VALUE]... [--camera FILE|NAME] [--out TRAJ.txt]\n"
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
     "                   [--keyframes-out KEYFRAMES.txt] [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
-    "                   [--log-level trace|debug|info|warn|error] [--no-progress]\n"
+    "                   [--log-level trace|debug|info|warn|error] [--no-progress] [--opencv-threads N]\n"
     "  --config   pipeline configuration (default: full_map); names are files in config/\n"
     "  --set      overrides one option of the configuration, KEY a dotted path and VALUE in YAML syntax\n"
     "             (e.g. --set tracker.cme.mode=sequential --set tracker.features.detectors=[orb,gftt])\n"
@@ -60,7 +62,9 @@ constexpr const char* kUsage =
     "             the next one arrives are dropped (counted); reports arrival-to-pose latency\n"
     "  --speed    realtime playback speed, > 0 (default 1 = the recorded rate; 0.5 = half as fast)\n"
     "  --read-ahead  realtime: frames the simulated camera decodes before its clock starts and keeps ahead\n"
-    "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n";
+    "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n"
+    "  --opencv-threads  worker threads of OpenCV's parallel loops (0: none, OpenCV runs serially; default:\n"
+    "             OpenCV's choice, one per core)\n";
 
 struct Args : mmvo_cli::ReplayFlags {
   mmvo::ReplayMode mode = mmvo::ReplayMode::kSequential;
@@ -68,6 +72,7 @@ struct Args : mmvo_cli::ReplayFlags {
   int read_ahead = 256;
   bool realtime_flag_given = false;
   std::string keyframes;
+  int opencv_threads = -1;  // -1: OpenCV's default
 };
 
 Args Parse(int argc, char** argv) {
@@ -80,6 +85,8 @@ Args Parse(int argc, char** argv) {
       const mmvo::ReplayMode mode = arg == "--realtime" ? mmvo::ReplayMode::kRealtime : mmvo::ReplayMode::kPipelined;
       if (a.mode != mmvo::ReplayMode::kSequential && a.mode != mode) c.Fail("--pipelined and --realtime exclude each other");
       a.mode = mode;
+    } else if (arg == "--opencv-threads") {
+      a.opencv_threads = static_cast<int>(c.Integer(0, 1024));
     } else if (arg == "--keyframes-out") {
       a.keyframes = c.Value();
     } else if (arg == "--speed") {
@@ -103,6 +110,7 @@ int main(int argc, char** argv) {
   const Args args = Parse(argc, argv);
   try {
     mmvo::SetLogLevel(args.log_level);
+    if (args.opencv_threads >= 0) cv::setNumThreads(args.opencv_threads);
     mmvo::TrackingSession session = mmvo::OpenTrackingSession(args.sequence, args.config, args.camera, args.overrides);
     const mmvo::PipelineConfig& config = session.config;
     mmvo::Tracker tracker(config.tracker, session.camera);

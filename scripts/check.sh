@@ -87,7 +87,9 @@ if [ "$tsan" -eq 1 ]; then
   for t in "${tsan_tests[@]}"; do targets+=("test_${t/\//_}"); done
   cmake --build "$tsan_dir" --parallel "$(nproc)" --target "${targets[@]}"
   mmvo_log "ctest under TSan: ${tsan_tests[*]}"
-  if ! ctest --test-dir "$tsan_dir" --output-on-failure --parallel "$(nproc)" --timeout 1800 -L threads; then
+  # OpenCV's thread pool (TBB) is not instrumented: TSan would take its hand-offs for races. With
+  # it off (tests/common/test_support.cc, mmvo_replay --opencv-threads), TSan checks MMVO's threads.
+  if ! MMVO_TEST_OPENCV_THREADS=0 ctest --test-dir "$tsan_dir" --output-on-failure --parallel "$(nproc)" --timeout 1800 -L threads; then
     mmvo_log "TSan: test failures (see above)"; failed=1
   fi
 fi

@@ -111,12 +111,28 @@ struct RowTaps {
   const int* odd_out[2];  // y - bo - 1, y + bo
 };
 
+// AVX2 and baseline clones chosen at load time by an ifunc resolver. Not under ThreadSanitizer: the
+// resolver runs during relocation, before TSan's runtime exists, and TSan instruments it (a crash
+// at start-up); a TSan build has the baseline version only.
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define MMVO_NO_TARGET_CLONES 1
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__)
+#define MMVO_NO_TARGET_CLONES 1
+#endif
+#ifdef MMVO_NO_TARGET_CLONES
+#define MMVO_AVX2_CLONES
+#else
+#define MMVO_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+
 // One row of one scale, x in [x0, x1): plain loops over row pointers that the compiler vectorises,
 // compiled for AVX2 and for the baseline and chosen at load time (the library targets baseline
 // x86-64). Measured at 640 x 480, 7 star scales: 7.1 ms before vectorisation.
-__attribute__((target_clones("avx2", "default"))) void BoxRow(const RowTaps& t, int hi, int ho,
-                                                              float wi, float wr, int x0, int x1,
-                                                              float* __restrict out) {
+MMVO_AVX2_CLONES void BoxRow(const RowTaps& t, int hi, int ho, float wi, float wr, int x0, int x1,
+                             float* __restrict out) {
   const int* __restrict a0 = t.box_in[0];
   const int* __restrict a1 = t.box_in[1];
   const int* __restrict b0 = t.box_out[0];
@@ -128,10 +144,8 @@ __attribute__((target_clones("avx2", "default"))) void BoxRow(const RowTaps& t, 
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void StarRow(const RowTaps& t, int hi, int ho,
-                                                               int bi, int bo, float wi, float wr,
-                                                               int x0, int x1,
-                                                               float* __restrict out) {
+MMVO_AVX2_CLONES void StarRow(const RowTaps& t, int hi, int ho, int bi, int bo, float wi, float wr,
+                              int x0, int x1, float* __restrict out) {
   const int* __restrict a0 = t.box_in[0];
   const int* __restrict a1 = t.box_in[1];
   const int* __restrict b0 = t.box_out[0];
@@ -184,10 +198,10 @@ bool IsStar(const CensureIntegrals& ig, const std::vector<CensureScale>& scales)
 
 // 3 x 3 maximum and minimum of one scale around row `mid`, from its rows above/at/below, for
 // x in [x0, x1). col_* are scratch of the row width.
-__attribute__((target_clones("avx2", "default"))) void Extremes3x3(
-    const float* __restrict up, const float* __restrict mid, const float* __restrict down, int x0,
-    int x1, float* __restrict col_max, float* __restrict col_min, float* __restrict max3,
-    float* __restrict min3) {
+MMVO_AVX2_CLONES void Extremes3x3(const float* __restrict up, const float* __restrict mid,
+                                  const float* __restrict down, int x0, int x1,
+                                  float* __restrict col_max, float* __restrict col_min,
+                                  float* __restrict max3, float* __restrict min3) {
   for (int x = x0 - 1; x < x1 + 1; ++x) {
     col_max[x] = std::max(std::max(up[x], mid[x]), down[x]);
     col_min[x] = std::min(std::min(up[x], mid[x]), down[x]);
@@ -201,11 +215,13 @@ __attribute__((target_clones("avx2", "default"))) void Extremes3x3(
 // flag[x] = 1 where v is >= its 3 x 3 neighbours at its scale (ties kept, resolved later), above
 // the threshold and strictly above the 3 x 3 neighbourhoods of the scales below and above; the same
 // mirrored for minima.
-__attribute__((target_clones("avx2", "default"))) void FlagExtrema(
-    const float* __restrict v, const float* __restrict max_here, const float* __restrict max_below,
-    const float* __restrict max_above, const float* __restrict min_here,
-    const float* __restrict min_below, const float* __restrict min_above, float threshold, int x0,
-    int x1, uint8_t* __restrict flag) {
+MMVO_AVX2_CLONES void FlagExtrema(const float* __restrict v, const float* __restrict max_here,
+                                  const float* __restrict max_below,
+                                  const float* __restrict max_above,
+                                  const float* __restrict min_here,
+                                  const float* __restrict min_below,
+                                  const float* __restrict min_above, float threshold, int x0,
+                                  int x1, uint8_t* __restrict flag) {
   for (int x = x0; x < x1; ++x) {
     const float r = v[x];
     // Bitwise, not short-circuit: branch-free so that it vectorises.

@@ -3,14 +3,29 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
+
 namespace fs = std::filesystem;
 
 namespace mmvo::test {
+
+namespace {
+
+// MMVO_TEST_OPENCV_THREADS=N sets OpenCV's worker threads before any test (0: OpenCV runs serially).
+// ThreadSanitizer runs use 0: OpenCV's pool (TBB) is not instrumented, so TSan would report its
+// hand-offs as races; with it off, TSan checks MMVO's own threads (replay modes, bundle adjustment).
+const bool kOpenCvThreadsSet = [] {
+  if (const char* n = std::getenv("MMVO_TEST_OPENCV_THREADS")) cv::setNumThreads(std::atoi(n));
+  return true;
+}();
+
+}  // namespace
 
 std::string SourceDir() { return MMVO_SOURCE_DIR; }
 

@@ -83,6 +83,10 @@ class ReplayInterruption : public ::testing::Test {
                                      "--out", out_ + "/traj.txt", "--frames-report", out_ + "/frames.csv",
                                      "--json", out_ + "/stats.json", "--keyframes-out", out_ + "/kf.txt"};
     args.insert(args.end(), extra.begin(), extra.end());
+    if (const char* n = std::getenv("MMVO_TEST_OPENCV_THREADS")) {  // as for the tests' own process
+      args.push_back("--opencv-threads");
+      args.push_back(n);
+    }
     const pid_t pid = fork();
     if (pid == 0) {
       std::vector<char*> argv;
