@@ -54,7 +54,7 @@ configure() {  # configure DIR SANITIZER [extra cmake args]
 # Sanitizer reports end the test (abort) so that ctest counts them; LeakSanitizer runs with ASan.
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$MMVO_ROOT/tests/tsan.supp"
 
 # --- ASan + UBSan: the test suite -----------------------------------------------------------------
 mmvo_log "ASan + UBSan build in $asan_dir"

@@ -1,6 +1,7 @@
 #include "pipeline/frame_pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -240,8 +241,8 @@ class RealtimeSource : public FrameSource {
   }
 
   bool Next(ReplayItem* item) override { return handoff_.Pop(item); }
-  int LateArrivals() const override { return late_arrivals_; }
-  double MaxLateMs() const override { return max_late_ms_; }
+  int LateArrivals() const override { return late_arrivals_.load(); }
+  double MaxLateMs() const override { return max_late_ms_.load(); }
 
  private:
   void RunDecoder() {
@@ -285,8 +286,9 @@ class RealtimeSource : public FrameSource {
         const double late_ms = NowMs() - due_ms;
         if (late_ms > kLateToleranceMs) {
           // The decoder fell behind (the replay machine, not the pipeline): the frame arrives now.
-          ++late_arrivals_;  // read after the stream ended, ordered by the channels' mutexes
-          max_late_ms_ = std::max(max_late_ms_, late_ms);
+          // Atomic: an interrupted replay reads them while this thread still runs (found by TSan).
+          ++late_arrivals_;
+          max_late_ms_.store(std::max(max_late_ms_.load(), late_ms));
           item.arrival_ms = NowMs();
         } else {
           if (late_ms < 0.0 && !mailbox_.SleepUntil(due)) return;
@@ -324,8 +326,8 @@ class RealtimeSource : public FrameSource {
   double speed_;
   static constexpr double kLateToleranceMs = 1.0;  // scheduling slack, and the first frame's "due = now"
   int read_ahead_;
-  int late_arrivals_ = 0;
-  double max_late_ms_ = 0.0;
+  std::atomic<int> late_arrivals_{0};      // written by the clock thread only
+  std::atomic<double> max_late_ms_{0.0};
   Channel decoded_;
   Channel mailbox_;
   Channel handoff_;

@@ -190,9 +190,11 @@ TEST_F(ReplayInterruption, StopFlagOfTheLibraryEndsTheRunAtAFrameBoundary) {
   EXPECT_TRUE(Has(test::ReadFile(out_ + "/stats.json"), "\"interrupted\":true"));
 }
 
-// Runs mmvo_replay through bash (for ulimit), returns exit status and stderr.
-std::pair<int, std::string> Exec(const std::string& command, const std::string& dir) {
+// Runs mmvo_replay through bash (for ulimit), returns exit status and stderr; `command` ends with
+// mmvo_replay's arguments.
+std::pair<int, std::string> Exec(std::string command, const std::string& dir) {
   const std::string err = dir + "/stderr.txt";
+  if (const char* n = std::getenv("MMVO_TEST_OPENCV_THREADS")) command += std::string(" --opencv-threads ") + n;
   const int status = std::system(("bash -c '" + command + "' >/dev/null 2>" + err).c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::ReadFile(err)};
 }
