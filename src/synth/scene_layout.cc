@@ -45,16 +45,9 @@ class RoomBuilder {
     return Hsv(h, s, v);
   }
   Color WoodColor() { return RandHsv(0.05f, 0.1f, 0.45f, 0.7f, 0.4f, 0.62f); }
-  Color PaintColor() {
-    const float v = Rand(0.5f, 0.85f);
-    const float s = Rand(0.25f, 0.6f);
-    return Hsv(Rand(), s, v);
-  }
-  Color Accent() {
-    const float v = Rand(0.3f, 0.65f);
-    const float s = Rand(0.45f, 0.8f);
-    return Hsv(Rand(), s, v);
-  }
+  // Rand(0, 1) is exactly Rand() (0 + 1 * r): any hue.
+  Color PaintColor() { return RandHsv(0.0f, 1.0f, 0.25f, 0.6f, 0.5f, 0.85f); }
+  Color Accent() { return RandHsv(0.0f, 1.0f, 0.45f, 0.8f, 0.3f, 0.65f); }
   // A material of a random colour and a random accent (the accent drawn first, as above).
   int Wood(Pattern pattern) {
     const Color accent = Accent();
@@ -161,9 +154,7 @@ void RoomBuilder::Shelf() {
       const int book =
           [&] {
             const Color accent = Rand() < 0.5f ? Color(0.2f, 0.75f, 0.85f) : Color(0.08f, 0.08f, 0.08f);
-            const float v = Rand(0.3f, 0.85f);
-            const float sat = Rand(0.55f, 0.9f);
-            return AddMaterial(Pattern::kBook, Hsv(Rand(), sat, v), accent);
+            return AddMaterial(Pattern::kBook, RandHsv(0.0f, 1.0f, 0.55f, 0.9f, 0.3f, 0.85f), accent);
           }();
       AddBox({depth - 0.02 - d, y, base}, {depth - 0.02, y + w, base + h}, book);
       y += w + 0.002;
