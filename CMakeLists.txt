@@ -45,7 +45,7 @@ find_package(Ceres REQUIRED)  # the local map's window bundle adjustment
 
 # Library sources are listed per module (no globbing) in src/<module>/sources.cmake.
 set(MMVO_SOURCES)
-foreach(module core config io eval synth features fef2 tracking map baseline pipeline)
+foreach(module core config io eval synth features fef2 imu tracking map baseline pipeline)
   include(src/${module}/sources.cmake)
 endforeach()
 

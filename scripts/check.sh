@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Sanitizers and fuzzing: ./scripts/check.sh [--fuzz-seconds N] [--quick | --ci] [--soak FRAMES] [--skip-tsan]
+# Sanitizers and fuzzing: ./scripts/check.sh [--fuzz-seconds N] [--fuzz-jobs J] [--quick | --ci] [--soak FRAMES] [--skip-tsan]
 #   build-asan/  clang, AddressSanitizer + UndefinedBehaviorSanitizer, and the libFuzzer targets:
 #                the whole ctest suite runs under ASan/UBSan (--quick: without the `dataset`,
-#                `long` and `benchmark` labels), then every fuzz target for N seconds (default 60).
+#                `long` and `benchmark` labels), then every fuzz target for N seconds (default 60),
+#                J targets at a time (default: the number of cores).
 #   build-tsan/  clang, ThreadSanitizer: the tests labelled `threads` (pipelined and real-time replay,
 #                the background bundle adjustment, signals during a threaded replay).
 #   --ci         the light variant CI runs after the test suite: only the parsers' tests and the fuzz
@@ -15,6 +16,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 fuzz_seconds=60
+fuzz_jobs="$(nproc)"
 quick=0
 ci=0
 soak_frames=0
@@ -22,15 +24,17 @@ tsan=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --fuzz-seconds) fuzz_seconds="${2:?--fuzz-seconds needs a number}"; shift 2 ;;
+    --fuzz-jobs) fuzz_jobs="${2:?--fuzz-jobs needs a number}"; shift 2 ;;
     --quick) quick=1; shift ;;
     --ci) ci=1; tsan=0; shift ;;
     --soak) soak_frames="${2:?--soak needs a frame count}"; shift 2 ;;
     --skip-tsan) tsan=0; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) mmvo_log "check.sh: unknown option '$1' (see --help)"; exit 2 ;;
   esac
 done
 [[ "$fuzz_seconds" =~ ^[0-9]+$ ]] || { mmvo_log "check.sh: --fuzz-seconds must be a whole number of seconds"; exit 2; }
+[[ "$fuzz_jobs" =~ ^[1-9][0-9]*$ ]] || { mmvo_log "check.sh: --fuzz-jobs must be a positive whole number"; exit 2; }
 [[ "$soak_frames" =~ ^[0-9]+$ ]] || { mmvo_log "check.sh: --soak must be a whole number of frames"; exit 2; }
 
 # clang 14 is Debian 12's default clang; libclang-rt-14-dev holds its sanitizer and libFuzzer runtimes.
@@ -95,33 +99,58 @@ if [ "$tsan" -eq 1 ]; then
 fi
 
 # --- libFuzzer ---------------------------------------------------------------------------------------
-if [ "$fuzz_seconds" -gt 0 ]; then
-  for bin in "$asan_dir"/fuzz/fuzz_*; do
-    name="$(basename "$bin")"; name="${name#fuzz_}"
-    corpus="$asan_dir/fuzz-corpus/$name"       # grows run to run; seeded from the repository
-    findings="$asan_dir/fuzz-findings/$name"
-    mkdir -p "$corpus" "$findings"
-    log="$asan_dir/fuzz-findings/$name.log"
-    dict=()
-    if [ -f "$MMVO_ROOT/tests/fuzz/dict/$name.dict" ]; then dict=(-dict="$MMVO_ROOT/tests/fuzz/dict/$name.dict"); fi
-    before=$(find "$findings" -type f | wc -l)
-    # -timeout: an input running 10 s is a hang; -rss_limit_mb: runaway memory is a finding too.
-    set +e
+# The targets write each input to a scratch file (the parsers read paths): a tmpfs keeps that off the
+# disk. Fuzzing keeps 4 frames of allocation stack instead of 30: recording stacks was a fifth of the
+# time; a finding's full stacks come from replaying it (tests/fuzz/regressions/, the normal suite).
+fuzz_one() {  # fuzz_one NAME BINARY: runs one target, leaves "EXECS CRASHES" in its .result file
+  local name="$1" bin="$2"
+  local corpus="$asan_dir/fuzz-corpus/$name"       # grows run to run; seeded from the repository
+  local findings="$asan_dir/fuzz-findings/$name"
+  local log="$asan_dir/fuzz-findings/$name.log"
+  mkdir -p "$corpus" "$findings"
+  local dict=()
+  if [ -f "$MMVO_ROOT/tests/fuzz/dict/$name.dict" ]; then dict=(-dict="$MMVO_ROOT/tests/fuzz/dict/$name.dict"); fi
+  local before code execs crashes
+  before=$(find "$findings" -type f | wc -l)
+  # -timeout: an input running 10 s is a hang; -rss_limit_mb: runaway memory is a finding too.
+  set +e
+  TMPDIR="$fuzz_tmp" ASAN_OPTIONS="$ASAN_OPTIONS:malloc_context_size=4" \
     "$bin" "$corpus" "$MMVO_ROOT/tests/fuzz/corpus/$name" "${dict[@]}" -max_total_time="$fuzz_seconds" \
-      -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix="$findings/" \
-      >"$log" 2>&1
-    code=$?
-    set -e
-    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
-    crashes=$(( $(find "$findings" -type f | wc -l) - before ))
-    if [ "$code" -ne 0 ] && [ "$crashes" -eq 0 ]; then crashes=1; fi  # died without an artifact
-    echo "fuzz $name: ${execs:-0} execs, $crashes crashes"
-    if [ "$crashes" -gt 0 ]; then
-      failed=1
-      mmvo_log "fuzz $name: findings in $findings (log: $log)"
-      tail -n 30 "$log" >&2
-    fi
+    -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix="$findings/" \
+    >"$log" 2>&1
+  code=$?
+  set -e
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  crashes=$(( $(find "$findings" -type f | wc -l) - before ))
+  if [ "$code" -ne 0 ] && [ "$crashes" -eq 0 ]; then crashes=1; fi  # died without an artifact
+  echo "${execs:-0} $crashes" >"$asan_dir/fuzz-findings/$name.result"
+}
+
+if [ "$fuzz_seconds" -gt 0 ]; then
+  fuzz_tmp="$(mktemp -d /dev/shm/mmvo_fuzz.XXXXXX 2>/dev/null || mktemp -d "$asan_dir/fuzz-tmp.XXXXXX")"
+  mapfile -t fuzz_bins < <(find "$asan_dir/fuzz" -maxdepth 1 -type f -name 'fuzz_*' | sort)
+  mmvo_log "fuzzing ${#fuzz_bins[@]} targets for $fuzz_seconds s each, $fuzz_jobs at a time"
+  # One target per core: each is single-threaded, so the batches share the machine without slowing.
+  for ((i = 0; i < ${#fuzz_bins[@]}; i += fuzz_jobs)); do
+    batch=("${fuzz_bins[@]:i:fuzz_jobs}")
+    for bin in "${batch[@]}"; do
+      name="$(basename "$bin")"; name="${name#fuzz_}"
+      rm -f "$asan_dir/fuzz-findings/$name.result"
+      fuzz_one "$name" "$bin" &
+    done
+    wait
+    for bin in "${batch[@]}"; do
+      name="$(basename "$bin")"; name="${name#fuzz_}"
+      read -r execs crashes <"$asan_dir/fuzz-findings/$name.result" 2>/dev/null || { execs=0; crashes=1; }
+      echo "fuzz $name: $execs execs, $crashes crashes"
+      if [ "$crashes" -gt 0 ]; then
+        failed=1
+        mmvo_log "fuzz $name: findings in $asan_dir/fuzz-findings/$name (log: $asan_dir/fuzz-findings/$name.log)"
+        tail -n 30 "$asan_dir/fuzz-findings/$name.log" >&2
+      fi
+    done
   done
+  rm -rf "$fuzz_tmp"
 fi
 
 # --- soak ------------------------------------------------------------------------------------------

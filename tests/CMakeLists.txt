@@ -52,7 +52,7 @@ function(mmvo_add_test module file)
   endif()
 endfunction()
 
-foreach(module core config io eval synth features fef2 tracking map baseline pipeline fuzz)
+foreach(module core config io eval synth features fef2 imu tracking map baseline pipeline fuzz)
   add_subdirectory(${module})
 endforeach()
 

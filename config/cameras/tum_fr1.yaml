@@ -13,3 +13,9 @@ camera:
   p2: 0.0026
   k3: 1.1633
   depth_scale: 5000
+# The Kinect's accelerometer (accelerometer.txt): its x and y axes are the camera's negated, a
+# half turn about the optical axis. Measured against the ground truth of fr1/xyz and fr1/rpy: the
+# accelerometer's mean over 0.5 s, so rotated, is within 3-4 deg of the ground truth's up direction.
+imu:
+  time_offset_s: 0.0
+  T_cam_imu: {qw: 0, qx: 0, qy: 0, qz: 1, x_m: 0, y_m: 0, z_m: 0}

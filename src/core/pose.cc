@@ -29,6 +29,14 @@ Mat3 ExpSO3(const Vec3& omega) {
   return Eigen::AngleAxisd(theta, omega / theta).toRotationMatrix();
 }
 
+Mat3 RightJacobianSO3(const Vec3& w) {
+  const double t2 = w.squaredNorm();
+  const Mat3 W = Skew(w);
+  if (t2 < 1e-10) return Mat3::Identity() - 0.5 * W + W * W / 6.0;
+  const double t = std::sqrt(t2);
+  return Mat3::Identity() - (1.0 - std::cos(t)) / t2 * W + (t - std::sin(t)) / (t2 * t) * W * W;
+}
+
 Vec3 LogSO3(const Mat3& R) {
   const Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();

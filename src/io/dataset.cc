@@ -43,11 +43,13 @@ void DatasetOptions::Visit(OptionVisitor& v) {
   v.Field("indoormcd_gt_file", &indoormcd_gt_file, "IndoorMCD ground truth relative to <seq> (\"\" = none)");
   v.Field("indoormcd_gt_header_lines", &indoormcd_gt_header_lines, "header lines of the ground truth",
           Range::Closed(0, 1000));
+  v.Nested("imu", &imu);
 }
 
 void DatasetOptions::Validate() const {
   DatasetOptions copy = *this;
   CheckRanges(VisitOf(&copy), "dataset");
+  imu.Validate();
   if (indoormcd_camera.empty()) throw ConfigError("dataset: indoormcd_camera must not be empty");
   if (indoormcd_color_dir.empty()) throw ConfigError("dataset: indoormcd_color_dir must not be empty");
   if (indoormcd_depth_dir.empty()) throw ConfigError("dataset: indoormcd_depth_dir must not be empty");

@@ -132,7 +132,7 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
 
   const std::string imu =
       OptionalFile(root, options.indoormcd_imu_file, root / "imu.txt", "indoormcd_imu_file", "IMU file");
-  if (!imu.empty()) index.imu = ReadImuFile(imu);
+  index.imu = LoadSequenceImu(root.string(), imu, options.imu, index.name);
   index.calibration_file = OptionalFile(root, options.indoormcd_calibration, camera_dir / "camera.yaml",
                                         "indoormcd_calibration", "calibration file");
 

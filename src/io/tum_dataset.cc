@@ -62,8 +62,9 @@ std::unique_ptr<SequenceReader> OpenTumSequence(const std::string& dir, const Da
 
   const fs::path imu = root / "imu.txt";
   const fs::path accel = root / "accelerometer.txt";
-  if (IsFile(imu)) {
-    index.imu = ReadImuFile(imu.string());
+  if (!options.imu.gyro_file.empty() || IsFile(imu)) {
+    index.imu = LoadSequenceImu(root.string(), IsFile(imu) ? imu.string() : "", options.imu,
+                                index.name);
   } else if (IsFile(accel)) {
     index.imu = ReadAccelerometerFile(accel.string());
   }

@@ -9,15 +9,6 @@ namespace {
 
 using RowMajor36 = Eigen::Matrix<double, 3, 6, Eigen::RowMajor>;
 
-// Right Jacobian of SO(3) at w: Exp(w + dw) ~ Exp(w) Exp(Jr(w) dw).
-Mat3 RightJacobian(const Vec3& w) {
-  const double t2 = w.squaredNorm();
-  const Mat3 W = Skew(w);
-  if (t2 < 1e-10) return Mat3::Identity() - 0.5 * W + W * W / 6.0;
-  const double t = std::sqrt(t2);
-  return Mat3::Identity() - (1.0 - std::cos(t)) / t2 * W + (t - std::sin(t)) / (t2 * t) * W * W;
-}
-
 // p = R(w) X + t and, when wanted, dp/d(w, t) (3x6) and dp/dX (3x3).
 bool Transform(double const* const* parameters, bool with_jacobians, Vec3* p, RowMajor36* dp_dpose, Mat3* dp_dX) {
   const Eigen::Map<const Vec3> w(parameters[0]), t(parameters[0] + 3), X(parameters[1]);
@@ -25,7 +16,7 @@ bool Transform(double const* const* parameters, bool with_jacobians, Vec3* p, Ro
   *p = R * X + t;
   if (p->z() < kMinDepthM) return false;
   if (with_jacobians) {
-    dp_dpose->leftCols<3>() = -R * Skew(X) * RightJacobian(w);
+    dp_dpose->leftCols<3>() = -R * Skew(X) * RightJacobianSO3(w);
     dp_dpose->rightCols<3>().setIdentity();
     *dp_dX = R;
   }

@@ -63,11 +63,13 @@ BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const Ben
     result.memory.push_back({done, wall.ElapsedMs() / 1000.0, CurrentMemoryUsage()});
   };
   RgbdFrame frame;
+  ImuFeed imu(reader.Imu());
   int done = 0;
   while (done < total) {
     const ReadResult read = reader.Next(&frame);
     if (read.status == ReadStatus::kEnd) break;
     if (read.status == ReadStatus::kCorrupt) continue;
+    imu.Until(frame.timestamp_s, tracker);
     const FrameResult r = tracker.Track(frame);
     ++done;
     progress.Update(done);

@@ -34,6 +34,7 @@ void Count(const FrameResult& r, ReplaySummary* s) {
   for (const auto& kv : r.stage_ms) s->timings.Add(kv.first, kv.second);
   if (r.stage_ms.count("map") && r.HasPose() && !r.new_origin) s->map.Add("map_matches", r.num_map_matches);
   if (r.ba_applied) s->map.Add("ba_solve", r.ba_solve_ms);
+  if (r.imu_prior) ++s->imu_prior_frames;
 }
 
 void WriteKeyframes(TumTrajectoryWriter& out, const std::vector<KeyframePose>& keyframes) {
@@ -110,6 +111,7 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
   tracker.SetConcurrentMapping(options.mode != ReplayMode::kSequential);
   // Declared after `outputs`: on an error its threads are joined before the outputs close.
   std::unique_ptr<FrameSource> source = MakeFrameSource(options, reader, tracker, total);
+  ImuFeed imu(reader.Imu());
   ReplayItem item;
   while (source->Next(&item)) {
     if (options.stop != nullptr && options.stop->load()) {
@@ -133,6 +135,7 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
       outputs.NoteDropped(item.position, item.timestamp_s);
       std::snprintf(extra, sizeof(extra), "%d dropped", summary.dropped_frames);
     } else {
+      imu.Until(item.prepared.frame.timestamp_s, tracker);
       const FrameResult r = tracker.Track(std::move(item.prepared));
       summary.latency.Add("latency", source->NowMs() - item.arrival_ms);
       outputs.Write(r);
@@ -155,6 +158,7 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
     log->info("realtime: {} of {} frames dropped (the pipeline was still busy when a newer frame arrived)",
               summary.dropped_frames, summary.frames + summary.dropped_frames);
   }
+  summary.imu = tracker.Imu();
   if (keyframes_out) {
     tracker.FinishMapping();
     WriteKeyframes(*keyframes_out, tracker.KeyframePoses());
@@ -201,6 +205,30 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
     w.Key("ba_max_ms").Value(ba.max_ms);
     w.EndObject();
   }
+  {
+    const ImuStatus& imu = s.imu;
+    auto vec = [&](const char* key, const Vec3& v) {
+      w.Key(key).BeginArray();
+      for (int a = 0; a < 3; ++a) w.Value(v[a]);
+      w.EndArray();
+    };
+    w.Key("imu").BeginObject();
+    w.Key("used").Value(imu.used);
+    w.Key("samples").Value(imu.samples.accepted + imu.samples.accel_only);
+    w.Key("rejected").Value(imu.samples.Rejected());
+    w.Key("gaps").Value(imu.samples.gaps);
+    w.Key("prior_frames").Value(s.imu_prior_frames);
+    w.Key("predicted_frames").Value(imu.predicted_frames);
+    vec("gyro_bias", imu.gyro_bias);
+    vec("accel_bias", imu.accel_bias);
+    if (imu.gravity_known) {
+      vec("gravity_in_origin", imu.gravity_in_origin);
+    } else {
+      w.Key("gravity_in_origin").Null();
+    }
+    w.Key("init_time_s").Value(imu.init_time_s);
+    w.EndObject();
+  }
   WriteStagesJson(s.timings, &w);
   w.EndObject();
   return w.str() + "\n";
@@ -230,6 +258,12 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
     const TimingSummary ba = s.map.Summary("ba_solve");
     std::snprintf(buf, sizeof(buf), "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
                   m.mean_ms, ba.count, ba.mean_ms, ba.p95_ms);
+    os << buf;
+  }
+  if (s.imu.used) {
+    std::snprintf(buf, sizeof(buf), "imu: prior on %d frames, %d predicted by it alone; gyro bias (%.4f, %.4f, %.4f) rad/s%s\n",
+                  s.imu_prior_frames, s.imu.predicted_frames, s.imu.gyro_bias.x(), s.imu.gyro_bias.y(),
+                  s.imu.gyro_bias.z(), s.imu.gravity_known ? ", gravity known" : "");
     os << buf;
   }
   return os.str();

@@ -10,8 +10,8 @@ namespace mmvo {
 
 namespace {
 // "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline.
-const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map", "ba", "total"};
-constexpr size_t kMeasuredColumns = 14;  // the columns after index,timestamp,state, before the stages
+const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map", "ba", "imu", "total"};
+constexpr size_t kMeasuredColumns = 15;  // the columns after index,timestamp,state, before the stages
 }
 
 ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path,
@@ -23,7 +23,7 @@ ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::stri
     throw IoError(frames_path, 0, std::string("cannot open per-frame report for writing: ") + std::strerror(errno));
   }
   frames_ << "index,timestamp,state,origin,keyframe,is_keyframe,new_keyframe,new_origin,loss_event,features,matches,"
-             "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches";
+             "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches,imu_prior";
   for (const char* s : kStages) frames_ << "," << s << "_ms";
   frames_ << "\n";
   Flush();
@@ -42,12 +42,15 @@ void ReplayOutputs::Write(const FrameResult& r) {
     trajectory_.WriteComment(buf);
   }
   if (!frames_.is_open()) return;
-  char head[224];
-  std::snprintf(head, sizeof(head), "%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d", r.frame_index, r.timestamp_s,
+  char head[240];
+  // imu_prior: what the IMU gave this frame's motion prior (or predicted pose): none, the rotation
+  // (translation from constant velocity) or the full motion.
+  const char* imu = r.imu_prior ? (r.imu_full ? "full" : "rotation") : "none";
+  std::snprintf(head, sizeof(head), "%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d,%s", r.frame_index, r.timestamp_s,
                 ToString(r.state), r.origin_id, r.keyframe_index, r.is_keyframe ? 1 : 0, r.new_keyframe_index,
                 r.new_origin ? 1 : 0,
                 r.loss_event ? 1 : 0, r.num_features, r.num_matches, r.num_correspondences, r.num_inliers,
-                r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches);
+                r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches, imu);
   frames_ << head;
   for (const char* s : kStages) {
     const auto it = r.stage_ms.find(s);

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "mmvo/core/logging.h"
+#include "mmvo/imu/imu_options.h"
 #include "mmvo/io/dataset.h"
 #include "mmvo/pipeline/camera_selection.h"
 
@@ -24,6 +25,15 @@ TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::
   s.camera_file = ResolveCameraFile(sequence_dir, camera_flag, probe.get());
   s.camera = LoadCamera(s.camera_file);
   log->info("camera '{}' from {}", s.camera.options().name, s.camera_file);
+  CameraImuOptions rig;
+  if (LoadCameraImu(s.camera_file, &rig)) {
+    // The rig's IMU extrinsics and clock offset; --set still has the last word.
+    s.config.tracker.imu.T_cam_imu = rig.T_cam_imu;
+    s.config.tracker.imu.time_offset_s = rig.time_offset_s;
+    ApplyConfigOverrides(overrides, &s.config);
+    s.config.Validate();
+    log->info("IMU extrinsics and time offset ({} s) from {}", s.config.tracker.imu.time_offset_s, s.camera_file);
+  }
   s.reader = OpenSequence(sequence_dir, s.config.dataset, s.camera.depth_scale());
   return s;
 }

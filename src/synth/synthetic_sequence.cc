@@ -58,7 +58,7 @@ struct SyntheticSequence::Impl {
       const double t = o.FrameTimestamp(i);
       ground_truth.push_back({t, trajectory.Pose(t)});
     }
-    imu = SimulateImu(trajectory, o.FrameTimestamp(0) - 0.1, o.FrameTimestamp(o.frames - 1) + 0.1,
+    imu = SimulateImu(trajectory, o.FrameTimestamp(0) - o.imu.lead_in_s, o.FrameTimestamp(o.frames - 1) + 0.1,
                       o.imu, synth_detail::Hash(static_cast<uint32_t>(o.seed), kImuSalt, 0));
   }
 

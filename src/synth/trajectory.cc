@@ -54,7 +54,40 @@ Mat3 BodyToCamera() {
   return M;
 }
 
+// Yaw added by the rotation bursts at sequence time `t` [s] since the first frame, with derivatives
+// in sequence time.
+Jet BurstYaw(const RotationBurstOptions& o, double t) {
+  Jet j;
+  if (o.period_s <= 0.0 || t < o.first_s) return j;
+  const double since = t - o.first_s;
+  const auto n = static_cast<long>(std::floor(since / o.period_s));
+  const double amplitude = o.peak_deg_s * kPi / 180.0 * o.duration_s / 2.0;
+  // Completed bursts alternate +A, -A: after an odd number the view is turned by +A.
+  const double sign = (n % 2 == 0) ? 1.0 : -1.0;
+  j.f = (n % 2 == 0) ? 0.0 : amplitude;
+  const double u = (since - n * o.period_s) / o.duration_s;
+  if (u >= 1.0) {
+    j.f += sign * amplitude;
+    return j;
+  }
+  const double w = 2.0 * kPi;
+  j.f += sign * amplitude * (u - std::sin(w * u) / w);
+  j.d1 = sign * amplitude / o.duration_s * (1.0 - std::cos(w * u));
+  j.d2 = sign * amplitude / (o.duration_s * o.duration_s) * w * std::sin(w * u);
+  return j;
+}
+
 }  // namespace
+
+void RotationBurstOptions::Visit(OptionVisitor& v) {
+  v.Field("period_s", &period_s, "time between rotation bursts [s], 0 = none",
+          Range::NonNegative());
+  v.Field("first_s", &first_s, "start of the first burst after the first frame [s]",
+          Range::NonNegative());
+  v.Field("duration_s", &duration_s, "length of one burst [s]", Range::Closed(0.05, 5.0));
+  v.Field("peak_deg_s", &peak_deg_s, "peak yaw rate in a burst [deg/s]",
+          Range::Closed(0.0, 2000.0));
+}
 
 void TrajectoryOptions::Visit(OptionVisitor& v) {
   v.Field("type", &type, "trajectory shape", {"handheld", "planar"});
@@ -62,11 +95,18 @@ void TrajectoryOptions::Visit(OptionVisitor& v) {
           Range::Closed(0.01, 10.0));
   v.Field("time_offset_s", &time_offset_s, "path time at the first frame [s]",
           Range::NonNegative());
+  v.Nested("rotation_bursts", &rotation_bursts);
 }
 
 void TrajectoryOptions::Validate() const {
   TrajectoryOptions copy = *this;
   CheckRanges(VisitOf(&copy), "trajectory");
+  const RotationBurstOptions& b = rotation_bursts;
+  if (b.period_s > 0.0 && b.period_s < b.duration_s) {
+    throw ConfigError("trajectory.rotation_bursts.period_s: " + std::to_string(b.period_s) +
+                      " s is shorter than duration_s (" + std::to_string(b.duration_s) +
+                      " s); bursts must not overlap");
+  }
 }
 
 SyntheticTrajectory::SyntheticTrajectory(const TrajectoryOptions& options, double start_time_s)
@@ -97,6 +137,13 @@ TrajectoryState SyntheticTrajectory::State(double t_s) const {
     yaw = {alpha.f + kPi + sway.f, alpha.d1 + sway.d1, alpha.d2 + sway.d2};
     pitch = SineSum(tau, 0.25, 0.0, {{0.12, 0.43, 0.2}, {0.05, 1.3, 1.0}});
     roll = SineSum(tau, 0.0, 0.0, {{0.06, 0.51, 2.0}, {0.03, 1.9, 0.4}});
+  }
+  if (options_.rotation_bursts.period_s > 0.0) {
+    // Bursts run in sequence time, not path time: convert their derivatives to path time.
+    const Jet b = BurstYaw(options_.rotation_bursts, t_s - start_time_s_);
+    yaw.f += b.f;
+    yaw.d1 += b.d1 / k;
+    yaw.d2 += b.d2 / (k * k);
   }
   const Mat3 Rz = Eigen::AngleAxisd(yaw.f, Vec3::UnitZ()).toRotationMatrix();
   const Mat3 Ry = Eigen::AngleAxisd(pitch.f, Vec3::UnitY()).toRotationMatrix();

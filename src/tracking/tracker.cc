@@ -58,13 +58,16 @@ struct Tracker::Extraction {
 struct Tracker::State {
   State(const TrackerOptions& o, const PinholeCamera& c)
       : options(WithImageSize(o, c)), camera(c), scorer(CreateScorer(options.scoring)),
-        selector(CreateKeyframeSelector(o.keyframe)), mapper(MakeMapper(options, c)), log(Logger("tracker")) {}
+        selector(CreateKeyframeSelector(o.keyframe)), mapper(MakeMapper(options, c)),
+        inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr), log(Logger("tracker")) {}
 
   TrackerOptions options;
   PinholeCamera camera;
   std::unique_ptr<MatchScorer> scorer;
   std::unique_ptr<KeyframeSelector> selector;
   std::unique_ptr<LocalMapper> mapper;  // null without tracker.map.enabled
+  std::unique_ptr<InertialEstimator> inertial;  // null without tracker.imu.enabled
+  bool imu_frame = false;                // the IMU covers the interval up to the current frame
   std::shared_ptr<spdlog::logger> log;
 
   std::shared_ptr<const Keyframe> keyframe;
@@ -72,6 +75,7 @@ struct Tracker::State {
   int next_origin_id = 0;
   int origin_id = -1;
   double last_visual_s = 0.0;
+  Isometry3 T_output_origin = Isometry3::Identity();  // output origin <- this origin (gravity alignment)
 
   std::deque<KeyframeCandidate> candidates;  // frames the keyframe selector may still choose
   std::optional<KeyframeCandidate> last_tracked;  // newest frame with a visual pose that can anchor
@@ -95,7 +99,7 @@ struct Tracker::State {
     selector->OnNewKeyframe(c.frame_index, correspondences_to_previous);
     candidates.clear();
     keyframe_log_index[c.frame_index] = keyframe_log.size();
-    keyframe_log.push_back({c.frame_index, c.timestamp_s, origin_id, c.T_origin_cam});
+    keyframe_log.push_back({c.frame_index, c.timestamp_s, origin_id, T_output_origin * c.T_origin_cam});
     if (mapper) AddToMap(c, r);
   }
   void AddToMap(const KeyframeCandidate& c, FrameResult* r);
@@ -122,12 +126,44 @@ void Tracker::Reset() {
   state_->candidates.clear();
   state_->last_tracked.reset();
   state_->origin_id = -1;
+  if (state_->inertial) state_->inertial->Reset();
   if (extraction_->sizer) extraction_->sizer->Reset();
 }
+
+void Tracker::AddImu(const ImuSample& sample) {
+  if (state_->inertial) state_->inertial->AddSample(sample);
+}
+
+const TrackerOptions& Tracker::options() const { return state_->options; }
+
+void ImuFeed::Until(double t_cam, Tracker& tracker) {
+  const double t_imu = t_cam + tracker.options().imu.time_offset_s;
+  while (next_ < samples_.size()) {
+    tracker.AddImu(samples_[next_]);
+    if (samples_[next_++].timestamp_s >= t_imu) break;
+  }
+}
+
+ImuStatus Tracker::Imu() const { return state_->inertial ? state_->inertial->Status() : ImuStatus{}; }
 
 void Tracker::State::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
   origin_id = next_origin_id++;
   if (mapper) mapper->Reset();  // a new origin starts an empty map
+  if (inertial) inertial->Reset();  // and forgets poses, velocity and gravity of the last one
+  T_output_origin = Isometry3::Identity();
+  if (options.imu.gravity_aligned_output) {
+    Mat3 R;
+    if (inertial && inertial->GravityAlignment(c.timestamp_s, options.imu.align_window_s, &R)) {
+      T_output_origin.linear() = R;
+      log->info("frame {}: origin {} written gravity-aligned (z up); camera tilt {:.1f} deg", c.frame_index,
+                next_origin_id - 1, std::acos(std::clamp(R.row(2).dot(Vec3(0, -1, 0)), -1.0, 1.0)) * 57.29577951308232);
+    } else {
+      log->warn("frame {}: origin {} cannot be gravity-aligned: no accelerometer samples in the {:.2f} s before "
+                "it{}; written in the anchor camera's frame",
+                c.frame_index, next_origin_id - 1, options.imu.align_window_s,
+                inertial ? "" : " (tracker.imu.enabled is false)");
+    }
+  }
   SetKeyframe(c, -1, r);
   last_visual_s = c.timestamp_s;
   r->origin_id = origin_id;
@@ -218,7 +254,18 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     }
   }
   r->num_line_correspondences = static_cast<int>(lines.size());
-  const Isometry3 T_origin_pred = motion.Predict(frame.timestamp_s);
+  Isometry3 T_origin_pred = motion.Predict(frame.timestamp_s);
+  if (imu_frame) {
+    // The IMU's rotation (and translation, once gravity and velocity are known) replaces the
+    // constant-velocity prior.
+    Isometry3 T_imu;
+    bool full = false;
+    if (inertial->Predict(T_origin_pred, &T_imu, &full)) {
+      T_origin_pred = T_imu;
+      r->imu_prior = true;
+      r->imu_full = full;
+    }
+  }
   const Isometry3 T_origin_kf = CurrentKeyframePose();
   const Isometry3 T_cam_kf_prior = (T_origin_kf.inverse() * T_origin_pred).inverse();
   Isometry3 T_cam_kf;
@@ -296,7 +343,9 @@ void Tracker::State::ApplyMapUpdate(const MapOptimisationUpdate& u, FrameResult*
   }
   for (const auto& [id, delta] : u.corrections) {
     const auto it = keyframe_log_index.find(id);
-    if (it != keyframe_log_index.end()) mapper->KeyframePose(id, &keyframe_log[it->second].T_origin_kf);
+    if (it == keyframe_log_index.end()) continue;
+    Isometry3& T = keyframe_log[it->second].T_origin_kf;
+    if (mapper->KeyframePose(id, &T)) T = T_output_origin * T;
   }
   if (!keyframe) return;
   // Poses tracked against the keyframe move with it.
@@ -304,6 +353,7 @@ void Tracker::State::ApplyMapUpdate(const MapOptimisationUpdate& u, FrameResult*
   if (it == u.corrections.end()) return;
   const Isometry3& delta = it->second;
   motion.Transform(delta);
+  if (inertial) inertial->Transform(delta);
   for (KeyframeCandidate& c : candidates) c.T_origin_cam = delta * c.T_origin_cam;
   if (last_tracked) last_tracked->T_origin_cam = delta * last_tracked->T_origin_cam;
 }
@@ -405,6 +455,14 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   // A bundle adjustment finished since the last frame is taken in here, at the frame boundary.
   s.map_insert_ms = s.inline_ba_ms = 0.0;
   if (s.mapper) s.ApplyMapUpdate(s.mapper->TakeOptimisation(), &r);
+  double imu_ms = 0.0;  // the IMU's own work: preintegration, bias and gravity updates
+  if (s.inertial) {
+    const Stopwatch imu_sw;
+    s.imu_frame = s.inertial->BeginFrame(frame.timestamp_s);
+    imu_ms += imu_sw.ElapsedMs();
+  } else {
+    s.imu_frame = false;
+  }
   if (s.keyframe) {
     s.TrackAgainstKeyframe(frame, features, &r);
     if (r.state == TrackingState::kPredicted && s.options.loss.retry_last_tracked && s.last_tracked &&
@@ -419,7 +477,11 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
       for (const char* stage : {"matching", "scoring", "motion"}) r.stage_ms[stage] += stage_ms.at(stage);  // both attempts
       r.new_keyframe_index = fallback.frame_index;
     }
-    if (r.state == TrackingState::kPredicted && frame.timestamp_s - s.last_visual_s > s.options.loss.max_predicted_s) {
+    // With the IMU bridging every frame since the last visual pose, prediction may last longer.
+    const double max_predicted_s = s.imu_frame && s.inertial->BridgedSinceVisual()
+                                       ? std::max(s.options.imu.max_predicted_s, s.options.loss.max_predicted_s)
+                                       : s.options.loss.max_predicted_s;
+    if (r.state == TrackingState::kPredicted && frame.timestamp_s - s.last_visual_s > max_predicted_s) {
       s.log->warn("frame {} (t={:.3f}): loss of tracking after {:.2f} s without a visual pose", frame.index,
                   frame.timestamp_s, frame.timestamp_s - s.last_visual_s);
       s.keyframe.reset();
@@ -427,6 +489,7 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
       s.candidates.clear();
       s.last_tracked.reset();
       if (s.mapper) s.mapper->Reset();
+      if (s.inertial) s.inertial->Reset();
       s.origin_id = -1;
       r.state = TrackingState::kLost;
       r.origin_id = -1;
@@ -474,7 +537,15 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
     if (s.inline_ba_ms > 0.0) r.stage_ms["ba"] = s.inline_ba_ms;
   }
   if (r.HasPose()) s.motion.Add(frame.timestamp_s, r.T_origin_cam);
+  if (r.HasPose() && s.inertial) {
+    const Stopwatch imu_sw;
+    s.inertial->EndFrame(frame.timestamp_s, r.T_origin_cam, r.state == TrackingState::kTracking);
+    imu_ms += imu_sw.ElapsedMs();
+  }
+  if (s.inertial) r.stage_ms["imu"] = imu_ms;
   if (s.mapper) r.ba_in_flight = s.mapper->SolveRunning();
+  // Output in the gravity-aligned origin, if asked for (the tracker's own state stays unaligned).
+  if (r.HasPose()) r.T_origin_cam = s.T_output_origin * r.T_origin_cam;
   // End to end, extraction included (measured in Prepare, possibly on another thread).
   r.stage_ms["total"] = total.ElapsedMs() + r.stage_ms["extraction"];
   return r;

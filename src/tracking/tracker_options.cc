@@ -57,6 +57,7 @@ void TrackerOptions::Visit(OptionVisitor& v) {
   v.Nested("depth", &depth);
   v.Nested("loss", &loss);
   v.Nested("map", &map);
+  v.Nested("imu", &imu);
 }
 
 void TrackerOptions::Validate() const {
@@ -70,6 +71,7 @@ void TrackerOptions::Validate() const {
   depth.Validate();
   loss.Validate();
   map.Validate();
+  imu.Validate();
   for (const std::string& d : map.detectors) {
     if (std::find(features.detectors.begin(), features.detectors.end(), d) == features.detectors.end()) {
       throw ConfigError("tracker.map.detectors: '" + d + "' is not one of tracker.features.detectors");

@@ -30,14 +30,18 @@ struct ReplayRun {
   std::string gt;
 };
 
-ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std::string& config, const std::string& tag) {
+// `imu`: whether the tracker uses the sequence's IMU (tracker.imu.enabled).
+ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std::string& config,
+                 const std::string& tag, bool imu = true) {
   const std::string dir = test::MakeTempDir(tag);
   ReplayRun run;
   run.trajectory = dir + "/traj.txt";
   run.json = dir + "/stats.json";
   run.gt = dir + "/gt.txt";
   WriteTumTrajectory(run.gt, reader.GroundTruth());
-  Tracker tracker(LoadPipelineConfig(config).tracker, camera);
+  TrackerOptions tracker_options = LoadPipelineConfig(config).tracker;
+  tracker_options.imu.enabled = imu;
+  Tracker tracker(tracker_options, camera);
   ReplayOptions options;
   options.trajectory_path = run.trajectory;
   options.frames_path = dir + "/frames.csv";
@@ -118,13 +122,13 @@ void RunRobustnessSequence(const RobustCase& c) {
 TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) { RunRobustnessSequence({kDefaultConfigName, 0.0094, 0.0082}); }
 TEST(ReplaySynthetic, FullOnTheRobustnessSequence) { RunRobustnessSequence({"full", 0.0071, 0.0096}); }
 
-TEST(ReplaySynthetic, BlackOutStartsNewOriginThenTracksAgain) {
+TEST(ReplaySynthetic, BlackOutWithoutImuStartsNewOriginThenTracksAgain) {
   SyntheticOptions o;
   o.frames = 110;
   o.black_frames = {"40-64"};          // 25 frames = 0.83 s > tracker.loss.max_predicted_s (0.5 s)
   o.black_frames_zero_depth = true;
   SyntheticSequence seq(o);
-  const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-blackout");
+  const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-blackout", /*imu=*/false);
   EXPECT_EQ(run.summary.lost_events, 1);
   EXPECT_EQ(run.summary.origins, 2);
   EXPECT_GT(run.summary.predicted_frames, 0);
@@ -137,6 +141,34 @@ TEST(ReplaySynthetic, BlackOutStartsNewOriginThenTracksAgain) {
   ASSERT_EQ(r.origins.size(), 2u);
   EXPECT_GE(r.origins[1].poses, 110 - 65);
   EXPECT_LT(r.origins[1].ate_m.rmse, 0.06);
+}
+
+// The same kind of black-out, 1 s long (colour and depth), with the sequence's IMU: the IMU predicts
+// every black frame, vision resumes against the old keyframe, one origin and one trajectory.
+TEST(ReplaySynthetic, ImuBridgesABlackOutInOneOrigin) {
+  SyntheticOptions o;
+  o.frames = 150;
+  o.black_frames = {"75-104"};  // 30 frames = 1 s, after the IMU's gravity is known (~1.7 s)
+  o.black_frames_zero_depth = true;
+  SyntheticSequence seq(o);
+  const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-blackout-imu");
+  EXPECT_EQ(run.summary.lost_events, 0);
+  EXPECT_EQ(run.summary.origins, 1);
+  EXPECT_EQ(run.summary.lost_frames, 0);
+  EXPECT_EQ(run.summary.predicted_frames, 30);
+  EXPECT_EQ(run.summary.imu.predicted_frames, 30);
+  EXPECT_TRUE(run.summary.imu.gravity_known);
+  const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
+  ASSERT_EQ(r.origins.size(), 1u);
+  EXPECT_EQ(ReadTumTrajectory(run.trajectory).size(), 150u);  // a pose for every frame
+  std::printf("orb + IMU over a 1 s black-out: ATE rmse %.4f m, max %.4f m\n", r.ate_m.rmse,
+              r.ate_m.max);
+  EXPECT_LT(r.ate_m.rmse, 0.02);
+  EXPECT_LT(r.ate_m.max, 0.05);
+  const std::string json = ReadAll(run.json);
+  for (const char* key : {"\"imu\":{\"used\":true", "\"predicted_frames\":30", "\"gravity_in_origin\":["}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  }
 }
 
 TEST(ReplaySynthetic, IndoorMcdLayoutWithItsOwnCalibration) {

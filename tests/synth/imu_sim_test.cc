@@ -103,6 +103,45 @@ TEST(ImuSim, NoiseAndBiasHaveTheConfiguredStatistics) {
   EXPECT_LT((mean_a - o.AccelBias()).cwiseAbs().maxCoeff(), 5 * want_a / std::sqrt(n));
 }
 
+TEST(ImuSim, BiasRandomWalkGrowsWithTheSquareRootOfTime) {
+  // Over T seconds each bias axis wanders by rw * sqrt(T) (standard deviation). Measured over many
+  // seeds on the noise-free trajectory so that white noise averages out of 1 s windows.
+  const SyntheticTrajectory traj = Make("handheld");
+  ImuSimOptions o;
+  o.rate_hz = 200.0;
+  o.gyro_noise_density = 0.0;
+  o.accel_noise_density = 0.0;
+  o.gyro_random_walk = 2e-4;
+  o.accel_random_walk = 3e-3;
+  const double T = 16.0;
+  double sum_g = 0.0, sum_a = 0.0;
+  int axes = 0;
+  for (uint32_t seed = 1; seed <= 40; ++seed) {
+    const ImuSamples noisy = SimulateImu(traj, 1000.0, 1000.0 + T, o, seed);
+    const ImuSample clean = IdealImuSample(traj, noisy.back().timestamp_s);
+    const Vec3 dg = noisy.back().gyro_rad_s - clean.gyro_rad_s - o.GyroBias();
+    const Vec3 da = noisy.back().accel_m_s2 - clean.accel_m_s2 - o.AccelBias();
+    sum_g += dg.squaredNorm();
+    sum_a += da.squaredNorm();
+    axes += 3;
+  }
+  const double sigma_g = std::sqrt(sum_g / axes), sigma_a = std::sqrt(sum_a / axes);
+  std::cout << "bias walk after " << T << " s: gyro " << sigma_g << " rad/s (expected "
+            << o.gyro_random_walk * std::sqrt(T) << "), accel " << sigma_a << " m/s^2 (expected "
+            << o.accel_random_walk * std::sqrt(T) << ")\n";
+  // 120 draws: the sample deviation is within about 20 % of the true one.
+  EXPECT_NEAR(sigma_g, o.gyro_random_walk * std::sqrt(T), 0.2 * o.gyro_random_walk * std::sqrt(T));
+  EXPECT_NEAR(sigma_a, o.accel_random_walk * std::sqrt(T),
+              0.2 * o.accel_random_walk * std::sqrt(T));
+  // Without a walk the white-noise samples are the ones a sequence had before walks existed.
+  ImuSimOptions plain;
+  const ImuSamples a = SimulateImu(traj, 1000.0, 1001.0, plain, 5);
+  plain.gyro_random_walk = 1e-4;
+  const ImuSamples b = SimulateImu(traj, 1000.0, 1001.0, plain, 5);
+  EXPECT_EQ(a.front().gyro_rad_s, b.front().gyro_rad_s);
+  EXPECT_NE(a.back().gyro_rad_s, b.back().gyro_rad_s);
+}
+
 TEST(ImuSim, StampsAreRegularAndDeterministic) {
   const SyntheticTrajectory traj = Make("handheld");
   ImuSimOptions o;

@@ -131,6 +131,42 @@ TEST(Trajectory, TimeOffsetStartsElsewhereOnThePath) {
   EXPECT_LT((shifted.Pose(100.0).translation() - plain.Pose(110.0).translation()).norm(), 1e-12);
 }
 
+TEST(Trajectory, RotationBurstsReachThePeakRateAndTurnBack) {
+  TrajectoryOptions o;
+  o.rotation_bursts.period_s = 2.0;
+  o.rotation_bursts.first_s = 1.0;
+  o.rotation_bursts.duration_s = 0.4;
+  o.rotation_bursts.peak_deg_s = 360.0;
+  for (double speed : {1.0, 1.7}) {
+    o.speed_scale = speed;
+    const SyntheticTrajectory bursts(o, 100.0);
+    TrajectoryOptions calm_options = o;
+    calm_options.rotation_bursts.period_s = 0.0;
+    const SyntheticTrajectory calm(calm_options, 100.0);
+    // Derivatives stay exact through a burst.
+    const double h = 1e-5;
+    for (double t = 100.9; t < 106.0; t += 0.037) {
+      const Mat3 dR = bursts.Pose(t - h).linear().transpose() * bursts.Pose(t + h).linear();
+      ASSERT_LT((bursts.State(t).angular_velocity_cam_rad_s - LogSO3(dR) / (2 * h)).norm(), 1e-5)
+          << "t=" << t;
+      EXPECT_LT((bursts.Pose(t).translation() - calm.Pose(t).translation()).norm(), 1e-12);
+    }
+    // Peak of the first burst (its middle): at least the burst rate on top of the walk's sway.
+    const double peak = bursts.State(101.2).angular_velocity_cam_rad_s.norm();
+    EXPECT_GT(peak, 300 * kDeg) << peak / kDeg;
+    // After the first burst the view is turned by peak * duration / 2 = 72 deg; after the second
+    // it is back.
+    const auto angle = [&](double t) {
+      return LogSO3(calm.Pose(t).linear().transpose() * bursts.Pose(t).linear()).norm() / kDeg;
+    };
+    EXPECT_LT(angle(100.9), 1e-9);
+    EXPECT_NEAR(angle(102.0), 72.0, 1e-6);
+    EXPECT_LT(angle(104.0), 1e-6);
+  }
+  o.rotation_bursts.period_s = 0.3;  // shorter than a burst
+  EXPECT_THROW(SyntheticTrajectory(o, 0.0), ConfigError);
+}
+
 TEST(Trajectory, UnknownTypeNamesTheKey) {
   TrajectoryOptions o;
   try {

@@ -35,6 +35,9 @@ double RotationAngle(const Isometry3& T);
 Mat3 ExpSO3(const Vec3& omega);
 Vec3 LogSO3(const Mat3& R);
 
+// Right Jacobian of SO(3) at w: Exp(w + dw) ~ Exp(w) Exp(Jr(w) dw).
+Mat3 RightJacobianSO3(const Vec3& w);
+
 // Skew-symmetric matrix [v]x.
 Mat3 Skew(const Vec3& v);
 

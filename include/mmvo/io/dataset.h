@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "mmvo/config/options.h"
+#include "mmvo/io/imu_io.h"
 #include "mmvo/io/sequence.h"
 
 namespace mmvo {
@@ -39,6 +40,7 @@ struct DatasetOptions {
   std::string indoormcd_imu_file;     // IMU file; "" = <seq>/imu.txt if present
   std::string indoormcd_gt_file = "gt.txt";  // ground truth relative to <seq>; "" = none
   int indoormcd_gt_header_lines = 2;  // header lines skipped at the top of the ground truth
+  ImuFileFormat imu;  // section `imu:`: columns, units, separate gyro / accelerometer files
 
   void Visit(OptionVisitor& v);
   void Validate() const;  // throws ConfigError naming the key

@@ -85,6 +85,8 @@ struct ReplaySummary {
   // Local map: landmark inliers per frame with a pose (stage "map_matches") and the solve time
   // of each bundle adjustment taken into the map (stage "ba_solve", milliseconds, any thread).
   StageTimings map;
+  ImuStatus imu;                   // the tracker's IMU at the end of the run
+  int imu_prior_frames = 0;        // frames whose motion prior (or predicted pose) came from the IMU
 };
 
 // Runs the whole sequence (or max_frames) in options.mode. Every output file is opened before the
@@ -97,7 +99,8 @@ ReplaySummary RunReplay(SequenceReader& reader, Tracker& tracker, const ReplayOp
 // The summary as JSON: mode, interrupted, frames, tracked_frames, lost_events, ..., dropped_frames and
 // `map` ({"matches_mean", "matches_min", "ba_runs", "ba_mean_ms", "ba_p95_ms", "ba_max_ms"}, only
 // with a local map),
-// late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
+// `imu` ({"used", "samples", "rejected", "gaps", "prior_frames", "predicted_frames", "gyro_bias",
+// "accel_bias", "gravity_in_origin" (null until known), "init_time_s"}), late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
 // `stages` ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
 std::string ReplaySummaryJson(const ReplaySummary& summary);
 

@@ -8,6 +8,12 @@
 //   planar:   a wheeled base: x, y and yaw only, camera at 0.4 m, optical axis horizontal and along
 //             the direction of travel; ~0.35 m/s.
 // Both keep the camera at least 1 m from the walls and clear of the furniture, at any time.
+//
+// Rotation bursts (stress scenes for IMU-aided tracking): every `period_s` seconds of sequence time
+// the camera turns about the world vertical by `peak_deg_s * duration_s / 2` degrees within
+// `duration_s`, with the smooth rate profile peak * (1 - cos(2 pi u)) / 2, u in [0, 1]; bursts
+// alternate left and right so the view returns. Position is unchanged, so the camera stays clear of
+// walls and furniture.
 #pragma once
 
 #include <string>
@@ -17,10 +23,20 @@
 
 namespace mmvo {
 
+struct RotationBurstOptions {
+  double period_s = 0.0;      // time between burst starts [s]; 0 = no bursts
+  double first_s = 2.0;       // sequence time of the first burst's start [s]
+  double duration_s = 0.4;    // length of one burst [s]
+  double peak_deg_s = 360.0;  // peak yaw rate within a burst [deg/s]
+
+  void Visit(OptionVisitor& v);
+};
+
 struct TrajectoryOptions {
   std::string type = "handheld";  // handheld | planar
   double speed_scale = 1.0;       // time runs this much faster along the path
   double time_offset_s = 0.0;     // path time at the first frame [s], to start elsewhere on it
+  RotationBurstOptions rotation_bursts;
 
   void Visit(OptionVisitor& v);
   void Validate() const;

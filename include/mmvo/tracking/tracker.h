@@ -26,6 +26,8 @@
 #include "mmvo/core/frame.h"
 #include "mmvo/features/extractor.h"
 #include "mmvo/features/matcher.h"
+#include "mmvo/imu/imu_options.h"
+#include "mmvo/imu/inertial_estimator.h"
 #include "mmvo/map/map_options.h"
 #include "mmvo/tracking/cme.h"
 #include "mmvo/tracking/keyframe_selector.h"
@@ -72,6 +74,7 @@ struct TrackerOptions {
   DepthOptions depth;
   LossOptions loss;
   MapOptions map;                      // section `map:` (local map and window bundle adjustment)
+  ImuOptions imu;                      // section `imu:` (gyro / accelerometer, when the input has them)
 
   void Visit(OptionVisitor& v);
   void Validate() const;
@@ -113,6 +116,10 @@ struct FrameResult {
   bool ba_applied = false;
   double ba_solve_ms = 0.0;
   bool ba_in_flight = false;
+  // IMU (tracker.imu): the motion prior, or the predicted pose, came from the preintegrated IMU;
+  // `imu_full`: its translation too (gravity and velocity known), else rotation only.
+  bool imu_prior = false;
+  bool imu_full = false;
   std::map<std::string, double> stage_ms;  // per-stage wall time, "total" included
 
   bool HasPose() const { return origin_id >= 0; }
@@ -134,6 +141,18 @@ struct PreparedFrame {
   std::map<std::string, double> stage_ms;  // extraction stages
 };
 
+// Hands a sequence's IMU samples to a tracker in time order: before the frame at t_cam, every
+// sample up to the first one at or after t_cam + tracker.imu.time_offset_s.
+class ImuFeed {
+ public:
+  explicit ImuFeed(const ImuSamples& samples) : samples_(samples) {}
+  void Until(double t_cam, class Tracker& tracker);
+
+ private:
+  const ImuSamples& samples_;
+  size_t next_ = 0;
+};
+
 class Tracker {
  public:
   Tracker(const TrackerOptions& options, const PinholeCamera& camera);  // validates options
@@ -141,6 +160,15 @@ class Tracker {
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
 
+  // IMU samples (IMU clock, t_imu = t_cam + tracker.imu.time_offset_s, increasing), given before
+  // the frame they lead up to: Track(frame at t) uses the samples up to t, and needs one at or after
+  // t (or within tracker.imu.max_gap_s of it). Bad samples (NaN, out of order, beyond range) are
+  // rejected, counted and logged. Without tracker.imu.enabled they are ignored. Call from the
+  // thread that calls Track(PreparedFrame).
+  void AddImu(const ImuSample& sample);
+  // What the IMU has done so far (samples, bias, gravity); `used` false without samples.
+  ImuStatus Imu() const;
+  const TrackerOptions& options() const;
   // Tracks one frame (BGR colour + 16-bit depth of the camera's size; depth may be empty, then the
   // frame is tracked against the keyframe but cannot become one). Throws InvalidInput for frames of
   // the wrong type or size.
