@@ -303,6 +303,15 @@ if [ "$quick" -eq 0 ] && [ "$memory_frames" -gt 0 ]; then
   record memory synthetic "$memory_config" 1 "$stem" ok "$stem.log"
 fi
 
+# IMU: the stress scenes of config/synthetic/ with and without the IMU (scripts/imu_stress.sh).
+imu_md="$out/imu_stress.md"
+rm -f "$imu_md"
+if [ "$quick" -eq 0 ]; then
+  mmvo_log "IMU stress scenes (renders them once into $out/imu_stress; takes minutes)"
+  "$MMVO_ROOT/scripts/imu_stress.sh" --out "$out/imu_stress" --markdown "$imu_md" > "$out/imu_stress.log" 2>&1 ||
+    { mmvo_log "error: scripts/imu_stress.sh failed: see $out/imu_stress.log"; exit 1; }
+fi
+
 # --- report ----------------------------------------------------------------------------------------
 meta="$out/meta.tsv"
 {
@@ -339,5 +348,5 @@ meta="$out/meta.tsv"
 } > "$meta"
 mmvo_log "writing the report into $report_dir"
 /usr/bin/python3 "$MMVO_ROOT/scripts/benchmark_report.py" --manifest "$manifest" --meta "$meta" \
-  --notes "$MMVO_ROOT/docs/benchmark_notes.md" --out "$report_dir/BENCHMARKS.md" --plots "$report_dir/benchmarks"
+  --notes "$MMVO_ROOT/docs/benchmark_notes.md" --imu "$imu_md" --out "$report_dir/BENCHMARKS.md" --plots "$report_dir/benchmarks"
 mmvo_log "done in $(( $(date +%s) - start_epoch )) s: $report_dir/BENCHMARKS.md"

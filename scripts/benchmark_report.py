@@ -691,6 +691,7 @@ def main():
     p.add_argument("--notes", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--plots", required=True)
+    p.add_argument("--imu", default="", help="Markdown of scripts/imu_stress.sh (section IMU); absent: none")
     args = p.parse_args()
     meta, seq_info = read_meta(args.meta)
     entries, order, special = read_manifest(args.manifest)
@@ -757,6 +758,9 @@ def main():
         i = md.index("## Targets") + 2
         j = md.index("", i)
         md[i:j] = targets_section(entries, special, real_seqs, mem)
+    if args.imu and os.path.exists(args.imu):
+        with open(args.imu) as f:
+            md += [f.read().rstrip(), ""]
     with open(args.notes) as f:
         md += ["## Notes (hand-written in docs/benchmark_notes.md: interpretation of the tables above)", "",
                f.read().rstrip(), ""]

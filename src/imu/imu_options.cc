@@ -48,6 +48,9 @@ void ImuOptions::Visit(OptionVisitor& v) {
           Range::Positive());
   v.Field("gravity_window_s", &gravity_window_s, "window of the gravity estimate [s]", Range::Positive());
   v.Field("init_min_s", &init_min_s, "span of triples before gravity is known [s]", Range::NonNegative());
+  v.Field("rotation_prior", &rotation_prior, "CME rotation-prior residual from the IMU");
+  v.Field("rotation_prior_min_sigma_deg", &rotation_prior_min_sigma_deg,
+          "floor of the rotation prior's standard deviation [deg]", Range::Closed(1e-4, 30.0));
   v.Field("gravity_aligned_output", &gravity_aligned_output,
           "write poses in a gravity-aligned origin (z up) from the accelerometer at each anchor");
   v.Field("align_window_s", &align_window_s, "accelerometer window before the anchor frame [s]",

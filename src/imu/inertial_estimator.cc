@@ -15,6 +15,8 @@ constexpr double kGravity_m_s2 = 9.81;
 constexpr double kMaxPairResidualRad = 0.03;   // a visual rotation this far off the gyro's is an outlier
 constexpr double kMaxGravityOutlier_m_s2 = 1.0;  // a triple this far from the running estimate is dropped
 constexpr int kMaxWarnings = 5;
+constexpr double kBiasSigmaUnknown_rad_s = 5e-3;    // gyro bias before it is estimated (1 sigma)
+constexpr double kBiasSigmaEstimated_rad_s = 5e-4;  // after
 
 Isometry3 FromState(const NavState& s) {
   Isometry3 T = Isometry3::Identity();
@@ -69,6 +71,41 @@ bool InertialEstimator::Predict(const Isometry3& T_origin_cam_cv, Isometry3* T_o
   return true;
 }
 
+bool InertialEstimator::GyroRotationBetween(double t_from_cam, double t_to_cam, Mat3* R_from_to,
+                                            Mat3* covariance) const {
+  if (history_.empty()) return false;
+  const double t_from = t_from_cam + options_.time_offset_s, t_to = t_to_cam + options_.time_offset_s;
+  // The IMU attitude at t_to: the current frame's (BeginFrame) or a record's, and its chain.
+  Mat3 R_to;
+  int chain = -1;
+  if (frame_ok_ && std::abs(t_to - t_frame_) < 1e-6) {
+    R_to = history_.back().R_gyro * frame_preint_.dR();
+    chain = history_.back().chain;
+  } else {
+    for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+      if (std::abs(it->t - t_to) < 1e-6) {
+        R_to = it->R_gyro;
+        chain = it->chain;
+        break;
+      }
+    }
+    if (chain < 0) return false;
+  }
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+    if (std::abs(it->t - t_from) > 1e-6) continue;
+    if (it->chain != chain) return false;  // the gyro missed an interval in between
+    const Mat3& R_ci = T_cam_imu_.linear();
+    *R_from_to = R_ci * (it->R_gyro.transpose() * R_to) * R_ci.transpose();
+    // Before the bias is estimated it is known to a BMI055's typical offset; after, to its fit.
+    const double sigma_bg = bias_estimated_ ? kBiasSigmaEstimated_rad_s : kBiasSigmaUnknown_rad_s;
+    const double dt = std::abs(t_to - it->t);
+    const double var = options_.gyro_noise_density * options_.gyro_noise_density * dt + sigma_bg * sigma_bg * dt * dt;
+    *covariance = var * Mat3::Identity();
+    return true;
+  }
+  return false;
+}
+
 void InertialEstimator::EndFrame(double t_cam, const Isometry3& T_origin_cam, bool visual) {
   const double t = t_cam + options_.time_offset_s;
   Record rec;
@@ -81,6 +118,8 @@ void InertialEstimator::EndFrame(double t_cam, const Isometry3& T_origin_cam, bo
   if (covered) {
     rec.linked = true;
     rec.from_prev = frame_preint_;
+    rec.R_gyro = history_.back().R_gyro * frame_preint_.dR();
+    rec.chain = history_.back().chain;
     used_ = true;
     // Velocity carried forward by the IMU; replaced by the visual estimate below where there is one.
     const Record& last = history_.back();
@@ -95,6 +134,7 @@ void InertialEstimator::EndFrame(double t_cam, const Isometry3& T_origin_cam, bo
   } else {
     bridged_since_visual_ = true;
   }
+  if (!covered) rec.chain = next_chain_++;
   history_.push_back(rec);
   const double keep = std::max({options_.bias_window_s, options_.gravity_window_s, 2.0 * options_.init_spacing_s,
                                 options_.bias_pair_s}) + 0.5;

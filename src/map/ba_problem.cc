@@ -38,6 +38,11 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera) {
       p.observations.push_back(b);
     }
   }
+  for (const int id : window) {
+    const GyroRotation& g = keyframes.at(id).gyro;
+    if (g.previous_id < 0 || !p.T_origin_kf.count(id) || !p.T_origin_kf.count(g.previous_id)) continue;
+    p.rotation_priors.push_back({g.previous_id, id, g.R_previous_kf, g.sqrt_information});
+  }
   // The gauge: without an outside observer, the oldest window keyframe holds it.
   if (fixed.empty() && !p.T_origin_kf.empty()) fixed.insert(p.T_origin_kf.begin()->first);
   p.fixed.assign(fixed.begin(), fixed.end());

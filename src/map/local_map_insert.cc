@@ -36,6 +36,7 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
   kf.id = nk.id;
   kf.timestamp_s = nk.timestamp_s;
   kf.T_origin_kf = nk.T_origin_kf;
+  kf.gyro = nk.gyro;
   kf.features.points = nk.features->points;  // lines are not mapped
   kf.points_kf = *nk.points_kf;
   kf.landmark_ids.resize(kf.features.points.size());

@@ -19,6 +19,7 @@ bool Refine(const CmeOptions& cme, double gate_px, const CmeInput& all, const Pi
     return false;
   }
   CmeInput gated;
+  gated.rotation_prior = all.rotation_prior;
   for (const int i : gate.inlier_points) {
     gated.points_source.push_back(all.points_source[i]);
     gated.pixels_target.push_back(all.pixels_target[i]);
@@ -66,6 +67,7 @@ bool TrackLocalMap(const LocalMap& map, const LocalWindow& window, const MapTrac
 
   CmeInput input;
   input.lines = in.lines;
+  input.rotation_prior = in.rotation_prior;
   for (const LandmarkMatch& m : matches) {
     const cv::KeyPoint& k = in.features->points[m.feature.set].keypoints[m.feature.feature];
     input.points_source.push_back(map.FindLandmark(m.landmark_id)->p_origin);

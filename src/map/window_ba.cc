@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <memory>
 
 #include "map/ba_residuals.h"
 #include "mmvo/core/logging.h"
@@ -80,6 +81,25 @@ bool IsOutlier(const BaProblem& p, const MapBaOptions& o, const BaObservation& o
   return chi2 > (obs.depth_m > 0.0 ? o.chi2_reprojection_depth : o.chi2_reprojection);
 }
 
+// The gyro's relative rotation between two keyframes (BaRotationPrior), automatic derivatives.
+struct RelativeRotationCost {
+  RelativeRotationCost(const Mat3& R_from_to, const Mat3& sqrt_information)
+      : R_to_from_measured(R_from_to.transpose()), L(sqrt_information) {}
+  template <typename T>
+  bool operator()(const T* from, const T* to, T* residual) const {
+    Eigen::Matrix<T, 3, 3> R_from, R_to;  // R_kf_origin, column-major as Ceres writes them
+    ceres::AngleAxisToRotationMatrix(from, R_from.data());
+    ceres::AngleAxisToRotationMatrix(to, R_to.data());
+    const Eigen::Matrix<T, 3, 3> E = R_to_from_measured.cast<T>() * R_from * R_to.transpose();
+    Eigen::Matrix<T, 3, 1> e;
+    ceres::RotationMatrixToAngleAxis(E.data(), e.data());
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
+    r = L.cast<T>() * e;
+    return true;
+  }
+  Mat3 R_to_from_measured, L;
+};
+
 // The cost objects of one solve, owned here rather than by the problem: one allocation for all
 // of them and one robust loss per kind instead of one per observation.
 struct CostStore {
@@ -88,6 +108,7 @@ struct CostStore {
   // Deques: elements never move, and they are allocated in chunks.
   std::deque<ba_internal::AnalyticReprojectionCost> reprojection;
   std::deque<ba_internal::AnalyticReprojectionDepthCost> depth;
+  std::deque<std::unique_ptr<ceres::CostFunction>> rotation;  // the gyro's relative rotations
   ceres::HuberLoss reprojection_loss;
   ceres::HuberLoss depth_loss;
 };
@@ -108,6 +129,12 @@ void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<c
       costs->reprojection.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma);
       (*blocks)[i] = problem->AddResidualBlock(&costs->reprojection.back(), &costs->reprojection_loss, pose, point);
     }
+  }
+  for (const BaRotationPrior& g : p.rotation_priors) {
+    costs->rotation.push_back(std::make_unique<ceres::AutoDiffCostFunction<RelativeRotationCost, 3, 6, 6>>(
+        new RelativeRotationCost(g.R_from_to, g.sqrt_information)));
+    problem->AddResidualBlock(costs->rotation.back().get(), nullptr, x->poses.at(g.from).data(),
+                              x->poses.at(g.to).data());
   }
   // Ceres finds the Schur ordering itself, from the blocks' insertion order: deterministic (an
   // explicit ParameterBlockOrdering orders each group by address, which varies between runs).

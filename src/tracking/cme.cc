@@ -67,6 +67,7 @@ struct Problem {
   double focal_px = 1.0;
   bool orientation = false;
   double line_weight = 1.0;
+  RotationPrior rotation_prior;
 };
 
 Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& camera) {
@@ -90,6 +91,11 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
   p.orientation = o.line_residual == "orientation";
   p.line_weight = o.line_weight;
   p.depth_bf_px_m = o.depth_bf_px_m;
+  p.rotation_prior = in.rotation_prior;
+  if (p.rotation_prior.enabled && !(p.rotation_prior.sqrt_information.allFinite() &&
+                                    p.rotation_prior.R_target_source.allFinite())) {
+    throw InvalidInput("RefinePoseCme: the rotation prior is not finite");
+  }
   for (size_t i = 0; i < in.points_source.size(); ++i) {
     p.points.push_back(cme_internal::PreparePoint(camera, in.points_source[i], in.pixels_target[i]));
     p.point_ids.push_back(static_cast<int>(i));
@@ -137,9 +143,23 @@ void ForEachBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
       f(d, 1.0);
     }
   }
-  if (p.line_weight <= 0.0) return;
-  for (size_t i = 0; i < p.lines.size(); ++i) {
-    if (p.line_active[i]) f(LineBlock(p, i, T, jac), p.line_weight);
+  if (p.line_weight > 0.0) {
+    for (size_t i = 0; i < p.lines.size(); ++i) {
+      if (p.line_active[i]) f(LineBlock(p, i, T, jac), p.line_weight);
+    }
+  }
+  if (p.rotation_prior.enabled) {
+    // d Log(Exp(phi) R R_prior^T) / d phi ~ I near the prior (first order).
+    const Vec3 e = p.rotation_prior.sqrt_information * LogSO3(T.linear() * p.rotation_prior.R_target_source.transpose());
+    for (int k = 0; k < 3; ++k) {
+      Block b;
+      b.dim = 1;
+      b.valid = true;
+      b.robust = false;
+      b.r(0) = e(k);
+      if (jac) b.J.block<1, 3>(0, 3) = p.rotation_prior.sqrt_information.row(k);
+      f(b, 1.0);
+    }
   }
 }
 
@@ -147,7 +167,7 @@ double Cost(const Problem& p, const Isometry3& T, Loss loss, double k) {
   double cost = 0.0;
   ForEachBlock(p, T, false, [&](const Block& b, double w) {
     const double s = b.valid ? b.r.head(b.dim).squaredNorm() : kInvalidErrorPx * kInvalidErrorPx;
-    cost += w * Rho(loss, k, s);
+    cost += w * (b.robust ? Rho(loss, k, s) : s);
   });
   return cost;
 }
@@ -159,7 +179,7 @@ void Normal(const Problem& p, const Isometry3& T, Loss loss, double k, Mat6* H, 
   ForEachBlock(p, T, true, [&](const Block& b, double w) {
     if (!b.valid) return;
     const double e = b.r.head(b.dim).norm();
-    const double wi = w * IrlsWeight(loss, k, e);
+    const double wi = w * (b.robust ? IrlsWeight(loss, k, e) : 1.0);
     const auto J = b.J.topRows(b.dim);
     H->noalias() += wi * J.transpose() * J;
     g->noalias() += wi * J.transpose() * b.r.head(b.dim);
@@ -253,7 +273,7 @@ bool Summarise(const Problem& p, const CmeOptions& o, Loss loss, double k, const
   ForEachBlock(p, T, false, [&](const Block& b, double w) {
     if (!b.valid) return;
     const double e = b.r.head(b.dim).norm();
-    wss += w * IrlsWeight(loss, k, e) * e * e;
+    wss += w * (b.robust ? IrlsWeight(loss, k, e) : 1.0) * e * e;
     rows += b.dim;
   });
   const double sigma2 = rows > 6 ? wss / (rows - 6) : 0.0;
@@ -389,6 +409,7 @@ bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_opti
     }
     CmeInput subset;
     subset.lines = input.lines;
+    subset.rotation_prior = input.rotation_prior;
     for (int i : pnp_report->inliers) {
       subset.points_source.push_back(input.points_source[i]);
       subset.pixels_target.push_back(input.pixels_target[i]);

@@ -34,6 +34,7 @@ struct PreparedLine {
 struct Block {
   int dim = 2;
   bool valid = false;
+  bool robust = true;  // false: plain least squares (the rotation prior: no outlier to reject)
   Vec2 r = Vec2::Zero();
   Mat26 J = Mat26::Zero();
 };

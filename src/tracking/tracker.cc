@@ -76,6 +76,9 @@ struct Tracker::State {
   int origin_id = -1;
   double last_visual_s = 0.0;
   Isometry3 T_output_origin = Isometry3::Identity();  // output origin <- this origin (gravity alignment)
+  // The IMU's prior on this frame's R_cam_origin (tracker.imu.rotation_prior): the gyro's rotation
+  // since the keyframe on the keyframe's pose.
+  RotationPrior imu_rotation_prior;
 
   std::deque<KeyframeCandidate> candidates;  // frames the keyframe selector may still choose
   std::optional<KeyframeCandidate> last_tracked;  // newest frame with a visual pose that can anchor
@@ -95,14 +98,18 @@ struct Tracker::State {
   }
   // Makes the candidate the keyframe (`correspondences_to_previous` = -1: a new origin).
   void SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, FrameResult* r) {
+    const std::shared_ptr<const Keyframe> previous = keyframe;
     keyframe = MakeKeyframe(c, options.matcher, options.line_matcher);
     selector->OnNewKeyframe(c.frame_index, correspondences_to_previous);
     candidates.clear();
     keyframe_log_index[c.frame_index] = keyframe_log.size();
     keyframe_log.push_back({c.frame_index, c.timestamp_s, origin_id, T_output_origin * c.T_origin_cam});
-    if (mapper) AddToMap(c, r);
+    if (mapper) AddToMap(c, previous.get(), r);
   }
-  void AddToMap(const KeyframeCandidate& c, FrameResult* r);
+  // `previous`: the keyframe before it (null for an origin's first), for the gyro's rotation term.
+  void AddToMap(const KeyframeCandidate& c, const Keyframe* previous, FrameResult* r);
+  // The IMU's rotation between two frames as a prior (tracker.imu.rotation_prior): false without.
+  bool GyroPrior(double t_from, double t_to, Mat3* R_from_to, Mat3* sqrt_information) const;
   void ApplyMapUpdate(const MapOptimisationUpdate& u, FrameResult* r);
   void TrackMap(const FrameFeatures& features, const std::vector<std::vector<Vec3>>& points, FrameResult* r,
                 std::vector<LandmarkMatch>* matches);
@@ -208,6 +215,7 @@ void Tracker::State::SelectKeyframe(const RgbdFrame& frame, KeyframeCandidate cu
 }
 
 void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFeatures& features, FrameResult* r) {
+  imu_rotation_prior = RotationPrior{};
   Stopwatch sw;
   FrameMatches matches;
   matches.points.resize(features.points.size());
@@ -267,6 +275,12 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     }
   }
   const Isometry3 T_origin_kf = CurrentKeyframePose();
+  Mat3 R_kf_cam, L;
+  if (imu_frame && GyroPrior(keyframe->timestamp_s, frame.timestamp_s, &R_kf_cam, &L)) {
+    imu_rotation_prior.enabled = true;
+    imu_rotation_prior.R_target_source = R_kf_cam.transpose() * T_origin_kf.linear().transpose();
+    imu_rotation_prior.sqrt_information = L;
+  }
   const Isometry3 T_cam_kf_prior = (T_origin_kf.inverse() * T_origin_pred).inverse();
   Isometry3 T_cam_kf;
   PnpReport pnp;
@@ -291,8 +305,18 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     input.lines = std::move(lines);
     input.point_sigma_px = std::move(sigmas);
     input.depth_target_m = std::move(depths);
+    if (imu_rotation_prior.enabled) {
+      // On R_cam_kf: the prior on R_cam_origin composed with the keyframe's rotation.
+      input.rotation_prior = imu_rotation_prior;
+      input.rotation_prior.R_target_source = imu_rotation_prior.R_target_source * T_origin_kf.linear();
+    }
     CmeReport cme;
     ok = EstimatePoseCme(options.cme, pnp_options, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
+    if (input.rotation_prior.enabled) {
+      log->debug("frame {}: IMU rotation prior sigma {:.3f} deg, estimate {:.3f} deg from it", frame.index,
+                 57.29577951308232 / input.rotation_prior.sqrt_information(0, 0),
+                 57.29577951308232 * LogSO3(T_cam_kf.linear() * input.rotation_prior.R_target_source.transpose()).norm());
+    }
     r->inlier_rmse_px = cme.success ? cme.point_rmse_px : pnp.inlier_rmse_px;
     if (cme.success) estimate_covariance = cme.covariance;
     if (!cme.success && ok) log->debug("frame {}: CME kept the PnP pose: {}", frame.index, cme.failure);
@@ -317,7 +341,19 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   }
 }
 
-void Tracker::State::AddToMap(const KeyframeCandidate& c, FrameResult* r) {
+bool Tracker::State::GyroPrior(double t_from, double t_to, Mat3* R_from_to, Mat3* sqrt_information) const {
+  Mat3 cov;
+  if (!inertial || !options.imu.rotation_prior || !inertial->GyroRotationBetween(t_from, t_to, R_from_to, &cov)) {
+    return false;
+  }
+  const double floor_rad = options.imu.rotation_prior_min_sigma_deg * 3.14159265358979323846 / 180.0;
+  const Eigen::LLT<Mat3> llt((cov + floor_rad * floor_rad * Mat3::Identity()).inverse());
+  if (llt.info() != Eigen::Success) return false;
+  *sqrt_information = llt.matrixL().transpose();  // L^T L = Sigma^-1
+  return true;
+}
+
+void Tracker::State::AddToMap(const KeyframeCandidate& c, const Keyframe* previous, FrameResult* r) {
   const Stopwatch sw;
   NewKeyframe kf;
   kf.id = c.frame_index;
@@ -326,6 +362,9 @@ void Tracker::State::AddToMap(const KeyframeCandidate& c, FrameResult* r) {
   kf.features = &c.features;
   kf.points_kf = &c.points;
   kf.matches = c.map_matches;
+  if (previous && GyroPrior(previous->timestamp_s, c.timestamp_s, &kf.gyro.R_previous_kf, &kf.gyro.sqrt_information)) {
+    kf.gyro.previous_id = previous->frame_index;
+  }
   KeyframeInsertionReport report;
   const double ba_ms = mapper->AddKeyframe(kf, &report);
   inline_ba_ms += ba_ms;
@@ -367,6 +406,7 @@ void Tracker::State::TrackMap(const FrameFeatures& features, const std::vector<s
   in.T_origin_cam = r->T_origin_cam;
   in.covariance = estimate_covariance;
   in.reference_keyframe = keyframe->frame_index;
+  in.rotation_prior = imu_rotation_prior;
   for (LineCorrespondence l : estimate_lines) {
     l.start_source = T_origin_kf * l.start_source;
     l.end_source = T_origin_kf * l.end_source;
@@ -386,6 +426,10 @@ void Tracker::State::TrackMap(const FrameFeatures& features, const std::vector<s
              1000.0 * (report.T_origin_cam.translation() - r->T_origin_cam.translation()).norm());
   r->T_origin_cam = report.T_origin_cam;
   r->T_keyframe_cam = T_origin_kf.inverse() * report.T_origin_cam;
+  if (in.rotation_prior.enabled) {
+    log->debug("frame {}: map refinement {:.3f} deg from the IMU rotation prior", r->frame_index,
+               57.29577951308232 * LogSO3(report.T_origin_cam.linear().transpose() * in.rotation_prior.R_target_source.transpose()).norm());
+  }
   *matches = std::move(report.inliers);
 }
 
@@ -455,6 +499,7 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   // A bundle adjustment finished since the last frame is taken in here, at the frame boundary.
   s.map_insert_ms = s.inline_ba_ms = 0.0;
   if (s.mapper) s.ApplyMapUpdate(s.mapper->TakeOptimisation(), &r);
+  s.imu_rotation_prior = RotationPrior{};
   double imu_ms = 0.0;  // the IMU's own work: preintegration, bias and gravity updates
   if (s.inertial) {
     const Stopwatch imu_sw;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -77,7 +78,24 @@ int Trajectory(const uint8_t* data, size_t size) {
 int Imu(const uint8_t* data, size_t size) {
   const std::string path = WriteScratch("imu.txt", data, size);
   Expect([&] { ReadImuFile(path); });
-  return Expect([&] { ReadAccelerometerFile(path); });
+  Expect([&] { ReadAccelerometerFile(path); });
+  // The other forms of dataset.imu: nanosecond stamps last, deg/s and g, a header line and an
+  // ignored column; and the same bytes as separate gyro / accelerometer streams (split at the
+  // first blank line).
+  ImuFileFormat f;
+  f.columns = {"ax", "ay", "az", "gx", "gy", "gz", "skip", "t"};
+  f.timestamp_unit = "ns";
+  f.gyro_unit = "deg_s";
+  f.accel_unit = "g";
+  f.header_lines = 1;
+  Expect([&] { ReadImuFile(path, f); });
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const size_t split = std::min(text.find("\n\n"), text.size());
+  const std::string gyro = WriteScratch("gyro.txt", data, split);
+  const std::string accel = WriteScratch("accel.txt", data + split, size - split);
+  ImuFileFormat separate;
+  separate.timestamp_unit = "us";
+  return Expect([&] { ReadSeparateImuFiles(gyro, accel, separate); });
 }
 
 int PipelineConfig(const uint8_t* data, size_t size) {

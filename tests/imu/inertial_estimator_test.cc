@@ -105,6 +105,31 @@ TEST(InertialEstimator, BridgesASecondWithoutVision) {
   EXPECT_LT(std::sqrt(sum_sq / predicted), 0.01);
 }
 
+// The gyro-only rotation between frames (the CME prior and the window BA's rotation terms): to the
+// current frame and between two recorded ones, within what the bias and noise allow.
+TEST(InertialEstimator, GyroRotationBetweenFramesMatchesTheTruth) {
+  EstimatorScene scene(4.0);
+  InertialEstimator est{ImuOptions{}};
+  const int last = 90;  // t = 3 s
+  for (int k = 0; k <= last; ++k) {
+    const double t = k * kFrameDt;
+    scene.FeedUntil(&est, t);
+    est.BeginFrame(t);
+    if (k < last) est.EndFrame(t, scene.VisualPose(t), true);
+  }
+  const double t_now = last * kFrameDt, t_a = 60 * kFrameDt, t_b = 75 * kFrameDt;
+  Mat3 R, cov;
+  ASSERT_TRUE(est.GyroRotationSince(t_a, &R, &cov));
+  const Mat3 truth = scene.TruePose(t_a).linear().transpose() * scene.TruePose(t_now).linear();
+  EXPECT_GT(LogSO3(truth).norm() * 180 / M_PI, 3.0);
+  EXPECT_LT(LogSO3(R.transpose() * truth).norm() * 180 / M_PI, 0.05);
+  EXPECT_GT(cov(0, 0), 0.0);
+  ASSERT_TRUE(est.GyroRotationBetween(t_a, t_b, &R, &cov));
+  const Mat3 truth_ab = scene.TruePose(t_a).linear().transpose() * scene.TruePose(t_b).linear();
+  EXPECT_LT(LogSO3(R.transpose() * truth_ab).norm() * 180 / M_PI, 0.05);
+  EXPECT_FALSE(est.GyroRotationBetween(t_a + 0.001, t_b, &R, &cov));  // no frame there
+}
+
 TEST(InertialEstimator, WithoutSamplesItPredictsNothing) {
   InertialEstimator est{ImuOptions{}};
   EXPECT_FALSE(est.BeginFrame(0.0));

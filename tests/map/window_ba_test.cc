@@ -39,7 +39,9 @@ struct Fixture {
   std::vector<Isometry3> truth;
   LocalMap map;
 
-  explicit Fixture(int n, int window) : map(MakeOptions(window), camera, PyramidScale{}) {
+  // `gyro_sigma_rad` > 0: each keyframe carries the true rotation from the previous one as the
+  // gyro's, with that standard deviation.
+  explicit Fixture(int n, int window, double gyro_sigma_rad = 0.0) : map(MakeOptions(window), camera, PyramidScale{}) {
     std::map<int, int> landmark_of_point;
     for (int k = 0; k < n; ++k) {
       truth.push_back(Pose(0.08 * k, 0.03 * k));
@@ -51,7 +53,13 @@ struct Fixture {
         const auto it = landmark_of_point.find(views[k].point_of[i]);
         if (it != landmark_of_point.end()) matches.push_back({it->second, {0, static_cast<int>(i)}, 0});
       }
-      map.AddKeyframe(AsKeyframe(views[k], k, matches));
+      NewKeyframe nk = AsKeyframe(views[k], k, matches);
+      if (gyro_sigma_rad > 0.0 && k > 0) {
+        nk.gyro.previous_id = k - 1;
+        nk.gyro.R_previous_kf = truth[k - 1].linear().transpose() * truth[k].linear();
+        nk.gyro.sqrt_information = Mat3::Identity() / gyro_sigma_rad;
+      }
+      map.AddKeyframe(nk);
       const MapKeyframe* kf = map.FindKeyframe(k);
       for (size_t i = 0; i < views[k].point_of.size(); ++i) {
         if (kf->landmark_ids[0][i] >= 0) landmark_of_point.emplace(views[k].point_of[i], kf->landmark_ids[0][i]);
@@ -87,6 +95,31 @@ TEST(WindowBa, RecoversPerturbedPosesWithTheOldestKeyframeFixed) {
   const auto corrections = ApplyWindowResult(r, &f.map);
   EXPECT_EQ(corrections.size(), 3u);
   for (int k = 1; k < 4; ++k) EXPECT_LT(TranslationError(f.map.FindKeyframe(k)->T_origin_kf, f.truth[k]), 2e-4);
+}
+
+// The gyro's rotation between consecutive keyframes joins the problem; a very confident one that
+// disagrees with the views by 3 mrad is what the solve follows for that pair.
+TEST(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
+  Fixture f(4, 8, 1e-3);
+  for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
+  BaProblem p = BuildWindowProblem(f.map, f.camera);
+  ASSERT_EQ(p.rotation_priors.size(), 3u);
+  EXPECT_EQ(p.rotation_priors[0].from, 0);
+  EXPECT_EQ(p.rotation_priors[0].to, 1);
+  BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  ASSERT_TRUE(r.success) << r.failure;
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_LT(RotationAngle(r.T_origin_kf.at(k).inverse() * f.truth[k]), 1e-4) << "keyframe " << k;
+  }
+  // Keyframe 1's rotation from the gyro 3 mrad off, sigma 1e-7 rad.
+  const Mat3 off = ExpSO3(Vec3(0.0, 0.0, 3e-3));
+  p.rotation_priors[0].R_from_to = p.rotation_priors[0].R_from_to * off;
+  p.rotation_priors[0].sqrt_information = Mat3::Identity() / 1e-7;
+  r = SolveWindowBa(MapOptions{}.ba, p);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Mat3 R_01 = r.T_origin_kf.count(0) ? r.T_origin_kf.at(0).linear() : f.truth[0].linear();
+  const Mat3 solved = R_01.transpose() * r.T_origin_kf.at(1).linear();
+  EXPECT_LT(LogSO3(solved.transpose() * p.rotation_priors[0].R_from_to).norm(), 1e-5);
 }
 
 TEST(WindowBa, KeyframesOutsideTheWindowAreFixed) {

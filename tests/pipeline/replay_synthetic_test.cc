@@ -143,15 +143,17 @@ TEST(ReplaySynthetic, BlackOutWithoutImuStartsNewOriginThenTracksAgain) {
   EXPECT_LT(r.origins[1].ate_m.rmse, 0.06);
 }
 
-// The same kind of black-out, 1 s long (colour and depth), with the sequence's IMU: the IMU predicts
-// every black frame, vision resumes against the old keyframe, one origin and one trajectory.
+// The same kind of black-out, 1 s long (colour and depth), with the sequence's IMU and the default
+// configuration: the IMU predicts every black frame, vision resumes against the old keyframe, one
+// origin and one trajectory within the 0.01 m ATE. Measured with this build: ATE rmse
+// 0.0016 m, max 0.0051 m.
 TEST(ReplaySynthetic, ImuBridgesABlackOutInOneOrigin) {
   SyntheticOptions o;
-  o.frames = 150;
-  o.black_frames = {"75-104"};  // 30 frames = 1 s, after the IMU's gravity is known (~1.7 s)
+  o.frames = 180;
+  o.black_frames = {"120-149"};  // 30 frames = 1 s, 4 s in: the IMU's gravity and biases have settled
   o.black_frames_zero_depth = true;
   SyntheticSequence seq(o);
-  const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-blackout-imu");
+  const ReplayRun run = Replay(seq, seq.camera(), kDefaultConfigName, "replay-blackout-imu");
   EXPECT_EQ(run.summary.lost_events, 0);
   EXPECT_EQ(run.summary.origins, 1);
   EXPECT_EQ(run.summary.lost_frames, 0);
@@ -160,15 +162,46 @@ TEST(ReplaySynthetic, ImuBridgesABlackOutInOneOrigin) {
   EXPECT_TRUE(run.summary.imu.gravity_known);
   const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
   ASSERT_EQ(r.origins.size(), 1u);
-  EXPECT_EQ(ReadTumTrajectory(run.trajectory).size(), 150u);  // a pose for every frame
-  std::printf("orb + IMU over a 1 s black-out: ATE rmse %.4f m, max %.4f m\n", r.ate_m.rmse,
-              r.ate_m.max);
-  EXPECT_LT(r.ate_m.rmse, 0.02);
-  EXPECT_LT(r.ate_m.max, 0.05);
+  EXPECT_EQ(ReadTumTrajectory(run.trajectory).size(), 180u);  // a pose for every frame
+  std::printf("full_map + IMU over a 1 s black-out: ATE rmse %.4f m, max %.4f m\n", r.ate_m.rmse, r.ate_m.max);
+  EXPECT_LT(r.ate_m.rmse, 0.01);
+  EXPECT_LT(r.ate_m.max, 0.02);
   const std::string json = ReadAll(run.json);
   for (const char* key : {"\"imu\":{\"used\":true", "\"predicted_frames\":30", "\"gravity_in_origin\":["}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
+}
+
+// Yaw bursts of 360 deg/s peak (72 deg in 0.4 s, and back) with the blur of a 10 ms exposure and
+// D435i-like IMU noise: the IMU's rotation (CME prior, window BA terms) must cut the RPE to at most
+// 0.7x the vision-only one. Measured with this build: 0.0069 against 0.0135 m/s (0.51x).
+TEST(ReplaySynthetic, ImuMakesFastRotationsHarmless) {
+  SyntheticOptions o;
+  o.frames = 150;
+  o.trajectory.rotation_bursts.period_s = 1.5;
+  o.trajectory.rotation_bursts.first_s = 2.0;
+  o.trajectory.rotation_bursts.duration_s = 0.4;
+  o.trajectory.rotation_bursts.peak_deg_s = 360.0;
+  o.motion_blur.enabled = true;
+  o.motion_blur.exposure_s = 0.01;
+  o.motion_blur.samples = 3;
+  o.imu.gyro_noise_density = 2.4e-4;
+  o.imu.accel_noise_density = 1.9e-3;
+  o.imu.gyro_random_walk = 2.7e-5;
+  o.imu.accel_random_walk = 4.3e-4;
+  SyntheticSequence seq(o);
+  double rpe[2] = {0.0, 0.0};
+  for (const bool imu : {true, false}) {
+    seq.Rewind();
+    const ReplayRun run = Replay(seq, seq.camera(), kDefaultConfigName, imu ? "replay-fast-imu" : "replay-fast", imu);
+    EXPECT_EQ(ReadTumTrajectory(run.trajectory).size(), 150u) << "imu " << imu;
+    EXPECT_EQ(run.summary.origins, 1) << "imu " << imu;
+    const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
+    rpe[imu ? 0 : 1] = r.rpe.trans_m.rmse;
+  }
+  std::printf("fast rotations: RPE(1 s) rmse %.4f m/s with the IMU, %.4f without (%.2fx)\n", rpe[0], rpe[1],
+              rpe[0] / rpe[1]);
+  EXPECT_LT(rpe[0], 0.7 * rpe[1]);
 }
 
 TEST(ReplaySynthetic, IndoorMcdLayoutWithItsOwnCalibration) {

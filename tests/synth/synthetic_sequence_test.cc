@@ -53,9 +53,9 @@ TEST(SyntheticSequence, ReadsLikeASequence) {
   seq.Rewind();
   ASSERT_EQ(seq.Next(&frame).status, ReadStatus::kOk);
   EXPECT_EQ(frame.index, 0);
-  // The IMU spans the frames with 0.1 s to spare, at 200 Hz.
+  // The IMU starts imu.lead_in_s (1 s) before the first frame and ends 0.1 s after the last, at 200 Hz.
   ASSERT_FALSE(seq.Imu().empty());
-  EXPECT_NEAR(seq.Imu().front().timestamp_s, stamps.front() - 0.1, 1e-9);
+  EXPECT_NEAR(seq.Imu().front().timestamp_s, stamps.front() - 1.0, 1e-9);
   EXPECT_GE(seq.Imu().back().timestamp_s, stamps.back() + 0.095);
   EXPECT_NEAR(seq.Imu()[1].timestamp_s - seq.Imu()[0].timestamp_s, 0.005, 1e-9);
 }

@@ -199,6 +199,36 @@ TEST(Cme, RobustLossesSurviveTwentyPercentOutliers) {
   EXPECT_GT(plain.rot_deg + 100.0 * plain.trans_m, 0.5);
 }
 
+// The IMU's rotation prior (CmeInput::rotation_prior): with few, noisy points it sets the rotation;
+// a very confident prior is followed exactly; a non-finite one is refused.
+TEST(Cme, RotationPriorSetsTheRotationWhereThePointsAreWeak) {
+  const Scene s = MakeScene(PinholeCamera(Fr1()), 12, 0, 0.0, 2.0, 3);
+  CmeOptions o;
+  const Outcome plain = Refine(o, PointsOnly(s.input), Perturbed(2.0, 0.05));
+  ASSERT_TRUE(plain.ok) << plain.report.failure;
+  CmeInput with = PointsOnly(s.input);
+  with.rotation_prior.enabled = true;
+  with.rotation_prior.R_target_source = kTruth.linear();
+  with.rotation_prior.sqrt_information = Mat3::Identity() / (0.02 * M_PI / 180.0);
+  const Outcome prior = Refine(o, with, Perturbed(2.0, 0.05));
+  ASSERT_TRUE(prior.ok) << prior.report.failure;
+  EXPECT_GT(plain.rot_deg, 0.1);  // the test has something to fix
+  EXPECT_LT(prior.rot_deg, 0.05);
+  EXPECT_LT(prior.trans_m, plain.trans_m);
+  // A prior 0.5 deg off the truth, 1e-4 deg sigma: the result takes its rotation.
+  const Mat3 R_off = Eigen::AngleAxisd(0.5 * M_PI / 180.0, Vec3(0.2, 0.9, 0.1).normalized()).toRotationMatrix() *
+                     kTruth.linear();
+  with.rotation_prior.R_target_source = R_off;
+  with.rotation_prior.sqrt_information = Mat3::Identity() / (1e-4 * M_PI / 180.0);
+  const PinholeCamera cam(Fr1());
+  Isometry3 T = Perturbed(2.0, 0.05);
+  CmeReport report;
+  ASSERT_TRUE(RefinePoseCme(o, with, cam, &T, &report)) << report.failure;
+  EXPECT_LT(LogSO3(T.linear() * R_off.transpose()).norm() * 180.0 / M_PI, 0.002);
+  with.rotation_prior.sqrt_information(1, 1) = std::nan("");
+  EXPECT_THROW(RefinePoseCme(o, with, cam, &T, &report), InvalidInput);
+}
+
 TEST(Cme, TooFewCorrespondencesFailWithReason) {
   const Scene s = MakeScene(PinholeCamera(Fr1()), 3, 2, 0.0, 0.5, 6);
   const PinholeCamera cam(Fr1());

@@ -50,6 +50,11 @@ struct ImuOptions {
   // from the mean accelerometer over the align_window_s before the anchor frame, each reading
   // rotated into the anchor's frame by the gyro where there is one (accelerometer-only IMUs such as
   // TUM's Kinect suffice). Without accelerometer samples there: a warning, unaligned.
+  // CME's rotation-prior residual: the IMU-predicted rotation (chained from the last frame's
+  // estimate), weighted by its covariance (the last estimate's, the preintegrated gyro noise and the
+  // gyro bias's uncertainty, at least rotation_prior_min_sigma_deg).
+  bool rotation_prior = true;
+  double rotation_prior_min_sigma_deg = 0.05;  // [deg]
   bool gravity_aligned_output = false;
   double align_window_s = 1.0;         // [s]
   ImuExtrinsicsOptions T_cam_imu;      // section `T_cam_imu:`

@@ -51,6 +51,15 @@ class InertialEstimator {
   // The pose at BeginFrame's time from the last frame's: false when BeginFrame failed or no frame
   // has been recorded in this origin. `full`: the translation is the IMU's too.
   bool Predict(const Isometry3& T_origin_cam_cv, Isometry3* T_origin_cam, bool* full) const;
+  // The camera's rotation at BeginFrame's time relative to the camera of the recorded frame at
+  // t_ref_cam (a keyframe), from the gyro alone, and its covariance [rad^2] (left perturbation in
+  // the current camera frame: gyro white noise and the bias's uncertainty over the interval).
+  // False when that frame is not recorded or the gyro missed an interval since.
+  bool GyroRotationSince(double t_ref_cam, Mat3* R_ref_cam, Mat3* covariance) const {
+    return GyroRotationBetween(t_ref_cam, t_frame_ - options_.time_offset_s, R_ref_cam, covariance);
+  }
+  // The same between two frames: recorded ones, or BeginFrame's for t_to_cam.
+  bool GyroRotationBetween(double t_from_cam, double t_to_cam, Mat3* R_from_to, Mat3* covariance) const;
   void EndFrame(double t_cam, const Isometry3& T_origin_cam, bool visual);
   // A new origin: forgets poses, velocity and gravity (the bias stays: it belongs to the sensor).
   void Reset();
@@ -72,6 +81,8 @@ class InertialEstimator {
     bool velocity_known = false;
     bool visual = false;
     bool linked = false;     // `from_prev` covers the interval from the previous record
+    Mat3 R_gyro = Mat3::Identity();  // IMU attitude integrated from the gyro alone along `chain`
+    int chain = 0;                   // records linked to each other without a gap share it
     ImuPreintegration from_prev;
   };
   // Preintegration from record a to record b (indices), false if an interval is not linked.
@@ -114,6 +125,7 @@ class InertialEstimator {
   int frames_with_imu_ = 0, predicted_frames_ = 0;
   bool used_ = false;
   int warned_ = 0;
+  int next_chain_ = 1;
 };
 
 }  // namespace mmvo

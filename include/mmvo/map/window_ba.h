@@ -31,11 +31,20 @@ struct BaObservation {
   double depth_m = 0.0;            // keyframe depth at the keypoint (0: none)
 };
 
+// A relative-rotation term between two keyframes of the problem: residual
+// L Log(R_from_to^T R_from R_to^T) (R_k = R_kf_origin), plain least squares.
+struct BaRotationPrior {
+  int from = -1, to = -1;
+  Mat3 R_from_to = Mat3::Identity();
+  Mat3 sqrt_information = Mat3::Zero();
+};
+
 struct BaProblem {
   std::map<int, Isometry3> T_origin_kf;  // every keyframe involved
   std::vector<int> fixed;                // keyframes held constant (sorted)
   std::map<int, Vec3> landmarks;         // p_origin
   std::vector<BaObservation> observations;
+  std::vector<BaRotationPrior> rotation_priors;  // the gyro's, between consecutive keyframes
   double focal_px = 1.0;                 // normalised residuals to pixels
   int newest_keyframe = -1;
 
@@ -60,7 +69,8 @@ struct BaResult {
 
 // The window ending at the map's newest keyframe: its ba.window_keyframes newest keyframes, the
 // landmarks they observe that at least two keyframes observe (a landmark seen once constrains no
-// pose), all observations of those landmarks. Without a keyframe outside the window among the
+// pose), all observations of those landmarks, and the gyro's rotation between keyframes of the
+// problem where they carry one (GyroRotation). Without a keyframe outside the window among the
 // observers, the oldest window keyframe is fixed.
 BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera);
 

@@ -81,6 +81,17 @@ struct LineCorrespondence {
   Vec2 end_px = Vec2::Zero();        // [px], distorted
 };
 
+// A prior on the rotation of T_target_source (the IMU's, for example): residual L Log(R R_prior^T),
+// with L^T L the inverse of the prior's covariance [rad^2] (left perturbation, target frame). Its
+// three rows are residual blocks in the units of the point blocks (1 = one standard deviation),
+// plain least squares: the robust loss would reject the prior exactly where the points are wrong
+// together (blur, rotation / translation ambiguity), which is where it matters.
+struct RotationPrior {
+  bool enabled = false;
+  Mat3 R_target_source = Mat3::Identity();
+  Mat3 sqrt_information = Mat3::Zero();  // L [1/rad]
+};
+
 struct CmeInput {
   std::vector<Vec3> points_source;   // keyframe points, keyframe camera frame [m]
   std::vector<Vec2> pixels_target;   // their observations in the current image, distorted [px]
@@ -91,6 +102,7 @@ struct CmeInput {
   // Per point, the current frame's depth at its observation [m] (0: none), for the depth term
   // (CmeOptions::depth_bf_px_m). Empty: no depth term.
   std::vector<double> depth_target_m;
+  RotationPrior rotation_prior;      // not enabled: no prior
 };
 
 struct CmeReport {
