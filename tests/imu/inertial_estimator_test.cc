@@ -130,6 +130,36 @@ TEST(InertialEstimator, GyroRotationBetweenFramesMatchesTheTruth) {
   EXPECT_FALSE(est.GyroRotationBetween(t_a + 0.001, t_b, &R, &cov));  // no frame there
 }
 
+// Gravity alignment of an origin's output: the mean accelerometer over the second before a frame,
+// rotated into it by the gyro, gives the camera's up direction while the camera walks and turns.
+TEST(InertialEstimator, GravityAlignmentFindsUpWhileMoving) {
+  EstimatorScene scene(4.0);
+  InertialEstimator est{ImuOptions{}};
+  Mat3 R;
+  scene.FeedUntil(&est, 0.5);
+  EXPECT_FALSE(est.GravityAlignment(1.0, 0.4, &R));  // no samples in [0.6, 1.0] yet
+  for (int k = 0; k * kFrameDt <= 3.0; ++k) {
+    const double t = k * kFrameDt;
+    scene.FeedUntil(&est, t);
+    est.BeginFrame(t);
+    est.EndFrame(t, scene.VisualPose(t), true);
+  }
+  const double t = 90 * kFrameDt;
+  ASSERT_TRUE(est.GravityAlignment(t, 1.0, &R));
+  const Vec3 up_truth = scene.TruePose(t).linear().transpose() * -scene.GravityInOrigin();
+  const Vec3 up = R.row(2).transpose();  // the aligned frame's z in camera coordinates
+  const double angle_deg = std::acos(std::clamp(up.dot(up_truth), -1.0, 1.0)) * 180 / M_PI;
+  std::cout << "gravity alignment: up off by " << angle_deg << " deg\n";
+  // What is left is the walk's mean acceleration over the window and the accelerometer bias
+  // (measured 1.35 deg: 0.2 m/s^2 of the 9.81).
+  EXPECT_LT(angle_deg, 2.0);
+  EXPECT_LT((R * R.transpose() - Mat3::Identity()).norm(), 1e-9);
+  // x is the optical axis made horizontal: no vertical part, same heading.
+  const Vec3 x_in_cam = R.row(0).transpose();
+  EXPECT_NEAR(x_in_cam.dot(up), 0.0, 1e-9);
+  EXPECT_GT(x_in_cam.z(), 0.5);
+}
+
 TEST(InertialEstimator, WithoutSamplesItPredictsNothing) {
   InertialEstimator est{ImuOptions{}};
   EXPECT_FALSE(est.BeginFrame(0.0));
