@@ -1,6 +1,7 @@
 #include "io/image_file.h"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +92,15 @@ std::string DecodeImageFile(const std::string& path, cv::Mat* image) {
 
   const bool is_png = buf.size() >= 8 && std::memcmp(buf.data(), kPngSignature, 8) == 0;
   const bool is_jpeg = buf.size() >= 3 && buf[0] == 0xFF && buf[1] == 0xD8 && buf[2] == 0xFF;
+  if (!is_png && !is_jpeg) {
+    // OpenCV would hand anything else to whichever decoder claims it: DICOM (GDCM), JPEG 2000,
+    // OpenEXR, ... Some of those assert (abort the process) on malformed data (fuzz finding
+    // tests/fuzz/regressions/png/): the readers take PNG and JPEG only.
+    char first[40];
+    std::snprintf(first, sizeof(first), "%02x %02x %02x %02x", buf[0], buf.size() > 1 ? buf[1] : 0,
+                  buf.size() > 2 ? buf[2] : 0, buf.size() > 3 ? buf[3] : 0);
+    return "image " + path + " cannot be decoded (not a PNG or JPEG file: it starts with bytes " + first + ")";
+  }
   PngHeader header;
   if (is_png) {
     error = CheckPngStructure(buf, &header);

@@ -100,6 +100,21 @@ TEST(ImageFile, MissingEmptyAndGarbageFilesAreCorrupt) {
   EXPECT_TRUE(Contains(errors[3], "colour image " + fx.Color(10.133) + " cannot be decoded")) << errors[3];
 }
 
+// Neither PNG nor JPEG: refused before OpenCV picks a decoder (a DICOM-looking file once aborted the
+// process inside GDCM: tests/fuzz/regressions/png/dicom_gdcm_assert.bin).
+TEST(ImageFile, OtherFormatsAreRefusedBeforeDecoding) {
+  const Fixture fx = MakeFixture("img-other");
+  std::string dicom(132, '\0');
+  dicom.replace(128, 4, "DICM");
+  test::WriteFile(fx.Color(10.133), dicom);
+  std::vector<std::string> errors;
+  const std::vector<ReadStatus> expected{ReadStatus::kOk, ReadStatus::kOk, ReadStatus::kOk, ReadStatus::kCorrupt};
+  EXPECT_EQ(ReadAll(fx.dir, &errors), expected);
+  EXPECT_TRUE(Contains(errors[3], "colour image " + fx.Color(10.133) +
+                                      " cannot be decoded (not a PNG or JPEG file: it starts with bytes 00 00 00 00)"))
+      << errors[3];
+}
+
 TEST(ImageFile, SixteenBitColourIsCorrupt) {
   const Fixture fx = MakeFixture("img-c16");
   test::WriteImage(fx.Color(10.033), cv::Mat(test::kHeight, test::kWidth, CV_16UC3, cv::Scalar(1, 2, 3)));
