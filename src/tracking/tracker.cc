@@ -20,6 +20,8 @@
 
 namespace mmvo {
 
+constexpr double kRadToDeg = 57.29577951308232;  // 180 / pi
+
 namespace {
 
 // Stages that work on image cells (FEF²'s scoring grid) need the image size, which features do not carry.
@@ -163,7 +165,7 @@ void Tracker::State::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
     if (inertial && inertial->GravityAlignment(c.timestamp_s, options.imu.align_window_s, &R)) {
       T_output_origin.linear() = R;
       log->info("frame {}: origin {} written gravity-aligned (z up); camera tilt {:.1f} deg", c.frame_index,
-                next_origin_id - 1, std::acos(std::clamp(R.row(2).dot(Vec3(0, -1, 0)), -1.0, 1.0)) * 57.29577951308232);
+                next_origin_id - 1, std::acos(std::clamp(R.row(2).dot(Vec3(0, -1, 0)), -1.0, 1.0)) * kRadToDeg);
     } else {
       log->warn("frame {}: origin {} cannot be gravity-aligned: no accelerometer samples in the {:.2f} s before "
                 "it{}; written in the anchor camera's frame",
@@ -312,10 +314,10 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
     }
     CmeReport cme;
     ok = EstimatePoseCme(options.cme, pnp_options, input, camera, T_cam_kf_prior, &T_cam_kf, &cme, &pnp);
-    if (input.rotation_prior.enabled) {
+    if (input.rotation_prior.enabled && log->should_log(spdlog::level::debug)) {
       log->debug("frame {}: IMU rotation prior sigma {:.3f} deg, estimate {:.3f} deg from it", frame.index,
-                 57.29577951308232 / input.rotation_prior.sqrt_information(0, 0),
-                 57.29577951308232 * LogSO3(T_cam_kf.linear() * input.rotation_prior.R_target_source.transpose()).norm());
+                 kRadToDeg / input.rotation_prior.sqrt_information(0, 0),
+                 kRadToDeg * LogSO3(T_cam_kf.linear() * input.rotation_prior.R_target_source.transpose()).norm());
     }
     r->inlier_rmse_px = cme.success ? cme.point_rmse_px : pnp.inlier_rmse_px;
     if (cme.success) estimate_covariance = cme.covariance;
@@ -426,9 +428,9 @@ void Tracker::State::TrackMap(const FrameFeatures& features, const std::vector<s
              1000.0 * (report.T_origin_cam.translation() - r->T_origin_cam.translation()).norm());
   r->T_origin_cam = report.T_origin_cam;
   r->T_keyframe_cam = T_origin_kf.inverse() * report.T_origin_cam;
-  if (in.rotation_prior.enabled) {
+  if (in.rotation_prior.enabled && log->should_log(spdlog::level::debug)) {
     log->debug("frame {}: map refinement {:.3f} deg from the IMU rotation prior", r->frame_index,
-               57.29577951308232 * LogSO3(report.T_origin_cam.linear().transpose() * in.rotation_prior.R_target_source.transpose()).norm());
+               kRadToDeg * LogSO3(report.T_origin_cam.linear().transpose() * in.rotation_prior.R_target_source.transpose()).norm());
   }
   *matches = std::move(report.inliers);
 }
