@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
+
 #include "cli.h"
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
@@ -47,6 +49,7 @@ Writes a synthetic RGB-D sequence (colour, depth, ground truth, IMU, camera.yaml
   --no-noise              exact depth (quantised only), clean colour, noise-free IMU
   --force                 write into a non-empty DIR
   --quiet                 no progress output
+  --opencv-threads N      worker threads of OpenCV's parallel loops (0: none; default: OpenCV's)
   --help                  this text
 )";
 
@@ -58,6 +61,7 @@ struct Args {
   std::string out, layout = "tum", config;
   std::vector<std::pair<std::string, std::string>> settings;  // flag -> value, in order
   bool force = false, quiet = false;
+  int opencv_threads = -1;  // -1: OpenCV's default
 };
 
 // Parses the whole of `value` as a number (an integer when `integer`), or throws naming the flag.
@@ -88,6 +92,7 @@ Args ParseArgs(int argc, char** argv) {
   app.add_option("--config", a.config);
   app.add_flag("--force", a.force);
   app.add_flag("--quiet", a.quiet);
+  app.add_option("--opencv-threads", a.opencv_threads)->transform(mmvo_cli::IntegerIn(0, 1024));
   // The settings apply in command-line order (after the layout defaults and --config).
   const std::vector<std::string> valued = {"--frames", "--fps", "--trajectory", "--speed", "--seed", "--black-frames"};
   for (const std::string& flag : valued) {
@@ -190,6 +195,7 @@ int main(int argc, char** argv) {
     std::cerr << "mmvo_synth: " << e.what() << "\n";
     return 2;
   }
+  if (args.opencv_threads >= 0) cv::setNumThreads(args.opencv_threads);
   try {
     mmvo::SyntheticSequence sequence(options);
     const mmvo::Stopwatch watch;

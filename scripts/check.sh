@@ -106,15 +106,23 @@ fi
 if [ "$tsan" -eq 1 ]; then
   mmvo_log "TSan build in $tsan_dir"
   configure "$tsan_dir" thread
-  # Only what the `threads` tests run: their binaries and mmvo_replay (started by the signal tests).
+  # Only what the `threads` tests run: their binaries, and the programs the script tests start
+  # (mmvo_replay for the signal tests; mmvo_synth, mmvo_node and its test peers for the ROS tests).
   mapfile -t tsan_tests < <(ctest --test-dir "$asan_dir" -N -L threads | sed -n 's/^ *Test *#[0-9]*: *//p')
-  targets=(mmvo_replay)
-  for t in "${tsan_tests[@]}"; do targets+=("test_${t/\//_}"); done
+  mapfile -t known < <(cmake --build "$tsan_dir" --target help | sed -n 's/^\([A-Za-z0-9_]*\): .*/\1/p')
+  targets=()
+  for t in "${tsan_tests[@]}" mmvo_replay mmvo_synth mmvo_node mmvo_test_odometry_recorder mmvo_test_wire_publisher; do
+    target="$t"
+    case "$t" in */*) target="test_${t/\//_}" ;; esac
+    if printf '%s\n' "${known[@]}" | grep -qx "$target"; then targets+=("$target"); fi
+  done
   cmake --build "$tsan_dir" --parallel "$(nproc)" --target "${targets[@]}"
   mmvo_log "ctest under TSan: ${tsan_tests[*]}"
   # OpenCV's thread pool (TBB) is not instrumented: TSan would take its hand-offs for races. With
   # it off (tests/common/test_support.cc, mmvo_replay --opencv-threads), TSan checks MMVO's threads.
-  if ! MMVO_TEST_OPENCV_THREADS=0 ctest --test-dir "$tsan_dir" --output-on-failure --parallel "$(nproc)" --timeout 1800 -L threads; then
+  # The ROS script tests run ten times slower (MMVO_TEST_SLOWDOWN): TSan costs about that much.
+  if ! MMVO_TEST_OPENCV_THREADS=0 MMVO_TEST_SLOWDOWN=10 ctest --test-dir "$tsan_dir" --output-on-failure \
+      --parallel "$(nproc)" --timeout 1800 -L threads; then
     mmvo_log "TSan: test failures (see above)"; failed=1
   fi
 fi

@@ -1,5 +1,6 @@
 // mmvo_node: the MMVO front-end as a ROS 1 node (see ros/include/mmvo_ros/front_end_node.h for its
 // topics and parameters). rosrun-free: `mmvo_node [__name:=NAME] [_param:=value ...]`.
+#include <opencv2/core/utility.hpp>
 #include <ros/ros.h>
 
 #include <exception>
@@ -16,7 +17,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<mmvo_ros::FrontEndNode> node;
   try {
     mmvo::SetLogLevel("warn");
-    node = std::make_unique<mmvo_ros::FrontEndNode>(nh, pnh, mmvo_ros::FrontEndParams::FromRos(pnh));
+    const mmvo_ros::FrontEndParams params = mmvo_ros::FrontEndParams::FromRos(pnh);
+    if (params.opencv_threads >= 0) cv::setNumThreads(params.opencv_threads);
+    node = std::make_unique<mmvo_ros::FrontEndNode>(nh, pnh, params);
   } catch (const mmvo::Error& e) {
     ROS_FATAL_STREAM("mmvo_node: " << e.what());
     return 2;

@@ -85,6 +85,7 @@ FrontEndParams FrontEndParams::FromRos(const ros::NodeHandle& pnh) {
   p.publish_tf = Param(pnh, "publish_tf", p.publish_tf);
   p.diagnostics_period_s = Param(pnh, "diagnostics_period_s", p.diagnostics_period_s);
   p.trajectory_out = Param(pnh, "trajectory_out", p.trajectory_out);
+  p.opencv_threads = Param(pnh, "opencv_threads", p.opencv_threads);
   p.Validate();
   return p;
 }
@@ -98,6 +99,9 @@ void FrontEndParams::Validate() const {
   }
   if (queue_size < 1) throw mmvo::ConfigError("~queue_size: must be >= 1, got " + std::to_string(queue_size));
   if (!(diagnostics_period_s > 0.0)) throw mmvo::ConfigError("~diagnostics_period_s: must be > 0");
+  if (opencv_threads < -1 || opencv_threads > 1024) {
+    throw mmvo::ConfigError("~opencv_threads: must be -1 (OpenCV's default) or 0..1024, got " + std::to_string(opencv_threads));
+  }
   mmvo::LiveOptions live;
   live.policy = policy;
   live.imu_wait_ms = imu_wait_ms;

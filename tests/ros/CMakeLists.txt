@@ -9,7 +9,7 @@ endforeach()
 add_executable(mmvo_test_odometry_recorder odometry_recorder.cc)
 target_link_libraries(mmvo_test_odometry_recorder PRIVATE mmvo_ros mmvo_ros1::node)
 add_test(NAME ros/two_host_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_host_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(ros/two_host_test PROPERTIES LABELS "ros;network" TIMEOUT 300
+set_tests_properties(ros/two_host_test PROPERTIES LABELS "ros;network;threads" TIMEOUT 900
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]"
 )
 
@@ -17,7 +17,7 @@ set_tests_properties(ros/two_host_test PROPERTIES LABELS "ros;network" TIMEOUT 3
 add_executable(mmvo_test_wire_publisher wire_publisher.cc)
 target_link_libraries(mmvo_test_wire_publisher PRIVATE mmvo_ros mmvo_ros1::node)
 add_test(NAME ros/wire_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wire_input_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(ros/wire_input_test PROPERTIES LABELS "ros;network" TIMEOUT 180
+set_tests_properties(ros/wire_input_test PROPERTIES LABELS "ros;network;threads" TIMEOUT 600
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]")
 
 # The rosbag reader's fuzz target: replayed over its corpus here; a libFuzzer binary with

@@ -5,10 +5,19 @@
 # 1e-6 in the quaternion) for the frames the node did not drop; prints the latency the node
 # measured. Skips (exit 0 with "[  SKIPPED ]") where namespaces cannot be made; cleans up after itself.
 #   two_host_test.sh BUILD_DIR
+# MMVO_TEST_SLOWDOWN=K (default 1) plays the bag K times slower and waits K times longer: for
+# sanitizer builds (./scripts/check.sh runs the ThreadSanitizer node with K = 10).
 set -uo pipefail
 build="${1:?usage: two_host_test.sh BUILD_DIR}"
 skip() { echo "[  SKIPPED ] two_host_test: $*"; exit 0; }
 fail() { echo "[  FAILED  ] two_host_test: $*"; exit 1; }
+slow="${MMVO_TEST_SLOWDOWN:-1}"
+[[ "$slow" =~ ^[1-9][0-9]*$ ]] || fail "MMVO_TEST_SLOWDOWN must be a positive whole number, not '$slow'"
+# MMVO_TEST_OPENCV_THREADS=N (as for the C++ tests) goes to every program started here.
+cv_flag=() cv_param=()
+if [ -n "${MMVO_TEST_OPENCV_THREADS:-}" ]; then
+  cv_flag=(--opencv-threads "$MMVO_TEST_OPENCV_THREADS") cv_param=("_opencv_threads:=$MMVO_TEST_OPENCV_THREADS")
+fi
 
 [ "$(id -u)" -eq 0 ] || skip "needs root to create network namespaces (ip netns)"
 command -v ip >/dev/null || skip "no 'ip' (iproute2)"
@@ -46,28 +55,29 @@ on_a() { ip netns exec "$ns_a" env ROS_IP=10.231.0.1 "$@"; }
 on_b() { ip netns exec "$ns_b" env ROS_IP=10.231.0.2 "$@"; }
 
 # The recording and the reference trajectory (bundle adjustment inline on both sides: deterministic).
-"$build/apps/mmvo_synth" --layout rosbag --out "$work/handheld.bag" --frames "$frames" --quiet || fail "mmvo_synth"
+"$build/apps/mmvo_synth" --layout rosbag --out "$work/handheld.bag" --frames "$frames" --quiet "${cv_flag[@]}" || fail "mmvo_synth"
 "$build/apps/mmvo_replay" "$work/handheld.bag" --out "$work/reference.txt" --set tracker.map.ba.thread=inline \
-  --no-progress --log-level warn >"$work/replay.log" 2>&1 || { cat "$work/replay.log"; fail "mmvo_replay"; }
+  "${cv_flag[@]}" --no-progress --log-level warn >"$work/replay.log" 2>&1 || { cat "$work/replay.log"; fail "mmvo_replay"; }
 
 on_a rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do on_a bash -c "exec 3<>/dev/tcp/10.231.0.1/$port" 2>/dev/null && break; sleep 0.1; done
 on_b bash -c "exec 3<>/dev/tcp/10.231.0.1/$port" 2>/dev/null || fail "rosmaster on host A is not reachable from host B"
 
-on_b "$build/ros/mmvo_node" _set:=tracker.map.ba.thread=inline _imu_wait_ms:=1000 \
+on_b "$build/ros/mmvo_node" _set:=tracker.map.ba.thread=inline _imu_wait_ms:=1000 "${cv_param[@]}" \
   >"$work/node.log" 2>&1 &
 pids+=($!)
-on_a "$build/tests/ros/mmvo_test_odometry_recorder" /mmvo_node/odometry "$work/received.txt" "$frames" 90 10 \
+on_a "$build/tests/ros/mmvo_test_odometry_recorder" /mmvo_node/odometry "$work/received.txt" "$frames" $(( 90 * slow )) $(( 10 * slow )) \
   >"$work/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
-for _ in $(seq 150); do grep -q connected "$work/recorder.log" && break; sleep 0.1; done
+for _ in $(seq $(( 150 * slow ))); do grep -q connected "$work/recorder.log" && break; sleep 0.1; done
 grep -q connected "$work/recorder.log" || { cat "$work/node.log"; fail "the recorder on host A never saw mmvo_node's odometry"; }
 
 # 0.2x: the node keeps up on a loaded 2-core machine, so nothing should drop; -d: subscribers connect first.
 start=$(date +%s.%N)
-on_a rosbag play -q -d 2 -r 0.2 "$work/handheld.bag" >"$work/play.log" 2>&1 || { cat "$work/play.log"; fail "rosbag play"; }
+rate=$(awk -v k="$slow" 'BEGIN { printf "%g", 0.2 / k }')
+on_a rosbag play -q -d 2 -r "$rate" "$work/handheld.bag" >"$work/play.log" 2>&1 || { cat "$work/play.log"; fail "rosbag play"; }
 wait "$recorder"
 awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "played and received in %.1f s\n", b - a }'
 cat "$work/recorder.log" | grep -v connected

@@ -2,10 +2,16 @@
 # Bad input on the wire: mmvo_node warns, by name, about every kind of bad frame, skips it and keeps
 # tracking the good ones. rosmaster on a free loopback port; cleans up after itself.
 #   wire_input_test.sh BUILD_DIR
+# MMVO_TEST_SLOWDOWN=K (default 1) waits K times longer (sanitizer builds). The node queues frames
+# (`~policy queue`), so that no good frame is dropped however slow the build.
 set -uo pipefail
 build="${1:?usage: wire_input_test.sh BUILD_DIR}"
 skip() { echo "[  SKIPPED ] wire_input_test: $*"; exit 0; }
 fail() { echo "[  FAILED  ] wire_input_test: $*"; exit 1; }
+slow="${MMVO_TEST_SLOWDOWN:-1}"
+[[ "$slow" =~ ^[1-9][0-9]*$ ]] || fail "MMVO_TEST_SLOWDOWN must be a positive whole number, not '$slow'"
+cv_param=()  # MMVO_TEST_OPENCV_THREADS=N (as for the C++ tests) goes to the node
+if [ -n "${MMVO_TEST_OPENCV_THREADS:-}" ]; then cv_param=("_opencv_threads:=$MMVO_TEST_OPENCV_THREADS"); fi
 command -v rosmaster >/dev/null || skip "no rosmaster (Debian: python3-rosmaster)"
 
 work="$(mktemp -d /tmp/mmvo_wire.XXXXXX)"
@@ -25,10 +31,10 @@ pids+=($!)
 for _ in $(seq 100); do bash -c "exec 3<>/dev/tcp/127.0.0.1/$port" 2>/dev/null && break; sleep 0.1; done
 
 good=6
-"$build/ros/mmvo_node" _imu_topic:= >"$work/node.log" 2>&1 &
+"$build/ros/mmvo_node" _imu_topic:= _policy:=queue "${cv_param[@]}" >"$work/node.log" 2>&1 &
 node=$!
 pids+=($node)
-"$build/tests/ros/mmvo_test_odometry_recorder" /mmvo_node/odometry "$work/received.txt" $((good + 1)) 60 8 \
+"$build/tests/ros/mmvo_test_odometry_recorder" /mmvo_node/odometry "$work/received.txt" $((good + 1)) $(( 60 * slow )) $(( 8 * slow )) \
   >"$work/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)

@@ -19,7 +19,8 @@
 // one string "KEY=VALUE;KEY=VALUE" as the command line's _set:= gives it),
 // ~camera (calibration file or name; default: camera_info), ~policy (latest | queue), ~imu_wait_ms,
 // ~sync_slop_s (colour/depth pairing, default 0.02), ~queue_size, ~publish_tf, ~trajectory_out
-// (TUM file written as poses come, "" = none).
+// (TUM file written as poses come, "" = none), ~opencv_threads (worker threads of OpenCV's parallel
+// loops; 0: none, -1: OpenCV's default).
 //
 // Bad input on the wire (unsupported encoding, colour/depth size mismatch, images of another size
 // than the camera, no camera_info yet, stamps going backwards, depth with no valid pixel) is a
@@ -51,6 +52,7 @@ struct FrontEndParams {
   bool publish_tf = true;
   double diagnostics_period_s = 1.0;
   std::string trajectory_out;
+  int opencv_threads = -1;
 
   // From the private node handle (~name); throws mmvo::ConfigError naming the parameter.
   static FrontEndParams FromRos(const ros::NodeHandle& private_nh);
