@@ -119,10 +119,16 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(opt
 }
 
 FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms,
-                                        KeypointSizer* sizer) {
+                                        KeypointSizer* sizer, const ExtractionPlan* plan) {
   if (gray.empty() || gray.type() != CV_8UC1) {
     throw InvalidInput("FeatureExtractor::Extract: expected a non-empty CV_8UC1 image, got " +
                        DescribeImage(gray));
+  }
+  if (plan && ((!plan->run_points.empty() && plan->run_points.size() != detectors_.size()) ||
+               (!plan->run_lines.empty() && plan->run_lines.size() != line_detectors_.size()) ||
+               !(plan->feature_scale > 0.0 && plan->feature_scale <= 1.0))) {
+    throw InvalidInput("FeatureExtractor::Extract: the extraction plan does not match the configured detectors "
+                       "(or its feature_scale is outside (0, 1])");
   }
   const Stopwatch total;
   std::map<std::string, double> times;
@@ -131,11 +137,16 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   const FrameImages images(gray, options_.orb.scale_factor, options_.orb.levels);
   times["images"] = images_watch.ElapsedMs();
   frame.points.resize(detectors_.size());
-  RunPointStages(images, sizer, &frame.points, &times);
+  RunPointStages(images, sizer, plan, &frame.points, &times);
   frame.lines.reserve(line_detectors_.size());
-  for (const auto& detector : line_detectors_) {
+  for (size_t i = 0; i < line_detectors_.size(); ++i) {
+    const auto& detector = line_detectors_[i];
     LineFeatures lines;
     lines.detector = detector->Name();
+    if (plan && !plan->RunsLine(i)) {
+      frame.lines.push_back(std::move(lines));
+      continue;
+    }
     Stopwatch watch;
     detector->Detect(gray, &lines);
     times["detect." + lines.detector] += watch.ElapsedMs();
@@ -151,23 +162,40 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   return frame;
 }
 
-void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* sizer,
+void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* sizer, const ExtractionPlan* plan,
                                       std::vector<PointFeatures>* points, std::map<std::string, double>* times) {
   std::vector<std::map<std::string, double>> stage_times(detectors_.size());
+  // The detectors this frame runs (all without a plan), in configuration order.
+  std::vector<size_t> run;
+  for (size_t i = 0; i < detectors_.size(); ++i) {
+    if (plan && !plan->RunsPoint(i)) {
+      (*points)[i].detector = detectors_[i]->Name();
+      continue;
+    }
+    run.push_back(i);
+  }
+  const auto budget = [&](size_t i) {
+    const int configured = detectors_[i]->MaxFeatures();
+    if (!plan || plan->feature_scale >= 1.0) return configured;
+    return std::max(1, static_cast<int>(std::lround(plan->feature_scale * configured)));
+  };
   if (sizer) {
     // The sizer needs every set's detections (GFTT sizes come from oFAST's): two parallel phases.
-    ForEachStage(detectors_.size(), options_.parallel,
-                 [&](size_t i) { DetectPoints(i, images, &(*points)[i], &stage_times[i]); });
+    ForEachStage(run.size(), options_.parallel, [&](size_t k) {
+      const size_t i = run[k];
+      DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
+    });
     const Stopwatch watch;
     sizer->AssignSizes(images, points);
     // Keypoints moved to another pyramid level are re-oriented there (the sizer clears their angle).
     for (auto& set : *points) internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
     (*times)["sizes"] = watch.ElapsedMs();
-    ForEachStage(detectors_.size(), options_.parallel,
-                 [&](size_t i) { DescribePoints(i, images, &(*points)[i], &stage_times[i]); });
+    ForEachStage(run.size(), options_.parallel,
+                 [&](size_t k) { DescribePoints(run[k], images, &(*points)[run[k]], &stage_times[run[k]]); });
   } else {
-    ForEachStage(detectors_.size(), options_.parallel, [&](size_t i) {
-      DetectPoints(i, images, &(*points)[i], &stage_times[i]);
+    ForEachStage(run.size(), options_.parallel, [&](size_t k) {
+      const size_t i = run[k];
+      DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
       DescribePoints(i, images, &(*points)[i], &stage_times[i]);
     });
   }
@@ -176,12 +204,11 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
   }
 }
 
-void FeatureExtractor::DetectPoints(size_t i, const FrameImages& images, PointFeatures* out,
+void FeatureExtractor::DetectPoints(size_t i, int budget, const FrameImages& images, PointFeatures* out,
                                     std::map<std::string, double>* times) {
   FeatureDetector& detector = *detectors_[i];
   out->detector = detector.Name();
   const Stopwatch watch;
-  const int budget = detector.MaxFeatures();
   const GridOptions& grid = options_.grid;
   const int candidates = grid.enabled ? static_cast<int>(std::ceil(grid.candidate_factor * budget)) : budget;
   detector.Detect(images, candidates, &out->keypoints);

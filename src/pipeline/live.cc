@@ -108,6 +108,7 @@ LiveTracking::LiveTracking(FrameProcessor& processor, const LiveOptions& options
   // Frames come from a live feed: nothing may delay them (background bundle adjustment), and the
   // first ones must not pay for first-use allocations.
   processor.SetConcurrentMapping(true);
+  processor.SetRealtime(true);
   processor.WarmUp();
   impl_->source = MakePushedFrameSource(processor, options.policy == "latest", options.queue_frames);
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -80,6 +81,12 @@ void CountFrame(const FrameResult& r, ReplaySummary* s, bool keep_samples) {
   if (r.new_origin) ++s->origins;
   if (r.new_keyframe_index >= 0) ++s->keyframes;
   if (r.imu_prior) ++s->imu_prior_frames;
+  for (const std::string& stage : r.stages_run) ++s->stage_runs[stage];
+  if (r.budget_ms > 0.0) {
+    ++s->budget_frames;
+    s->budget_ms_sum += r.budget_ms;
+    s->feature_scale_sum += r.feature_scale;
+  }
   if (!keep_samples) return;
   for (const auto& kv : r.stage_ms) s->timings.Add(kv.first, kv.second);
   if (r.stage_ms.count("map") && r.HasPose() && !r.new_origin) s->map.Add("map_matches", r.num_map_matches);
@@ -111,7 +118,9 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
     } else {
       if (hooks.imu) hooks.imu(item.prepared.frame.timestamp_s, processor);
       const FrameResult r = processor.Process(std::move(item.prepared));
-      if (hooks.keep_samples) summary->latency.Add("latency", source.NowMs() - item.arrival_ms);
+      const double latency_ms = source.NowMs() - item.arrival_ms;
+      processor.ObserveLatency(latency_ms);
+      if (hooks.keep_samples) summary->latency.Add("latency", latency_ms);
       CountFrame(r, summary, hooks.keep_samples);
       if (hooks.on_item) hooks.on_item(item, &r, *summary);
     }
@@ -147,6 +156,7 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const R
   Stopwatch wall;  // in realtime mode it includes the camera's read-ahead before its clock starts
   // Only the sequential mode may spend a frame's time on the local map's bundle adjustment.
   tracker.SetConcurrentMapping(options.mode != ReplayMode::kSequential);
+  tracker.SetRealtime(options.mode == ReplayMode::kRealtime);
   // Declared after `outputs`: on an error its threads are joined before the outputs close.
   std::unique_ptr<FrameSource> source = MakeFrameSource(options, reader, tracker, total);
   ImuFeed imu(reader.Imu());
@@ -241,6 +251,12 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   i["gravity_in_origin"] = imu.gravity_known ? vec(imu.gravity_in_origin) : Json(nullptr);
   i["init_time_s"] = imu.init_time_s;
   j["imu"] = i;
+  Json runs = Json::object();
+  for (const auto& [stage, n] : s.stage_runs) runs[stage] = n;
+  j["composition"] = Json{{"runs", runs},
+                          {"budget_frames", s.budget_frames},
+                          {"budget_ms_mean", s.budget_frames > 0 ? s.budget_ms_sum / s.budget_frames : 0.0},
+                          {"feature_scale_mean", s.budget_frames > 0 ? s.feature_scale_sum / s.budget_frames : 1.0}};
   j["stages"] = StagesJson(s.timings);
   return Dump(j);
 }
@@ -270,6 +286,13 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
     std::snprintf(buf, sizeof(buf), "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
                   m.mean_ms, ba.count, ba.mean_ms, ba.p95_ms);
     os << buf;
+  }
+  if (s.budget_frames > 0) {
+    os << "composition under a budget of " << std::fixed << std::setprecision(1) << s.budget_ms_sum / s.budget_frames
+       << " ms (mean), feature scale " << std::setprecision(2) << s.feature_scale_sum / s.budget_frames << ":";
+    for (const auto& [stage, n] : s.stage_runs) os << " " << stage << " " << n;
+    os << " of " << s.frames << " frames\n";
+    os.unsetf(std::ios::floatfield);
   }
   if (s.imu.used) {
     std::snprintf(buf, sizeof(buf), "imu: prior on %d frames, %d predicted by it alone; gyro bias (%.4f, %.4f, %.4f) rad/s%s\n",

@@ -11,7 +11,7 @@ namespace mmvo {
 namespace {
 // "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline.
 const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map", "ba", "imu", "total"};
-constexpr size_t kMeasuredColumns = 15;  // the columns after index,timestamp,state, before the stages
+constexpr size_t kMeasuredColumns = 17;  // the columns after index,timestamp,state, before the stages
 }
 
 ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path,
@@ -23,7 +23,7 @@ ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::stri
     throw IoError(frames_path, 0, std::string("cannot open per-frame report for writing: ") + std::strerror(errno));
   }
   frames_ << "index,timestamp,state,origin,keyframe,is_keyframe,new_keyframe,new_origin,loss_event,features,matches,"
-             "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches,imu_prior";
+             "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches,imu_prior,composition,feature_scale";
   for (const char* s : kStages) frames_ << "," << s << "_ms";
   frames_ << "\n";
   Flush();
@@ -51,7 +51,12 @@ void ReplayOutputs::Write(const FrameResult& r) {
                 r.new_origin ? 1 : 0,
                 r.loss_event ? 1 : 0, r.num_features, r.num_matches, r.num_correspondences, r.num_inliers,
                 r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches, imu);
-  frames_ << head;
+  frames_ << head << ",";
+  // composition: the detectors that ran, '+'-separated (the time budget's choice, budget.h).
+  for (size_t i = 0; i < r.stages_run.size(); ++i) frames_ << (i ? "+" : "") << r.stages_run[i];
+  char scale[16];
+  std::snprintf(scale, sizeof(scale), ",%.3f", r.feature_scale);
+  frames_ << scale;
   for (const char* s : kStages) {
     const auto it = r.stage_ms.find(s);
     char v[32];

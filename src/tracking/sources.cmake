@@ -1,4 +1,5 @@
 list(APPEND MMVO_SOURCES
+  src/tracking/budget_controller.cc
   src/tracking/cme.cc
   src/tracking/cme_options.cc
   src/tracking/cme_residuals.cc

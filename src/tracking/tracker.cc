@@ -16,6 +16,7 @@
 #include "mmvo/tracking/cme.h"
 #include "mmvo/tracking/match_scorer.h"
 #include "mmvo/tracking/motion_model.h"
+#include "tracking/budget_controller.h"
 #include "tracking/keyframe.h"
 
 namespace mmvo {
@@ -35,6 +36,46 @@ std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCa
   if (!o.map.enabled) return nullptr;
   return std::make_unique<LocalMapper>(o.map, o.cme, PyramidScale{o.features.orb.scale_factor, o.features.orb.levels},
                                        camera);
+}
+
+// What the time budget's controller learns from a tracked frame: per stage whether it ran, whether
+// the keyframe had its features, what they gave and what they cost (detection plus a share of the
+// description by feature count).
+BudgetFeedback BudgetFeedbackOf(const FrameResult& r, const std::vector<std::string>& names, size_t num_points,
+                                const std::vector<bool>& keyframe_had, const std::string& descriptor,
+                                const std::string& line_descriptor) {
+  const auto ms = [&](const std::string& key) {
+    const auto it = r.stage_ms.find(key);
+    return it == r.stage_ms.end() ? 0.0 : it->second;
+  };
+  const auto count = [&](const std::string& name) {
+    const auto it = r.features_by_detector.find(name);
+    return it == r.features_by_detector.end() ? 0 : it->second;
+  };
+  BudgetFeedback f;
+  f.feature_scale = r.feature_scale;
+  f.tracked = r.state == TrackingState::kTracking && !r.new_origin;
+  f.inliers = r.num_inliers;
+  f.extraction_ms = ms("extraction");
+  f.tracking_ms = std::max(0.0, ms("total") - f.extraction_ms);
+  int point_total = 0, line_total = 0;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (std::find(r.stages_run.begin(), r.stages_run.end(), names[i]) == r.stages_run.end()) continue;
+    (i < num_points ? point_total : line_total) += count(names[i]);
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    BudgetStageFeedback b;
+    b.ran = std::find(r.stages_run.begin(), r.stages_run.end(), names[i]) != r.stages_run.end();
+    b.keyframe_had = i < keyframe_had.size() && keyframe_had[i];
+    const auto useful = r.useful_by_detector.find(names[i]);
+    b.useful = useful == r.useful_by_detector.end() ? 0.0 : useful->second;
+    const bool point = i < num_points;
+    const int total = point ? point_total : line_total;
+    const double share = total > 0 ? static_cast<double>(count(names[i])) / total : 0.0;
+    b.cost_ms = ms("detect." + names[i]) + share * ms("describe." + (point ? descriptor : line_descriptor));
+    f.stages.push_back(b);
+  }
+  return f;
 }
 
 bool UsesGfttSizes(const TrackerOptions& o) {
@@ -91,6 +132,8 @@ struct Tracker::State {
   PoseCovariance estimate_covariance = PoseCovariance::Zero();
   std::vector<LineCorrespondence> estimate_lines;  // keyframe frame
   double map_insert_ms = 0.0, inline_ba_ms = 0.0;  // this frame's keyframe insertions [ms]
+  // Per point set, then line set: the keyframe the last estimate matched against had features of it.
+  std::vector<bool> keyframe_had;
 
   // The keyframe's pose: the map's (refined by bundle adjustment) when there is one.
   Isometry3 CurrentKeyframePose() const {
@@ -122,6 +165,11 @@ struct Tracker::State {
 
 Tracker::Tracker(const TrackerOptions& options, const PinholeCamera& camera) {
   options.Validate();
+  if (options.budget_ms != 0.0) {
+    std::vector<std::string> anchors = options.map.enabled ? options.map.detectors : std::vector<std::string>{};
+    budget_ = std::make_unique<BudgetController>(options.budget, options.budget_ms, options.features, anchors,
+                                                 camera.width() * camera.height());
+  }
   extraction_ = std::make_unique<Extraction>(options, camera);
   state_ = std::make_unique<State>(options, camera);
 }
@@ -220,6 +268,7 @@ void Tracker::State::SelectKeyframe(const RgbdFrame& frame, KeyframeCandidate cu
 
 void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFeatures& features, FrameResult* r) {
   imu_rotation_prior = RotationPrior{};
+  r->useful_by_detector.clear();
   Stopwatch sw;
   FrameMatches matches;
   matches.points.resize(features.points.size());
@@ -244,10 +293,12 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   std::vector<Vec2> pixels;
   std::vector<double> sigmas;
   std::vector<double> depths;  // current frame's depth at each observation (0: none)
+  std::vector<int> point_sets;  // the point set of each correspondence
   for (const auto& sm : scored) {
     const Vec3& p = keyframe->points_kf[sm.set][sm.match.source];
     if (p.z() <= 0.0) continue;
     const cv::KeyPoint& kp = features.points[sm.set].keypoints[sm.match.target];
+    point_sets.push_back(static_cast<int>(sm.set));
     points.push_back(p);
     pixels.emplace_back(kp.pt.x, kp.pt.y);
     sigmas.push_back(options.cme.octave_sigmas ? std::pow(options.features.orb.scale_factor, kp.octave) : 1.0);
@@ -262,8 +313,16 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
         if (!seg.valid) continue;
         const auto& kl = features.lines[l].keylines[m.target];
         lines.push_back({seg.start, seg.end, Vec2(kl.startPointX, kl.startPointY), Vec2(kl.endPointX, kl.endPointY)});
+        ++r->useful_by_detector[features.lines[l].detector];
       }
     }
+  }
+  keyframe_had.clear();
+  for (size_t k = 0; k < features.points.size(); ++k) {
+    keyframe_had.push_back(k < keyframe->features.points.size() && !keyframe->features.points[k].keypoints.empty());
+  }
+  for (size_t l = 0; l < features.lines.size(); ++l) {
+    keyframe_had.push_back(l < keyframe->features.lines.size() && !keyframe->features.lines[l].keylines.empty());
   }
   r->num_line_correspondences = static_cast<int>(lines.size());
   Isometry3 T_origin_pred = motion.Predict(frame.timestamp_s);
@@ -330,6 +389,10 @@ void Tracker::State::TrackAgainstKeyframe(const RgbdFrame& frame, const FrameFea
   }
   r->stage_ms["motion"] = sw.ElapsedMs();
   r->num_inliers = pnp.num_inliers;
+  for (const auto& set : features.points) r->useful_by_detector[set.detector] = 0;
+  for (int i : pnp.inliers) {
+    if (i >= 0 && i < static_cast<int>(point_sets.size())) ++r->useful_by_detector[features.points[point_sets[i]].detector];
+  }
   r->keyframe_index = keyframe->frame_index;
   r->origin_id = origin_id;
   if (ok) {
@@ -442,6 +505,14 @@ void Tracker::SetConcurrentMapping(bool concurrent) {
   if (state_->mapper) state_->mapper->SetBackground(concurrent);
 }
 
+void Tracker::SetRealtime(bool realtime) {
+  if (budget_) budget_->SetMeasuredClock(realtime);
+}
+
+void Tracker::ObserveLatency(double latency_ms) {
+  if (budget_) budget_->ObserveLatency(latency_ms);
+}
+
 void Tracker::FinishMapping() {
   if (state_->mapper) state_->ApplyMapUpdate(state_->mapper->Finish(), nullptr);
 }
@@ -479,7 +550,17 @@ PreparedFrame Tracker::Prepare(const RgbdFrame& frame) {
   const Stopwatch sw;
   cv::Mat gray;
   cv::cvtColor(frame.color, gray, cv::COLOR_BGR2GRAY);
-  p.features = e.extractor.Extract(gray, &p.stage_ms, e.sizer.get());
+  if (budget_) {
+    BudgetPlan plan = budget_->Plan(frame.timestamp_s);
+    p.features = e.extractor.Extract(gray, &p.stage_ms, e.sizer.get(), &plan.extraction);
+    p.stages_run = std::move(plan.stages_run);
+    p.feature_scale = plan.extraction.feature_scale;
+    p.budget_ms = plan.budget_ms;
+  } else {
+    p.features = e.extractor.Extract(gray, &p.stage_ms, e.sizer.get());
+    for (const auto& set : p.features.points) p.stages_run.push_back(set.detector);
+    for (const auto& set : p.features.lines) p.stages_run.push_back(set.detector);
+  }
   p.stage_ms["extraction"] = sw.ElapsedMs();
   return p;
 }
@@ -493,6 +574,10 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   r.frame_index = frame.index;
   r.timestamp_s = frame.timestamp_s;
   r.stage_ms = prepared.stage_ms;
+  r.stages_run = std::move(prepared.stages_run);
+  r.feature_scale = prepared.feature_scale;
+  r.budget_ms = prepared.budget_ms;
+  s.keyframe_had.clear();
   r.num_features = features.NumPoints();
   r.num_lines = features.NumLines();
   for (const auto& set : features.points) {
@@ -598,6 +683,8 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   if (r.HasPose()) r.T_origin_cam = s.T_output_origin * r.T_origin_cam;
   // End to end, extraction included (measured in Prepare, possibly on another thread).
   r.stage_ms["total"] = total.ElapsedMs() + r.stage_ms["extraction"];
+  if (budget_) budget_->Observe(BudgetFeedbackOf(r, budget_->StageNames(), budget_->NumPointStages(), s.keyframe_had,
+                                                 s.options.features.descriptor, s.options.features.line_descriptor));
   return r;
 }
 

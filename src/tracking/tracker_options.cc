@@ -58,6 +58,9 @@ void TrackerOptions::Visit(OptionVisitor& v) {
   v.Nested("loss", &loss);
   v.Nested("map", &map);
   v.Nested("imu", &imu);
+  v.Field("budget_ms", &budget_ms, "time per frame for the dynamic feature composition [ms]; 0 off, -1 the frame period",
+          Range::AtLeast(-1.0));
+  v.Nested("budget", &budget);
 }
 
 void TrackerOptions::Validate() const {
@@ -72,6 +75,11 @@ void TrackerOptions::Validate() const {
   loss.Validate();
   map.Validate();
   imu.Validate();
+  budget.Validate();
+  if (budget_ms < 0.0 && budget_ms != -1.0) {
+    throw ConfigError("tracker.budget_ms: must be 0 (off), -1 (the frame period) or a time > 0 [ms], got " +
+                      std::to_string(budget_ms));
+  }
   for (const std::string& d : map.detectors) {
     if (std::find(features.detectors.begin(), features.detectors.end(), d) == features.detectors.end()) {
       throw ConfigError("tracker.map.detectors: '" + d + "' is not one of tracker.features.detectors");

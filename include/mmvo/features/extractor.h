@@ -74,6 +74,18 @@ class KeypointSizer {
   virtual void AssignSizes(const FrameImages& images, std::vector<PointFeatures>* points) = 0;
 };
 
+// Which stages one Extract() call runs: the time budget's choice per frame (tracking/budget.h).
+// A point or line detector that does not run leaves its set in FrameFeatures empty (its name set),
+// so that sets keep their configuration order. Empty vectors mean "all" / "as configured".
+struct ExtractionPlan {
+  std::vector<bool> run_points;   // per features.detectors entry
+  std::vector<bool> run_lines;    // per features.line_detectors entry
+  double feature_scale = 1.0;     // (0, 1]: each point detector keeps this fraction of its max_features
+
+  bool RunsPoint(size_t i) const { return run_points.empty() || run_points[i]; }
+  bool RunsLine(size_t i) const { return run_lines.empty() || run_lines[i]; }
+};
+
 // Thread safety: Extract() is not re-entrant on one instance (the stages keep scratch state);
 // use one extractor per thread. Distinct instances are independent.
 class FeatureExtractor {
@@ -86,9 +98,11 @@ class FeatureExtractor {
   // described) and "extraction" (the wall time of the whole call). With `parallel`, the detect and
   // describe times are each thread's own, so they may add up to more than "extraction".
   // With a `sizer`, detection of all point sets finishes first, then the sizer runs ("sizes" in
-  // stage_ms), then description.
+  // stage_ms), then description. With a `plan`, only its stages run, with its feature counts
+  // (sizes must match the configured detectors, else InvalidInput); stages that do not run get no
+  // stage_ms entry.
   FrameFeatures Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms = nullptr,
-                        KeypointSizer* sizer = nullptr);
+                        KeypointSizer* sizer = nullptr, const ExtractionPlan* plan = nullptr);
 
   const FeatureOptions& options() const { return options_; }
 
@@ -98,10 +112,11 @@ class FeatureExtractor {
   std::vector<std::unique_ptr<DescriptorExtractor>> descriptors_;  // one per point detector
 
   // All point detectors (in parallel if configured); PointFeatures in configuration order.
-  void RunPointStages(const FrameImages& images, KeypointSizer* sizer, std::vector<PointFeatures>* points,
-                      std::map<std::string, double>* times);
-  // Detect, select and orient with detector i; adds its time to *times.
-  void DetectPoints(size_t i, const FrameImages& images, PointFeatures* out, std::map<std::string, double>* times);
+  void RunPointStages(const FrameImages& images, KeypointSizer* sizer, const ExtractionPlan* plan,
+                      std::vector<PointFeatures>* points, std::map<std::string, double>* times);
+  // Detect (up to `budget` keypoints), select and orient with detector i; adds its time to *times.
+  void DetectPoints(size_t i, int budget, const FrameImages& images, PointFeatures* out,
+                    std::map<std::string, double>* times);
   // Describe point set i; adds its time to *times.
   void DescribePoints(size_t i, const FrameImages& images, PointFeatures* out, std::map<std::string, double>* times);
   std::vector<std::unique_ptr<LineDetector>> line_detectors_;

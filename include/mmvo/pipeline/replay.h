@@ -24,6 +24,7 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <string>
 
 #include "mmvo/core/timing.h"
@@ -88,6 +89,13 @@ struct ReplaySummary {
   StageTimings map;
   ImuStatus imu;                   // the tracker's IMU at the end of the run
   int imu_prior_frames = 0;        // frames whose motion prior (or predicted pose) came from the IMU
+  // Feature composition: frames each point / line detector ran on (all of them without a time
+  // budget); frames planned under a budget (tracker.budget_ms), the sums of their budgets [ms] and
+  // feature scales.
+  std::map<std::string, int> stage_runs;
+  int budget_frames = 0;
+  double budget_ms_sum = 0.0;
+  double feature_scale_sum = 0.0;
 };
 
 // Runs the whole sequence (or max_frames) in options.mode. Every output file is opened before the
@@ -101,7 +109,8 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& processor, const
 // `map` ({"matches_mean", "matches_min", "ba_runs", "ba_mean_ms", "ba_p95_ms", "ba_max_ms"}, only
 // with a local map),
 // `imu` ({"used", "samples", "rejected", "gaps", "prior_frames", "predicted_frames", "gyro_bias",
-// "accel_bias", "gravity_in_origin" (null until known), "init_time_s"}), late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
+// "accel_bias", "gravity_in_origin" (null until known), "init_time_s"}), `composition` ({"runs":
+// {"<detector>": frames}, "budget_frames", "budget_ms_mean", "feature_scale_mean"}), late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
 // `stages` ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
 std::string ReplaySummaryJson(const ReplaySummary& summary);
 

@@ -30,12 +30,15 @@
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/imu/inertial_estimator.h"
 #include "mmvo/map/map_options.h"
+#include "mmvo/tracking/budget.h"
 #include "mmvo/tracking/cme.h"
 #include "mmvo/tracking/keyframe_selector.h"
 #include "mmvo/tracking/match_scorer.h"
 #include "mmvo/tracking/pnp_ransac.h"
 
 namespace mmvo {
+
+class BudgetController;  // tracking/budget_controller.h (internal)
 
 struct DepthOptions {
   double min_depth_m = 0.3;            // closer measurements are ignored [m]
@@ -76,6 +79,10 @@ struct TrackerOptions {
   LossOptions loss;
   MapOptions map;                      // section `map:` (local map and window bundle adjustment)
   ImuOptions imu;                      // section `imu:` (gyro / accelerometer, when the input has them)
+  // Time per frame [ms] for the dynamic feature composition (budget.h): 0 = off, -1 = the frame
+  // period; the controller's settings in section `budget:`.
+  double budget_ms = 0.0;
+  BudgetOptions budget;
 
   void Visit(OptionVisitor& v);
   void Validate() const;
@@ -127,6 +134,14 @@ struct FrameResult {
   bool imu_prior = false;
   bool imu_full = false;
   std::map<std::string, double> stage_ms;  // per-stage wall time, "total" included
+  // Time budget (tracker.budget_ms, budget.h): the point and line detectors that ran on this frame
+  // (every configured one without a budget), the fraction of their max_features, the budget the
+  // frame was planned for [ms] (0: off), and what each detector's features gave: PnP inliers per
+  // point detector, line correspondences per line detector.
+  std::vector<std::string> stages_run;
+  double feature_scale = 1.0;
+  double budget_ms = 0.0;
+  std::map<std::string, int> useful_by_detector;
 
   bool HasPose() const { return origin_id >= 0; }
 };
@@ -145,6 +160,9 @@ struct PreparedFrame {
   RgbdFrame frame;
   FrameFeatures features;
   std::map<std::string, double> stage_ms;  // extraction stages
+  std::vector<std::string> stages_run;     // detectors that ran (FrameResult::stages_run)
+  double feature_scale = 1.0;
+  double budget_ms = 0.0;
 };
 
 // What a replay runs per frame ("frame -> FrameResult"): Prepare does the work that needs no
@@ -166,6 +184,11 @@ class FrameProcessor {
   virtual void WarmUp() {}
   // Whether frames come from a pipelined or live feed, where background work may not delay them.
   virtual void SetConcurrentMapping(bool concurrent) {}
+  // Whether frames arrive on a live clock (--realtime, live input): a time budget then measures
+  // its costs (budget.h, clock auto). Call before the first frame.
+  virtual void SetRealtime(bool realtime) {}
+  // After each processed frame on a live clock: its arrival-to-pose latency [ms].
+  virtual void ObserveLatency(double latency_ms) {}
   // End of a run: background work finished, so that KeyframePoses() is final.
   virtual void FinishMapping() {}
   // Keyframe poses at the end (empty for a processor without keyframes).
@@ -221,6 +244,10 @@ class Tracker final : public FrameProcessor {
   // thread (its result taken at a frame boundary), otherwise inline (deterministic). Call before
   // the first frame.
   void SetConcurrentMapping(bool concurrent) override;
+  // With a time budget (tracker.budget_ms): measured costs on a live clock (clock auto), and the
+  // latency as load. No effect without a budget.
+  void SetRealtime(bool realtime) override;
+  void ObserveLatency(double latency_ms) override;
   // End of a run: waits for a running bundle adjustment and takes its result, so that
   // KeyframePoses() has the last refinement. Tracking may continue afterwards.
   void FinishMapping() override;
@@ -230,6 +257,7 @@ class Tracker final : public FrameProcessor {
  private:
   struct Extraction;
   struct State;
+  std::unique_ptr<BudgetController> budget_;  // null without tracker.budget_ms; shared by both halves
   std::unique_ptr<Extraction> extraction_;
   std::unique_ptr<State> state_;
 };
