@@ -137,24 +137,18 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   const FrameImages images(gray, options_.orb.scale_factor, options_.orb.levels);
   times["images"] = images_watch.ElapsedMs();
   frame.points.resize(detectors_.size());
-  RunPointStages(images, sizer, plan, &frame.points, &times);
-  frame.lines.reserve(line_detectors_.size());
-  for (size_t i = 0; i < line_detectors_.size(); ++i) {
-    const auto& detector = line_detectors_[i];
-    LineFeatures lines;
-    lines.detector = detector->Name();
-    if (plan && !plan->RunsLine(i)) {
-      frame.lines.push_back(std::move(lines));
-      continue;
-    }
-    Stopwatch watch;
-    detector->Detect(gray, &lines);
-    times["detect." + lines.detector] += watch.ElapsedMs();
-    watch.Restart();
-    line_descriptor_->Compute(gray, &lines);
-    times["describe." + line_descriptor_->Name()] += watch.ElapsedMs();
-    frame.lines.push_back(std::move(lines));
+  frame.lines.resize(line_detectors_.size());
+  // The line detectors (one after the other, one descriptor instance) are one more job beside the
+  // point detectors': they read only the grey image.
+  bool any_lines = false;
+  for (size_t i = 0; i < line_detectors_.size(); ++i) any_lines = any_lines || !plan || plan->RunsLine(i);
+  std::function<void(std::map<std::string, double>*)> lines_job;
+  if (any_lines) {
+    lines_job = [&](std::map<std::string, double>* t) { ExtractLines(gray, plan, &frame.lines, t); };
+  } else {
+    for (size_t i = 0; i < line_detectors_.size(); ++i) frame.lines[i].detector = line_detectors_[i]->Name();
   }
+  RunPointStages(images, sizer, plan, lines_job, &frame.points, &times);
   times["extraction"] = total.ElapsedMs();
   if (stage_ms) {
     for (const auto& [stage, ms] : times) (*stage_ms)[stage] = ms;
@@ -162,9 +156,28 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   return frame;
 }
 
+void FeatureExtractor::ExtractLines(const cv::Mat& gray, const ExtractionPlan* plan, std::vector<LineFeatures>* out,
+                                    std::map<std::string, double>* times) {
+  for (size_t i = 0; i < line_detectors_.size(); ++i) {
+    const auto& detector = line_detectors_[i];
+    LineFeatures& lines = (*out)[i];
+    lines.detector = detector->Name();
+    if (plan && !plan->RunsLine(i)) continue;
+    Stopwatch watch;
+    detector->Detect(gray, &lines);
+    (*times)["detect." + lines.detector] += watch.ElapsedMs();
+    watch.Restart();
+    line_descriptor_->Compute(gray, &lines);
+    (*times)["describe." + line_descriptor_->Name()] += watch.ElapsedMs();
+  }
+}
+
 void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* sizer, const ExtractionPlan* plan,
+                                      const std::function<void(std::map<std::string, double>*)>& extra_job,
                                       std::vector<PointFeatures>* points, std::map<std::string, double>* times) {
-  std::vector<std::map<std::string, double>> stage_times(detectors_.size());
+  // One more slot for the extra job's times.
+  std::vector<std::map<std::string, double>> stage_times(detectors_.size() + 1);
+  std::map<std::string, double>& extra_times = stage_times.back();
   // The detectors this frame runs (all without a plan), in configuration order.
   std::vector<size_t> run;
   for (size_t i = 0; i < detectors_.size(); ++i) {
@@ -179,9 +192,12 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     if (!plan || plan->feature_scale >= 1.0) return configured;
     return std::max(1, static_cast<int>(std::lround(plan->feature_scale * configured)));
   };
+  const size_t jobs = run.size() + (extra_job ? 1 : 0);
   if (sizer) {
-    // The sizer needs every set's detections (GFTT sizes come from oFAST's): two parallel phases.
-    ForEachStage(run.size(), options_.parallel, [&](size_t k) {
+    // The sizer needs every set's detections (GFTT sizes come from oFAST's): two parallel phases,
+    // the extra job in the first.
+    ForEachStage(jobs, options_.parallel, [&](size_t k) {
+      if (k == run.size()) return extra_job(&extra_times);
       const size_t i = run[k];
       DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
     });
@@ -193,7 +209,8 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     ForEachStage(run.size(), options_.parallel,
                  [&](size_t k) { DescribePoints(run[k], images, &(*points)[run[k]], &stage_times[run[k]]); });
   } else {
-    ForEachStage(run.size(), options_.parallel, [&](size_t k) {
+    ForEachStage(jobs, options_.parallel, [&](size_t k) {
+      if (k == run.size()) return extra_job(&extra_times);
       const size_t i = run[k];
       DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
       DescribePoints(i, images, &(*points)[i], &stage_times[i]);

@@ -20,10 +20,12 @@
 // ORB's pyramid, built once and shared by all point stages) -> Detect(candidate_factor x budget
 // candidates when the grid is on) -> grid selection down to the budget (grid.h) -> intensity-
 // centroid orientation of the keypoints without one -> descriptor. With `parallel`, the per-detector
-// chains run concurrently on OpenCV's thread pool (cv::parallel_for_, 2 threads here); each detector
+// chains (and the line detectors, as one more chain) run concurrently on OpenCV's thread pool
+// (cv::parallel_for_, 2 threads here); each detector
 // has its own descriptor instance, and the results do not depend on the thread that computed them.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -112,8 +114,13 @@ class FeatureExtractor {
   std::vector<std::unique_ptr<DescriptorExtractor>> descriptors_;  // one per point detector
 
   // All point detectors (in parallel if configured); PointFeatures in configuration order.
+  // `extra_job` (if any) runs as one more concurrent stage (with the detection, when there is a sizer).
   void RunPointStages(const FrameImages& images, KeypointSizer* sizer, const ExtractionPlan* plan,
+                      const std::function<void(std::map<std::string, double>*)>& extra_job,
                       std::vector<PointFeatures>* points, std::map<std::string, double>* times);
+  // The line detectors and their descriptor, in configuration order (those the plan runs).
+  void ExtractLines(const cv::Mat& gray, const ExtractionPlan* plan, std::vector<LineFeatures>* out,
+                    std::map<std::string, double>* times);
   // Detect (up to `budget` keypoints), select and orient with detector i; adds its time to *times.
   void DetectPoints(size_t i, int budget, const FrameImages& images, PointFeatures* out,
                     std::map<std::string, double>* times);
