@@ -2,6 +2,7 @@
 // matching, scoring, motion, total) over N frames after a warm-up, with feature counts per type.
 // With --synthetic N it tracks N frames of the built-in synthetic room rendered in-process (no
 // files), and --rss-every K samples the process's resident memory to show that it stays bounded.
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -17,19 +18,21 @@
 #include "mmvo/pipeline/session.h"
 #include "mmvo/synth/synthetic_sequence.h"
 #include "cli.h"
+#include "looped_sequence.h"
 #include "sequence_opener.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR|RECORDING.bag [--config NAME|FILE] [--camera FILE|NAME] [--topics KEY=T,...]\n"
-    "                  [--frames N] [--warmup N]\n"
+    "                  [--frames N] [--warmup N] [--loops K]\n"
     "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
     "  common:         [--set KEY=VALUE]... [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
     "  --config        pipeline configuration (default: full_map)\n"
     "  --set           overrides one configuration option (dotted KEY, YAML VALUE), as in mmvo_replay\n"
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
     "  --topics        a rosbag's topics, as in mmvo_replay\n"
+    "  --loops K       play the sequence K times in a row (stamps shifted; long runs without rendering)\n"
     "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n";
 
 }  // namespace
@@ -37,7 +40,7 @@ constexpr const char* kUsage =
 int main(int argc, char** argv) {
   std::string sequence, config = mmvo::kDefaultConfigName, camera, json, log_level = "warn", trajectory = "handheld";
   std::string topics;
-  int synthetic_frames = 0, seed = 1;
+  int synthetic_frames = 0, seed = 1, loops = 1;
   std::vector<std::string> overrides;
   mmvo::BenchmarkOptions options;
   mmvo_cli::Parser parser("mmvo_bench", kUsage);
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--rss-every", options.rss_every)->transform(mmvo_cli::IntegerIn(0, 1000000));
   app.add_option("--json", json);
   app.add_option("--topics", topics);
+  app.add_option("--loops", loops)->transform(mmvo_cli::IntegerIn(1, 100000));
   app.add_option("--log-level", log_level);
   app.add_flag("!--no-progress", options.progress);
   parser.Parse(argc, argv);
@@ -64,6 +68,7 @@ int main(int argc, char** argv) {
     if (!camera.empty()) Usage("--camera does not apply to --synthetic (its camera is fixed)");
     if (frames_given) Usage("--frames does not apply to --synthetic (N is the number of frames tracked)");
     if (options.warmup_frames >= synthetic_frames) Usage("--warmup must be less than --synthetic N");
+    if (loops != 1) Usage("--loops applies to a SEQUENCE_DIR, not to --synthetic");
     options.frames = synthetic_frames - options.warmup_frames;
   } else if (sequence.empty()) {
     Usage("a SEQUENCE_DIR or --synthetic N is required");
@@ -88,6 +93,18 @@ int main(int argc, char** argv) {
       pipeline = session.config;
       cam = session.camera;
       reader = std::move(session.reader);
+      if (loops > 1) {
+        // Every frame of every pass, unless --frames says otherwise.
+        if (!frames_given) options.frames = std::max(0, loops * reader->NumFrames() - options.warmup_frames);
+        auto first = std::make_shared<std::unique_ptr<mmvo::SequenceReader>>(std::move(reader));
+        reader = std::make_unique<mmvo_cli::LoopedSequence>(
+            [=]() -> std::unique_ptr<mmvo::SequenceReader> {
+              if (*first) return std::move(*first);  // pass 0: the reader already open
+              return mmvo::OpenTrackingSession(sequence, config, camera, overrides,
+                                               mmvo_cli::SequenceOpenerFor(sequence, topics)).reader;
+            },
+            loops);
+      }
     }
     mmvo::Tracker tracker(pipeline.tracker, cam);
     // Opened before the run: a path that cannot be written fails now, not after it.

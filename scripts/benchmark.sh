@@ -7,7 +7,7 @@
 # Every configuration and the OpenCV peer (mmvo_peer --method rgbd|icp) runs N times (default 2) on
 # every sequence, with config/ snapshotted at the start; mmvo_eval scores each run; every variant of
 # scripts/experiments.tsv (the comparisons the docs quote) runs once per sequence; full and full_map
-# run with --realtime on the recorded sequences; a 5,000-frame in-memory synthetic run of full_map
+# run with --realtime on the recorded sequences (full_map also with a busy core, scripts/load_benchmark.sh); a 5,000-frame in-memory synthetic run of full_map
 # samples the resident memory. --quick: 1 run (unless --runs), 60 frames each, no memory run, report
 # in out/benchmark/quick/ (docs/ is left alone unless --report-dir docs).
 set -euo pipefail
@@ -312,6 +312,15 @@ if [ "$quick" -eq 0 ]; then
     { mmvo_log "error: scripts/imu_stress.sh failed: see $out/imu_stress.log"; exit 1; }
 fi
 
+# Real time under load, the time budget off and on (scripts/load_benchmark.sh) on the recorded sequences.
+load_md="$out/load.md"
+rm -f "$load_md"
+if [ "$quick" -eq 0 ] && [ ${#real_sequences[@]} -gt 0 ]; then
+  mmvo_log "real time under load (one busy core), budget off and on"
+  "$MMVO_ROOT/scripts/load_benchmark.sh" --out "$out/load" --markdown "$load_md" "${real_sequences[@]}" \
+    > "$out/load.log" 2>&1 || { mmvo_log "error: scripts/load_benchmark.sh failed: see $out/load.log"; exit 1; }
+fi
+
 # --- report ----------------------------------------------------------------------------------------
 meta="$out/meta.tsv"
 {
@@ -348,5 +357,5 @@ meta="$out/meta.tsv"
 } > "$meta"
 mmvo_log "writing the report into $report_dir"
 /usr/bin/python3 "$MMVO_ROOT/scripts/benchmark_report.py" --manifest "$manifest" --meta "$meta" \
-  --notes "$MMVO_ROOT/docs/benchmark_notes.md" --imu "$imu_md" --out "$report_dir/BENCHMARKS.md" --plots "$report_dir/benchmarks"
+  --notes "$MMVO_ROOT/docs/benchmark_notes.md" --imu "$imu_md" --load "$load_md" --out "$report_dir/BENCHMARKS.md" --plots "$report_dir/benchmarks"
 mmvo_log "done in $(( $(date +%s) - start_epoch )) s: $report_dir/BENCHMARKS.md"

@@ -692,6 +692,7 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--plots", required=True)
     p.add_argument("--imu", default="", help="Markdown of scripts/imu_stress.sh (section IMU); absent: none")
+    p.add_argument("--load", default="", help="Markdown of scripts/load_benchmark.sh (real time under load); absent: none")
     args = p.parse_args()
     meta, seq_info = read_meta(args.meta)
     entries, order, special = read_manifest(args.manifest)
@@ -758,9 +759,12 @@ def main():
         i = md.index("## Targets") + 2
         j = md.index("", i)
         md[i:j] = targets_section(entries, special, real_seqs, mem)
-    if args.imu and os.path.exists(args.imu):
-        with open(args.imu) as f:
-            md += [f.read().rstrip(), ""]
+    # The last speed change's before / after table (scripts/speed_ab.sh, kept beside the plots: it
+    # needs the older build, so the benchmark does not rerun it).
+    for extra in (args.imu, args.load, os.path.join(args.plots, "speed_ab.md")):
+        if extra and os.path.exists(extra):
+            with open(extra) as f:
+                md += [f.read().rstrip(), ""]
     with open(args.notes) as f:
         md += ["## Notes (hand-written in docs/benchmark_notes.md: interpretation of the tables above)", "",
                f.read().rstrip(), ""]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sanitizers and fuzzing: ./scripts/check.sh [--fuzz-seconds N] [--fuzz-runs R] [--fuzz-jobs J] [--fuzz-only A,B]
-#                                            [--quick | --ci | --fuzz-only-run] [--soak FRAMES] [--skip-tsan]
+#                                            [--quick | --ci | --fuzz-only-run] [--soak FRAMES [--soak-sequence DIR]]
+#                                            [--skip-tsan]
 #   build-asan/  clang, AddressSanitizer + UndefinedBehaviorSanitizer, and the libFuzzer targets:
 #                the whole ctest suite runs under ASan/UBSan (--quick: without the `dataset`,
 #                `long` and `benchmark` labels), then every fuzz target for N seconds (default 60),
@@ -13,7 +14,9 @@
 #                until it has, for at most 2 N seconds more (the slow YAML targets in the long run).
 #   --fuzz-only A,B  fuzz only the named targets (e.g. pipeline_config,config_override).
 #   --fuzz-only-run  skip the sanitizer test suites: build the fuzz binaries and fuzz.
-#   --soak FRAMES  also tracks FRAMES synthetic frames with mmvo_bench under ASan (leaks, RSS).
+#   --soak FRAMES  also tracks FRAMES synthetic frames with mmvo_bench under ASan (leaks, RSS); with
+#                --soak-sequence DIR, FRAMES frames of a recorded sequence played again and again
+#                (mmvo_bench --loops: no rendering, which under ASan costs more than tracking).
 # Prints `fuzz NAME: E execs, C crashes` per target and exits non-zero on any finding. Findings are
 # kept in build-asan/fuzz-findings/<target>/; copy one into tests/fuzz/regressions/<target>/ with its
 # fix so that the normal suite replays it.
@@ -28,6 +31,7 @@ suites=1
 quick=0
 ci=0
 soak_frames=0
+soak_sequence=""
 tsan=1
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -39,6 +43,7 @@ while [ $# -gt 0 ]; do
     --quick) quick=1; shift ;;
     --ci) ci=1; tsan=0; shift ;;
     --soak) soak_frames="${2:?--soak needs a frame count}"; shift 2 ;;
+    --soak-sequence) soak_sequence="${2:?--soak-sequence needs a folder}"; shift 2 ;;
     --skip-tsan) tsan=0; shift ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) mmvo_log "check.sh: unknown option '$1' (see --help)"; exit 2 ;;
@@ -48,6 +53,10 @@ done
 [[ "$fuzz_jobs" =~ ^[1-9][0-9]*$ ]] || { mmvo_log "check.sh: --fuzz-jobs must be a positive whole number"; exit 2; }
 [[ "$fuzz_runs" =~ ^[0-9]+$ ]] || { mmvo_log "check.sh: --fuzz-runs must be a whole number of executions"; exit 2; }
 [[ "$soak_frames" =~ ^[0-9]+$ ]] || { mmvo_log "check.sh: --soak must be a whole number of frames"; exit 2; }
+if [ -n "$soak_sequence" ]; then
+  [ -d "$soak_sequence" ] || { mmvo_log "check.sh: --soak-sequence: no folder '$soak_sequence'"; exit 2; }
+  [ "$soak_frames" -gt 0 ] || { mmvo_log "check.sh: --soak-sequence needs --soak FRAMES"; exit 2; }
+fi
 
 # clang 14 is Debian 12's default clang; libclang-rt-14-dev holds its sanitizer and libFuzzer runtimes.
 mmvo_install_deps clang libclang-rt-14-dev
@@ -212,8 +221,15 @@ fi
 
 # --- soak ------------------------------------------------------------------------------------------
 if [ "$soak_frames" -gt 0 ]; then
-  mmvo_log "soak: $soak_frames synthetic frames under ASan (LeakSanitizer at exit)"
-  if ! "$asan_dir/apps/mmvo_bench" --synthetic "$soak_frames" --rss-every 500 --no-progress \
+  soak_input=(--synthetic "$soak_frames")
+  if [ -n "$soak_sequence" ]; then
+    n=$(awk '!/^[ \t]*#/ && NF > 0' "$soak_sequence/rgb.txt" 2>/dev/null | wc -l)
+    [ "$n" -gt 0 ] || n=$(find "$soak_sequence" -maxdepth 2 -name '*.png' | wc -l)
+    [ "$n" -gt 0 ] || { mmvo_log "check.sh: --soak-sequence: no frames found in $soak_sequence"; exit 2; }
+    soak_input=("$soak_sequence" --loops $(( (soak_frames + n - 1) / n )) --frames "$soak_frames" --warmup 0)
+  fi
+  mmvo_log "soak: $soak_frames frames (${soak_input[*]}) under ASan (LeakSanitizer at exit)"
+  if ! "$asan_dir/apps/mmvo_bench" "${soak_input[@]}" --rss-every 500 --no-progress \
       --json "$asan_dir/soak.json"; then
     mmvo_log "soak: mmvo_bench failed under ASan"; failed=1
   fi

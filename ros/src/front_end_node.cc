@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -140,6 +141,8 @@ struct FrontEndNode::Impl {
   std::mutex stats_mu;
   long long frames = 0, dropped = 0, skipped = 0, lost = 0;
   mmvo::StageTimings period;  // since the last diagnostics message
+  std::map<std::string, int> period_runs;  // frames each detector ran on (the time budget's choice)
+  double period_scale_sum = 0.0, last_budget_ms = 0.0;
   std::string state = "waiting";
   int origin = -1;
 
@@ -281,6 +284,9 @@ struct FrontEndNode::Impl {
     origin = r->origin_id;
     period.Add("latency", info.latency_ms);
     for (const auto& kv : r->stage_ms) period.Add(kv.first, kv.second);
+    for (const std::string& stage : r->stages_run) ++period_runs[stage];
+    period_scale_sum += r->feature_scale;
+    last_budget_ms = r->budget_ms;
   }
 
   void OnInfo(const sensor_msgs::CameraInfoConstPtr& msg) {
@@ -387,7 +393,13 @@ struct FrontEndNode::Impl {
       if (stage == "latency") continue;
       st.values.push_back(Kv(stage + "_mean_ms", Fixed(period.Summary(stage).mean_ms)));
     }
+    // The time budget's choices over the period (tracker.budget_ms; every detector on every frame without).
+    st.values.push_back(Kv("budget_ms", Fixed(last_budget_ms)));
+    st.values.push_back(Kv("feature_scale_mean", Fixed(l.count > 0 ? period_scale_sum / l.count : 1.0)));
+    for (const auto& [stage, n] : period_runs) st.values.push_back(Kv("frames_with_" + stage, std::to_string(n)));
     period = mmvo::StageTimings();
+    period_runs.clear();
+    period_scale_sum = 0.0;
     array.status.push_back(st);
     diag_pub.publish(array);
   }

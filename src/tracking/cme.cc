@@ -180,9 +180,16 @@ void Normal(const Problem& p, const Isometry3& T, Loss loss, double k, Mat6* H, 
     if (!b.valid) return;
     const double e = b.r.head(b.dim).norm();
     const double wi = w * (b.robust ? IrlsWeight(loss, k, e) : 1.0);
-    const auto J = b.J.topRows(b.dim);
-    H->noalias() += wi * J.transpose() * J;
-    g->noalias() += wi * J.transpose() * b.r.head(b.dim);
+    // Fixed-size products for the two block sizes (a runtime-sized J goes through Eigen's general
+    // matrix product: measured 5 % of a full_map replay).
+    if (b.dim == 2) {
+      H->noalias() += wi * b.J.transpose() * b.J;
+      g->noalias() += wi * b.J.transpose() * b.r;
+    } else {
+      const Vec6 j = b.J.row(0).transpose();
+      H->noalias() += (wi * j) * j.transpose();
+      g->noalias() += (wi * b.r(0)) * j;
+    }
   });
 }
 

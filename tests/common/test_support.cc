@@ -9,7 +9,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <deque>
+#include <utility>
+
 #include <opencv2/core/utility.hpp>
+
+#include "mmvo/config/yaml_options.h"
+#include "mmvo/synth/synthetic_sequence.h"
 
 namespace fs = std::filesystem;
 
@@ -55,6 +61,59 @@ std::string ReadFile(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+struct MemorySequence::Data {
+  std::string name, calibration;
+  std::vector<RgbdFrame> frames;
+  Trajectory ground_truth;
+  ImuSamples imu;
+};
+
+MemorySequence::MemorySequence(SequenceReader& source) {
+  auto data = std::make_shared<Data>();
+  data->name = source.Name();
+  data->calibration = source.CalibrationFile();
+  data->ground_truth = source.GroundTruth();
+  data->imu = source.Imu();
+  RgbdFrame f;
+  for (ReadResult r = source.Next(&f); r.status != ReadStatus::kEnd; r = source.Next(&f)) {
+    if (r.status != ReadStatus::kOk) continue;
+    RgbdFrame copy = f;  // readers may reuse their image buffers
+    copy.color = f.color.clone();
+    copy.depth_raw = f.depth_raw.clone();
+    data->frames.push_back(std::move(copy));
+  }
+  data_ = std::move(data);
+}
+
+std::string MemorySequence::Name() const { return data_->name; }
+int MemorySequence::NumFrames() const { return static_cast<int>(data_->frames.size()); }
+ReadResult MemorySequence::Next(RgbdFrame* frame) {
+  if (next_ >= data_->frames.size()) return {ReadStatus::kEnd, ""};
+  *frame = data_->frames[next_++];
+  return {ReadStatus::kOk, ""};
+}
+const Trajectory& MemorySequence::GroundTruth() const { return data_->ground_truth; }
+const ImuSamples& MemorySequence::Imu() const { return data_->imu; }
+std::vector<double> MemorySequence::FrameTimestamps() const {
+  std::vector<double> t;
+  for (const RgbdFrame& f : data_->frames) t.push_back(f.timestamp_s);
+  return t;
+}
+std::string MemorySequence::CalibrationFile() const { return data_->calibration; }
+
+RenderedScene RenderOnce(const SyntheticOptions& options) {
+  static std::deque<std::pair<std::string, RenderedScene>> cache;
+  SyntheticOptions copy = options;
+  const std::string key = DumpYaml(VisitOf(&copy));
+  for (const auto& [k, scene] : cache) {
+    if (k == key) return scene;
+  }
+  SyntheticSequence seq(options);
+  cache.emplace_back(key, RenderedScene{MemorySequence(seq), seq.camera()});
+  if (cache.size() > 2) cache.pop_front();
+  return cache.back().second;
 }
 
 }  // namespace mmvo::test

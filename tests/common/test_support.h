@@ -1,7 +1,13 @@
 // Helpers shared by the test binaries.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "mmvo/core/camera.h"
+#include "mmvo/io/sequence.h"
+#include "mmvo/synth/synthetic_options.h"
 
 namespace mmvo::test {
 
@@ -15,5 +21,33 @@ std::string MakeTempDir(const std::string& tag);
 void WriteFile(const std::string& path, const std::string& text);
 // The whole file as text; empty when it cannot be read (the test's assertions then fail).
 std::string ReadFile(const std::string& path);
+
+// A sequence read once into memory; every copy replays all of it from the first frame (copies share
+// the frames' images, which nobody writes). Corrupt frames are not kept.
+class MemorySequence final : public SequenceReader {
+ public:
+  explicit MemorySequence(SequenceReader& source);
+  std::string Name() const override;
+  int NumFrames() const override;
+  ReadResult Next(RgbdFrame* frame) override;
+  const Trajectory& GroundTruth() const override;
+  const ImuSamples& Imu() const override;
+  std::vector<double> FrameTimestamps() const override;
+  std::string CalibrationFile() const override;
+
+ private:
+  struct Data;
+  std::shared_ptr<const Data> data_;
+  size_t next_ = 0;
+};
+
+// The synthetic sequence of `options`, rendered at the first call for those options and kept for
+// the process (the two most recent option sets): tests that track one rendered scene with several
+// configurations render it once. Not thread-safe.
+struct RenderedScene {
+  MemorySequence sequence;
+  PinholeCamera camera;
+};
+RenderedScene RenderOnce(const SyntheticOptions& options);
 
 }  // namespace mmvo::test

@@ -104,8 +104,9 @@ struct RobustCase {
 };
 
 void RunRobustnessSequence(const RobustCase& c) {
-  SyntheticSequence seq(RobustnessSequence());
-  const ReplayRun run = Replay(seq, seq.camera(), c.config, "replay-robust");
+  // Rendered once for both configurations (5 sub-frame renders a frame: most of this test's time).
+  test::RenderedScene scene = test::RenderOnce(RobustnessSequence());
+  const ReplayRun run = Replay(scene.sequence, scene.camera, c.config, "replay-robust");
   EXPECT_EQ(run.summary.frames, 300);
   EXPECT_EQ(run.summary.lost_events, 0);
   EXPECT_EQ(run.summary.origins, 1);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "common/test_support.h"
 #include "mmvo/eval/evaluate.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/synthetic_sequence.h"
@@ -14,15 +15,25 @@
 namespace mmvo {
 namespace {
 
-std::vector<FrameResult> TrackAll(SyntheticSequence& seq, const TrackerOptions& options) {
-  Tracker tracker(options, seq.camera());
+std::vector<FrameResult> TrackAll(SequenceReader& seq, const PinholeCamera& camera, const TrackerOptions& options) {
+  Tracker tracker(options, camera);
   std::vector<FrameResult> out;
   RgbdFrame frame;
   while (seq.Next(&frame).status == ReadStatus::kOk) out.push_back(tracker.Track(frame));
   return out;
 }
 
-EvaluationResult Evaluate(const SyntheticSequence& seq, const std::vector<FrameResult>& results) {
+std::vector<FrameResult> TrackAll(SyntheticSequence& seq, const TrackerOptions& options) {
+  return TrackAll(seq, seq.camera(), options);
+}
+
+// The rendered scene of `o`, rendered once for all tests of this binary that track it.
+std::vector<FrameResult> TrackRendered(const SyntheticOptions& o, const TrackerOptions& options) {
+  test::RenderedScene scene = test::RenderOnce(o);
+  return TrackAll(scene.sequence, scene.camera, options);
+}
+
+EvaluationResult Evaluate(const SequenceReader& seq, const std::vector<FrameResult>& results) {
   Trajectory est;
   for (const auto& r : results) {
     if (r.HasPose()) est.push_back({r.timestamp_s, r.T_origin_cam});
@@ -96,13 +107,13 @@ TEST_P(TrackerFull, RecoversTheRenderedTrajectory) {
   const FullCase c = GetParam();
   SyntheticOptions o;
   o.frames = 150;
-  SyntheticSequence seq(o);
   TrackerOptions options = LoadPipelineConfig("full").tracker;
   if (!c.lines) {
     options.features.line_detectors.clear();
     options.scoring.fef2.use_line_clusters = false;
   }
-  const std::vector<FrameResult> r = TrackAll(seq, options);
+  const std::vector<FrameResult> r = TrackRendered(o, options);
+  const test::RenderedScene seq = test::RenderOnce(o);
   int line_corr = 0, tracked = 0;
   for (const auto& f : r) {
     line_corr += f.num_line_correspondences;
@@ -114,7 +125,7 @@ TEST_P(TrackerFull, RecoversTheRenderedTrajectory) {
   } else {
     EXPECT_EQ(line_corr, 0);
   }
-  const EvaluationResult e = Evaluate(seq, r);
+  const EvaluationResult e = Evaluate(seq.sequence, r);
   std::printf("full %s lines: RPE(1 s) %.5f m/s, %.4f deg; ATE %.5f m; %d line correspondences\n",
               c.lines ? "with" : "without", e.rpe.trans_m.rmse, e.rpe.rot_deg.rmse, e.ate_m.rmse, line_corr);
   EXPECT_LT(e.rpe.trans_m.rmse, c.max_rpe_m);
@@ -166,15 +177,14 @@ TEST(TrackerDefaultConfiguration, CmeAndLinesCarryItsAccuracy) {
   SyntheticOptions o;
   o.frames = 150;
   const auto rpe_with_and_without_cme = [&](const TrackerOptions& options, int* frames_with_lines) {
-    SyntheticSequence a(o);
-    const std::vector<FrameResult> with = TrackAll(a, options);
+    const std::vector<FrameResult> with = TrackRendered(o, options);
     TrackerOptions no_cme = options;
     no_cme.cme.enabled = false;
-    SyntheticSequence b(o);
-    const std::vector<FrameResult> without = TrackAll(b, no_cme);
+    const std::vector<FrameResult> without = TrackRendered(o, no_cme);
     *frames_with_lines = 0;
     for (const FrameResult& f : with) *frames_with_lines += f.num_line_correspondences >= 10 ? 1 : 0;
-    return std::make_pair(Evaluate(a, with).rpe.trans_m.rmse, Evaluate(b, without).rpe.trans_m.rmse);
+    const test::RenderedScene scene = test::RenderOnce(o);
+    return std::make_pair(Evaluate(scene.sequence, with).rpe.trans_m.rmse, Evaluate(scene.sequence, without).rpe.trans_m.rmse);
   };
   int full_lines = 0, default_lines = 0;
   const auto [full, full_no_cme] = rpe_with_and_without_cme(LoadPipelineConfig("full").tracker, &full_lines);

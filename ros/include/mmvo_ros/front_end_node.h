@@ -14,7 +14,8 @@
 //        ~keyframe     geometry_msgs/PoseStamped of each new keyframe (header.seq = its frame index)
 //        ~state        std_msgs/String "tracking|predicted|lost <origin id> <frame index>" (latched)
 //        /diagnostics  diagnostic_msgs/DiagnosticArray every ~diagnostics_period_s: frames, dropped,
-//                      skipped (bad input), latency mean/p95/max, per-stage mean times
+//                      skipped (bad input), latency mean/p95/max, per-stage mean times, the time
+//                      budget's choices (budget_ms, feature_scale_mean, frames_with_<detector>)
 // Parameters: ~config (name or file, default full_map), ~set (list of "KEY=VALUE" overrides, or
 // one string "KEY=VALUE;KEY=VALUE" as the command line's _set:= gives it),
 // ~camera (calibration file or name; default: camera_info), ~policy (latest | queue), ~imu_wait_ms,
