@@ -1,10 +1,11 @@
 // A recorded sequence played K times in a row (mmvo_bench --loops K: long runs, the soak of
 // ./scripts/check.sh, without rendering). Pass k is reopened from disk and its frame, IMU and
-// ground-truth stamps are shifted by k x (the sequence's duration + 1 s), so that time keeps
+// ground-truth stamps are shifted by k x (the span of all its stamps + 1 s), so that time keeps
 // increasing; the camera jumps back to the start, which the tracker handles as it would (a loss of
 // tracking and a new origin, or tracking on).
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -21,7 +22,12 @@ class LoopedSequence final : public mmvo::SequenceReader {
   LoopedSequence(Opener open, int loops) : open_(std::move(open)), loops_(loops), current_(open_()) {
     const std::vector<double> t = current_->FrameTimestamps();
     if (t.empty()) throw mmvo::InvalidInput("--loops: the sequence has no frames");
-    period_s_ = t.back() - t.front() + 1.0;
+    // The shift covers everything stamped (IMU and ground truth may start before the first frame
+    // and end after the last), plus 1 s.
+    double lo = t.front(), hi = t.back();
+    for (const mmvo::ImuSample& m : current_->Imu()) lo = std::min(lo, m.timestamp_s), hi = std::max(hi, m.timestamp_s);
+    for (const mmvo::StampedPose& p : current_->GroundTruth()) lo = std::min(lo, p.timestamp_s), hi = std::max(hi, p.timestamp_s);
+    period_s_ = hi - lo + 1.0;
     for (int k = 0; k < loops_; ++k) {
       for (double s : t) stamps_.push_back(s + k * period_s_);
       for (mmvo::ImuSample m : current_->Imu()) {

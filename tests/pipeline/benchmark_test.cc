@@ -2,8 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/test_support.h"
+#include "looped_sequence.h"
 #include "mmvo/core/error.h"
+#include "mmvo/io/dataset.h"
 #include "mmvo/pipeline/pipeline_config.h"
+#include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
 
 namespace mmvo {
@@ -67,6 +75,41 @@ TEST(BenchmarkMemory, SamplesTheFirstEveryNthAndTheLastFrame) {
   }
   EXPECT_EQ(frames, (std::vector<int>{1, 5, 10, 12}));
   EXPECT_NE(BenchmarkJson(r).find("\"peak_rss_mb\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mmvo
+
+namespace mmvo {
+namespace {
+
+// mmvo_bench --loops (apps/looped_sequence.h): K passes of a recorded folder, time increasing.
+TEST(LoopedSequence, PlaysTheFolderAgainWithShiftedStamps) {
+  SyntheticOptions o;
+  o.frames = 8;
+  SyntheticSequence synth(o);
+  const std::string dir = test::MakeTempDir("looped");
+  WriteTumRgbd(synth, dir);
+  const auto open = [&] { return OpenSequence(dir, DatasetOptions{}, 5000.0); };
+  const std::unique_ptr<SequenceReader> once = open();
+  mmvo_cli::LoopedSequence looped(open, 3);
+  EXPECT_EQ(looped.NumFrames(), 3 * once->NumFrames());
+  EXPECT_EQ(looped.Imu().size(), 3 * once->Imu().size());
+  EXPECT_EQ(looped.GroundTruth().size(), 3 * once->GroundTruth().size());
+  RgbdFrame f;
+  std::vector<double> t;
+  int index = 0;
+  while (looped.Next(&f).status == ReadStatus::kOk) {
+    EXPECT_EQ(f.index, index++);
+    EXPECT_FALSE(f.color.empty());
+    t.push_back(f.timestamp_s);
+  }
+  ASSERT_EQ(static_cast<int>(t.size()), looped.NumFrames());
+  EXPECT_EQ(t, looped.FrameTimestamps());
+  for (size_t k = 1; k < t.size(); ++k) EXPECT_GT(t[k], t[k - 1]) << "frame " << k;
+  for (size_t k = 1; k < looped.Imu().size(); ++k) {
+    EXPECT_GT(looped.Imu()[k].timestamp_s, looped.Imu()[k - 1].timestamp_s) << "sample " << k;
+  }
 }
 
 }  // namespace

@@ -56,7 +56,9 @@ TEST(LiveTracking, QueuePolicyGivesTheSequentialReplaysPoses) {
   SyntheticOptions o;
   o.frames = 30;
   PipelineConfig config = LoadPipelineConfig(FindConfigFile("full_map"));
-  ApplyConfigOverrides({"tracker.map.ba.thread=inline"}, &config);  // deterministic mapping in both
+  // Deterministic mapping in both, and the time budget on its nominal clock (live input would
+  // measure, and its choices would then follow the machine's load).
+  ApplyConfigOverrides({"tracker.map.ba.thread=inline", "tracker.budget.clock=nominal"}, &config);
 
   SyntheticSequence replayed(o);
   Tracker reference(config.tracker, replayed.camera());

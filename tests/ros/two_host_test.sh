@@ -54,7 +54,8 @@ export ROS_MASTER_URI="http://10.231.0.1:$port" ROS_HOME="$work/ros" ROS_LOG_DIR
 on_a() { ip netns exec "$ns_a" env ROS_IP=10.231.0.1 "$@"; }
 on_b() { ip netns exec "$ns_b" env ROS_IP=10.231.0.2 "$@"; }
 
-# The recording and the reference trajectory (bundle adjustment inline on both sides: deterministic).
+# The recording and the reference trajectory (bundle adjustment inline on both sides, and the time
+# budget on its nominal clock, which live input would otherwise measure: deterministic).
 "$build/apps/mmvo_synth" --layout rosbag --out "$work/handheld.bag" --frames "$frames" --quiet "${cv_flag[@]}" || fail "mmvo_synth"
 "$build/apps/mmvo_replay" "$work/handheld.bag" --out "$work/reference.txt" --set tracker.map.ba.thread=inline \
   "${cv_flag[@]}" --no-progress --log-level warn >"$work/replay.log" 2>&1 || { cat "$work/replay.log"; fail "mmvo_replay"; }
@@ -64,7 +65,7 @@ pids+=($!)
 for _ in $(seq 100); do on_a bash -c "exec 3<>/dev/tcp/10.231.0.1/$port" 2>/dev/null && break; sleep 0.1; done
 on_b bash -c "exec 3<>/dev/tcp/10.231.0.1/$port" 2>/dev/null || fail "rosmaster on host A is not reachable from host B"
 
-on_b "$build/ros/mmvo_node" _set:=tracker.map.ba.thread=inline _imu_wait_ms:=1000 "${cv_param[@]}" \
+on_b "$build/ros/mmvo_node" _set:="tracker.map.ba.thread=inline;tracker.budget.clock=nominal" _imu_wait_ms:=1000 "${cv_param[@]}" \
   >"$work/node.log" 2>&1 &
 pids+=($!)
 on_a "$build/tests/ros/mmvo_test_odometry_recorder" /mmvo_node/odometry "$work/received.txt" "$frames" $(( 90 * slow )) $(( 10 * slow )) \
