@@ -104,6 +104,10 @@ exclude="package"
 if [ "$quick" -eq 1 ] || [ "$ci" -eq 1 ]; then exclude="package|dataset|long|benchmark"; fi
 ctest_args=(--test-dir "$asan_dir" --output-on-failure --parallel "$(nproc)" --timeout 1800 -LE "$exclude")
 if [ "$ci" -eq 1 ]; then ctest_args+=(-R "^(io|config|fuzz)/"); fi
+# The ROS script tests play a bag to a running node: sanitizer builds play it 20 times slower
+# (MMVO_TEST_SLOWDOWN), since the ASan-built node took 0.8 s a frame (23 x Release) and a node that
+# drops frames tracks other frames than the replay it is compared with.
+export MMVO_TEST_SLOWDOWN=20
 if [ "$suites" -eq 1 ]; then
   mmvo_log "ctest under ASan + UBSan (labels excluded: $exclude)"
   if ! ctest "${ctest_args[@]}"; then
@@ -129,8 +133,7 @@ if [ "$tsan" -eq 1 ]; then
   mmvo_log "ctest under TSan: ${tsan_tests[*]}"
   # OpenCV's thread pool (TBB) is not instrumented: TSan would take its hand-offs for races. With
   # it off (tests/common/test_support.cc, mmvo_replay --opencv-threads), TSan checks MMVO's threads.
-  # The ROS script tests run ten times slower (MMVO_TEST_SLOWDOWN): TSan costs about that much.
-  if ! MMVO_TEST_OPENCV_THREADS=0 MMVO_TEST_SLOWDOWN=10 ctest --test-dir "$tsan_dir" --output-on-failure \
+  if ! MMVO_TEST_OPENCV_THREADS=0 ctest --test-dir "$tsan_dir" --output-on-failure \
       --parallel "$(nproc)" --timeout 1800 -L threads; then
     mmvo_log "TSan: test failures (see above)"; failed=1
   fi

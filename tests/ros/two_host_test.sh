@@ -6,7 +6,7 @@
 # measured. Skips (exit 0 with "[  SKIPPED ]") where namespaces cannot be made; cleans up after itself.
 #   two_host_test.sh BUILD_DIR
 # MMVO_TEST_SLOWDOWN=K (default 1) plays the bag K times slower and waits K times longer: for
-# sanitizer builds (./scripts/check.sh runs the ThreadSanitizer node with K = 10).
+# sanitizer builds (./scripts/check.sh runs its suites with K = 20).
 set -uo pipefail
 build="${1:?usage: two_host_test.sh BUILD_DIR}"
 skip() { echo "[  SKIPPED ] two_host_test: $*"; exit 0; }
