@@ -4,6 +4,7 @@
 // stamp going backwards, depth with no valid pixel — and then GOOD rendered frames, which must be
 // tracked. Waits for a subscriber first.
 //   mmvo_test_wire_publisher GOOD
+#include <opencv2/core/utility.hpp>
 #include <ros/ros.h>
 
 #include <cmath>
@@ -30,6 +31,9 @@ std_msgs::Header At(double t) {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "mmvo_wire_publisher", ros::init_options::AnonymousName);
+  // As for the C++ tests (tests/common/test_support.cc): 0 keeps OpenCV's TBB pool, which
+  // ThreadSanitizer cannot see into, out of the rendering.
+  if (const char* n = std::getenv("MMVO_TEST_OPENCV_THREADS")) cv::setNumThreads(std::atoi(n));
   const int good = argc > 1 ? std::atoi(argv[1]) : 5;
   ros::NodeHandle nh;
   ros::Publisher color = nh.advertise<sensor_msgs::Image>("/camera/color/image_raw", 50);
