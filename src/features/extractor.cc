@@ -136,18 +136,19 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   const Stopwatch images_watch;
   const FrameImages images(gray, options_.orb.scale_factor, options_.orb.levels);
   times["images"] = images_watch.ElapsedMs();
+  // Every set is named, whether or not the plan runs its detector (sets keep configuration order).
   frame.points.resize(detectors_.size());
+  for (size_t i = 0; i < detectors_.size(); ++i) frame.points[i].detector = detectors_[i]->Name();
   frame.lines.resize(line_detectors_.size());
+  bool any_lines = false;
+  for (size_t i = 0; i < line_detectors_.size(); ++i) {
+    frame.lines[i].detector = line_detectors_[i]->Name();
+    any_lines = any_lines || !plan || plan->RunsLine(i);
+  }
   // The line detectors (one after the other, one descriptor instance) are one more job beside the
   // point detectors': they read only the grey image.
-  bool any_lines = false;
-  for (size_t i = 0; i < line_detectors_.size(); ++i) any_lines = any_lines || !plan || plan->RunsLine(i);
   std::function<void(std::map<std::string, double>*)> lines_job;
-  if (any_lines) {
-    lines_job = [&](std::map<std::string, double>* t) { ExtractLines(gray, plan, &frame.lines, t); };
-  } else {
-    for (size_t i = 0; i < line_detectors_.size(); ++i) frame.lines[i].detector = line_detectors_[i]->Name();
-  }
+  if (any_lines) lines_job = [&](std::map<std::string, double>* t) { ExtractLines(gray, plan, &frame.lines, t); };
   RunPointStages(images, sizer, plan, lines_job, &frame.points, &times);
   times["extraction"] = total.ElapsedMs();
   if (stage_ms) {
@@ -160,9 +161,8 @@ void FeatureExtractor::ExtractLines(const cv::Mat& gray, const ExtractionPlan* p
                                     std::map<std::string, double>* times) {
   for (size_t i = 0; i < line_detectors_.size(); ++i) {
     const auto& detector = line_detectors_[i];
-    LineFeatures& lines = (*out)[i];
-    lines.detector = detector->Name();
     if (plan && !plan->RunsLine(i)) continue;
+    LineFeatures& lines = (*out)[i];
     Stopwatch watch;
     detector->Detect(gray, &lines);
     (*times)["detect." + lines.detector] += watch.ElapsedMs();
@@ -181,11 +181,7 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
   // The detectors this frame runs (all without a plan), in configuration order.
   std::vector<size_t> run;
   for (size_t i = 0; i < detectors_.size(); ++i) {
-    if (plan && !plan->RunsPoint(i)) {
-      (*points)[i].detector = detectors_[i]->Name();
-      continue;
-    }
-    run.push_back(i);
+    if (!plan || plan->RunsPoint(i)) run.push_back(i);
   }
   const auto budget = [&](size_t i) {
     const int configured = detectors_[i]->MaxFeatures();
