@@ -351,8 +351,16 @@ Decal MakePoster(float u0, float v0, float w, float h, uint32_t seed) {
   d.frame_color = fv < 0.7f ? Color(0.05f, 0.05f, 0.06f) : Hsv(next(), 0.5f, 0.35f);
   const bool light_bg = next() < 0.6f;
   d.fill.pattern = Pattern::kFlat;
-  d.fill.base = light_bg ? Hsv(next(), 0.15f * next(), 0.85f + 0.1f * next())
-                         : Hsv(next(), 0.6f * next(), 0.12f + 0.1f * next());
+  // Every colour draws its value, then saturation, then hue, each in its own statement: C++ leaves
+  // the order of a call's arguments open, and these are the draws GCC's right-to-left order gave
+  // the scenes when they were made (clang, left to right, painted other posters).
+  auto hsv = [&](float s0, float s1, float v0, float v1) {
+    const float v = v0 + v1 * next();
+    const float s = s0 + s1 * next();
+    const float hue = next();
+    return Hsv(hue, s, v);
+  };
+  d.fill.base = light_bg ? hsv(0.0f, 0.15f, 0.85f, 0.1f) : hsv(0.0f, 0.6f, 0.12f, 0.1f);
   d.fill.seed = Hash(seed, 77, 1);
   const int n = 6 + static_cast<int>(next() * 6);
   const float m = d.frame_m + 0.02f;
@@ -375,8 +383,7 @@ Decal MakePoster(float u0, float v0, float w, float h, uint32_t seed) {
     s.cos_a = std::cos(angle);
     s.sin_a = std::sin(angle);
     s.line_m = s.kind == Shape::kChecker ? reach / (2.0f + 2.0f * next()) : 0.008f + 0.02f * next();
-    s.color = Hsv(next(), 0.7f + 0.3f * next(),
-                  light_bg ? 0.25f + 0.5f * next() : 0.65f + 0.35f * next());
+    s.color = light_bg ? hsv(0.7f, 0.3f, 0.25f, 0.5f) : hsv(0.7f, 0.3f, 0.65f, 0.35f);
     s.color2 = s.kind == Shape::kChecker ? Color(0.92f, 0.92f, 0.9f) : s.color;
     if (s.kind == Shape::kChecker) s.color = Color(0.06f, 0.06f, 0.06f);
     d.shapes.push_back(s);
