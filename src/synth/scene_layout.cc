@@ -163,8 +163,10 @@ void RoomBuilder::Shelf() {
   double y = y0 + 0.05;
   for (int i = 0; i < 3; ++i) {
     const double w = Rand(0.25f, 0.33f);
-    AddBox({0.05, y, 1.64}, {0.32, y + w, 1.64 + Rand(0.15f, 0.3f)},
-           Paint(Pattern::kPainted));
+    // The material before the height, in two statements (see RandHsv).
+    const int paint = Paint(Pattern::kPainted);
+    const double top = 1.64 + Rand(0.15f, 0.3f);
+    AddBox({0.05, y, 1.64}, {0.32, y + w, top}, paint);
     y += w + 0.05;
   }
 }
