@@ -47,10 +47,13 @@ GridLevel SelectLevel(const std::vector<cv::KeyPoint>& kps, const std::vector<in
     cell[i] = GridCell(kps[idx[i]].pt, image_size, o);
     order[i] = i;
   }
-  // By cell, strongest first within a cell (stable: ties keep the detector's order).
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+  // By cell, strongest first within a cell; ties keep the detector's order (the index breaks them:
+  // a stable sort's result, without its buffer).
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
     if (cell[a] != cell[b]) return cell[a] < cell[b];
-    return kps[idx[a]].response > kps[idx[b]].response;
+    if (kps[idx[a]].response != kps[idx[b]].response)
+      return kps[idx[a]].response > kps[idx[b]].response;
+    return a < b;
   });
   for (int i = 0; i < n; ++i) {
     if (i == 0 || cell[order[i]] != cell[order[i - 1]]) ++level.occupied_cells;
@@ -73,9 +76,11 @@ GridLevel SelectLevel(const std::vector<cv::KeyPoint>& kps, const std::vector<in
   for (int i = 0; i < n; ++i) {
     if (rank[i] >= 0) chosen.push_back(i);
   }
-  std::stable_sort(chosen.begin(), chosen.end(), [&](int a, int b) {
+  std::sort(chosen.begin(), chosen.end(), [&](int a, int b) {
     if (rank[a] != rank[b]) return rank[a] < rank[b];
-    return kps[idx[a]].response > kps[idx[b]].response;
+    if (kps[idx[a]].response != kps[idx[b]].response)
+      return kps[idx[a]].response > kps[idx[b]].response;
+    return a < b;
   });
   if (static_cast<int>(chosen.size()) > budget) chosen.resize(budget);
   for (int i : chosen) chosen_out->push_back(idx[i]);
