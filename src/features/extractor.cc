@@ -108,10 +108,8 @@ void FeatureOptions::Validate() const {
 
 FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(options) {
   options_.Validate();
-  for (const auto& name : options_.detectors) {
-    detectors_.push_back(CreateDetector(name, options_));
-    descriptors_.push_back(CreateDescriptor(options_.descriptor, options_));
-  }
+  for (const auto& name : options_.detectors) detectors_.push_back(CreateDetector(name, options_));
+  descriptor_ = CreateDescriptor(options_.descriptor, options_);
   for (const auto& name : options_.line_detectors) {
     line_detectors_.push_back(CreateLineDetector(name, options_));
   }
@@ -189,29 +187,21 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     return std::max(1, static_cast<int>(std::lround(plan->feature_scale * configured)));
   };
   const size_t jobs = run.size() + (extra_job ? 1 : 0);
+  // Detection of every set (and the extra job) first; then, with a sizer, the sizes; then one
+  // description of all sets together (rBRIEF smooths each level once for all of them).
+  ForEachStage(jobs, options_.parallel, [&](size_t k) {
+    if (k == run.size()) return extra_job(&extra_times);
+    const size_t i = run[k];
+    DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
+  });
   if (sizer) {
-    // The sizer needs every set's detections (GFTT sizes come from oFAST's): two parallel phases,
-    // the extra job in the first.
-    ForEachStage(jobs, options_.parallel, [&](size_t k) {
-      if (k == run.size()) return extra_job(&extra_times);
-      const size_t i = run[k];
-      DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
-    });
     const Stopwatch watch;
     sizer->AssignSizes(images, points);
     // Keypoints moved to another pyramid level are re-oriented there (the sizer clears their angle).
     for (auto& set : *points) internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
     (*times)["sizes"] = watch.ElapsedMs();
-    ForEachStage(run.size(), options_.parallel,
-                 [&](size_t k) { DescribePoints(run[k], images, &(*points)[run[k]], &stage_times[run[k]]); });
-  } else {
-    ForEachStage(jobs, options_.parallel, [&](size_t k) {
-      if (k == run.size()) return extra_job(&extra_times);
-      const size_t i = run[k];
-      DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
-      DescribePoints(i, images, &(*points)[i], &stage_times[i]);
-    });
   }
+  if (!run.empty()) DescribePoints(run, images, points, times);
   for (const auto& t : stage_times) {
     for (const auto& [stage, ms] : t) (*times)[stage] += ms;
   }
@@ -234,31 +224,41 @@ void FeatureExtractor::DetectPoints(size_t i, int budget, const FrameImages& ima
   (*times)["detect." + out->detector] += watch.ElapsedMs();
 }
 
-void FeatureExtractor::DescribePoints(size_t i, const FrameImages& images, PointFeatures* out,
-                                      std::map<std::string, double>* times) {
-  DescriptorExtractor& descriptor = *descriptors_[i];
+void FeatureExtractor::DescribePoints(const std::vector<size_t>& run, const FrameImages& images,
+                                      std::vector<PointFeatures>* points, std::map<std::string, double>* times) {
   const Stopwatch watch;
-  if (!out->size_fallback.empty()) {
-    // rBRIEF drops keypoints too close to their level's border; drop them here with their flags.
-    // cv::ORB rounds level coordinates on the far side (measured: y = 258.9 dropped in a 278-row
-    // level with border 19), hence one pixel more than edge_threshold.
-    size_t kept = 0;
-    for (size_t k = 0; k < out->keypoints.size(); ++k) {
-      if (!images.InsideLevel(out->keypoints[k].pt, out->keypoints[k].octave, options_.orb.edge_threshold + 1)) continue;
-      out->keypoints[kept] = out->keypoints[k];
-      out->size_fallback[kept++] = out->size_fallback[k];
+  std::vector<std::vector<cv::KeyPoint>*> sets;
+  std::vector<cv::Mat*> outputs;
+  std::vector<size_t> before;
+  for (size_t i : run) {
+    PointFeatures* out = &(*points)[i];
+    if (!out->size_fallback.empty()) {
+      // rBRIEF drops keypoints too close to their level's border; drop them here with their flags.
+      // cv::ORB rounds level coordinates on the far side (measured: y = 258.9 dropped in a 278-row
+      // level with border 19), hence one pixel more than edge_threshold.
+      size_t kept = 0;
+      for (size_t k = 0; k < out->keypoints.size(); ++k) {
+        if (!images.InsideLevel(out->keypoints[k].pt, out->keypoints[k].octave, options_.orb.edge_threshold + 1)) continue;
+        out->keypoints[kept] = out->keypoints[k];
+        out->size_fallback[kept++] = out->size_fallback[k];
+      }
+      out->keypoints.resize(kept);
+      out->size_fallback.resize(kept);
     }
-    out->keypoints.resize(kept);
-    out->size_fallback.resize(kept);
+    sets.push_back(&out->keypoints);
+    outputs.push_back(&out->descriptors);
+    before.push_back(out->keypoints.size());
   }
-  const size_t before = out->keypoints.size();
-  descriptor.Compute(images, &out->keypoints, &out->descriptors);
-  if (!out->size_fallback.empty() && out->keypoints.size() != before) {
-    // The descriptor dropped keypoints it could not describe; the per-keypoint flags no longer line up.
-    throw InvalidInput("FeatureExtractor: descriptor '" + descriptor.Name() + "' dropped keypoints of '" +
-                       out->detector + "' whose sizes were assigned (the sizer must keep octaves describable)");
+  descriptor_->ComputeSets(images, sets, outputs);
+  for (size_t k = 0; k < run.size(); ++k) {
+    const PointFeatures& out = (*points)[run[k]];
+    if (!out.size_fallback.empty() && out.keypoints.size() != before[k]) {
+      // The descriptor dropped keypoints it could not describe; the per-keypoint flags no longer line up.
+      throw InvalidInput("FeatureExtractor: descriptor '" + descriptor_->Name() + "' dropped keypoints of '" +
+                         out.detector + "' whose sizes were assigned (the sizer must keep octaves describable)");
+    }
   }
-  (*times)["describe." + descriptor.Name()] += watch.ElapsedMs();
+  (*times)["describe." + descriptor_->Name()] += watch.ElapsedMs();
 }
 
 }  // namespace mmvo

@@ -6,8 +6,14 @@
 // pixels it would have sampled in its own pyramid (same levels, frame_images.h), so the only
 // pyramid of the frame is the shared one. What is not shared is the 7x7 Gaussian smoothing cv::ORB
 // applies to each level before testing: cv::ORB offers no way to pass a smoothed level, and its
-// learned test pattern is not public API, so the descriptor cannot be computed without it.
+// learned test pattern is not public API, so the descriptor cannot be computed without it. What
+// can be shared is the call: ComputeSets() gives every detector's keypoints of a level to one
+// cv::ORB::compute, so each level is smoothed once a frame (not once per detector), and the levels
+// run concurrently.
+#include <exception>
+#include <opencv2/core/utility.hpp>
 #include <string>
+#include <utility>
 
 #include "features/factories.h"
 #include "features/orb_cv.h"
@@ -20,56 +26,97 @@ constexpr int kRbriefBytes = 32;
 
 class RbriefDescriptor final : public DescriptorExtractor {
  public:
-  explicit RbriefDescriptor(const OrbOptions& options)
-      : options_(options), orb_(MakeSingleLevelCvOrb(options)) {}
+  explicit RbriefDescriptor(const OrbOptions& options) : options_(options) {
+    // One cv::ORB per level: the levels are described concurrently.
+    for (int level = 0; level < options_.levels; ++level) orbs_.push_back(MakeSingleLevelCvOrb(options));
+  }
   std::string Name() const override { return "rbrief"; }
   int DescriptorBytes() const override { return kRbriefBytes; }
 
   void Compute(const FrameImages& images, std::vector<cv::KeyPoint>* keypoints,
                cv::Mat* descriptors) override {
-    CheckInputs(images, *keypoints);
-    // Group by level; class_id carries the input index through cv::ORB (which keeps it).
+    ComputeSets(images, {keypoints}, {descriptors});
+  }
+
+  // All sets' keypoints of a level go to one cv::ORB::compute call, so that the level is smoothed
+  // once; a descriptor depends only on its level, position and angle, so the rows are those that
+  // set-by-set calls give.
+  void ComputeSets(const FrameImages& images, const std::vector<std::vector<cv::KeyPoint>*>& sets,
+                   const std::vector<cv::Mat*>& outputs) override {
+    if (sets.size() != outputs.size()) {
+      throw InvalidInput("rbrief: ComputeSets got " + std::to_string(sets.size()) +
+                         " keypoint sets and " + std::to_string(outputs.size()) + " outputs");
+    }
+    // Global index of keypoint k of set s: offset[s] + k.
+    std::vector<size_t> offset(sets.size() + 1, 0);
+    for (size_t s = 0; s < sets.size(); ++s) {
+      CheckInputs(images, *sets[s]);
+      offset[s + 1] = offset[s] + sets[s]->size();
+    }
+    // Group by level; class_id carries the global index through cv::ORB (which keeps it).
     std::vector<std::vector<cv::KeyPoint>> by_level(options_.levels);
-    for (size_t i = 0; i < keypoints->size(); ++i) {
-      cv::KeyPoint k = (*keypoints)[i];
-      const float inv_scale = static_cast<float>(1.0 / images.Scale(k.octave));
-      k.pt *= inv_scale;
-      k.size *= inv_scale;
-      k.octave = 0;
-      k.class_id = static_cast<int>(i);
-      by_level[(*keypoints)[i].octave].push_back(k);
-    }
-    std::vector<int> row_of(keypoints->size(), -1);  // input index -> row in `all`
-    std::vector<cv::Mat> rows;
-    int total = 0;
-    for (int level = 0; level < options_.levels; ++level) {
-      std::vector<cv::KeyPoint>& kps = by_level[level];
-      if (kps.empty()) continue;
-      cv::Mat d;
-      orb_->compute(images.Level(level), kps, d);
-      if (kps.empty()) continue;
-      if (d.rows != static_cast<int>(kps.size()) || d.cols != kRbriefBytes || d.type() != CV_8U) {
-        throw Error("rbrief: cv::ORB::compute returned " + std::to_string(d.rows) + "x" +
-                    std::to_string(d.cols) + " descriptors for " + std::to_string(kps.size()) +
-                    " keypoints");
+    for (size_t s = 0; s < sets.size(); ++s) {
+      for (size_t i = 0; i < sets[s]->size(); ++i) {
+        cv::KeyPoint k = (*sets[s])[i];
+        const float inv_scale = static_cast<float>(1.0 / images.Scale(k.octave));
+        k.pt *= inv_scale;
+        k.size *= inv_scale;
+        k.octave = 0;
+        k.class_id = static_cast<int>(offset[s] + i);
+        by_level[(*sets[s])[i].octave].push_back(k);
       }
-      for (size_t j = 0; j < kps.size(); ++j) row_of[kps[j].class_id] = total + static_cast<int>(j);
-      total += d.rows;
-      rows.push_back(d);
     }
-    cv::Mat all;
-    if (!rows.empty()) cv::vconcat(rows, all);
-    // Back to input order, dropping what cv::ORB dropped (too close to its level's border).
-    cv::Mat out(0, kRbriefBytes, CV_8U);
-    out.reserve(keypoints->size());
-    size_t kept = 0;
-    for (size_t i = 0; i < keypoints->size(); ++i) {
-      if (row_of[i] < 0) continue;
-      out.push_back(all.row(row_of[i]));
-      (*keypoints)[kept++] = (*keypoints)[i];
+    std::vector<cv::Mat> level_rows(options_.levels);
+    std::vector<std::string> errors(options_.levels);
+    cv::parallel_for_(cv::Range(0, options_.levels), [&](const cv::Range& range) {
+      for (int level = range.start; level < range.end; ++level) {
+        std::vector<cv::KeyPoint>& kps = by_level[level];
+        if (kps.empty()) continue;
+        cv::Mat d;
+        try {
+          orbs_[level]->compute(images.Level(level), kps, d);
+        } catch (const std::exception& e) {
+          errors[level] = std::string("rbrief: cv::ORB::compute failed on level ") +
+                          std::to_string(level) + ": " + e.what();
+          continue;
+        }
+        if (!kps.empty() &&
+            (d.rows != static_cast<int>(kps.size()) || d.cols != kRbriefBytes || d.type() != CV_8U)) {
+          errors[level] = "rbrief: cv::ORB::compute returned " + std::to_string(d.rows) + "x" +
+                          std::to_string(d.cols) + " descriptors for " + std::to_string(kps.size()) +
+                          " keypoints";
+        }
+        level_rows[level] = d;
+      }
+    });
+    for (const std::string& e : errors) {
+      if (!e.empty()) throw Error(e);
     }
-    keypoints->resize(kept);
-    *descriptors = out;
+    // Global index -> (level, row); -1: cv::ORB dropped it (too close to its level's border).
+    std::vector<std::pair<int, int>> row_of(offset.back(), {-1, -1});
+    for (int level = 0; level < options_.levels; ++level) {
+      for (size_t j = 0; j < by_level[level].size(); ++j)
+        row_of[by_level[level][j].class_id] = {level, static_cast<int>(j)};
+    }
+    // Back to each set's input order, without what cv::ORB dropped.
+    for (size_t s = 0; s < sets.size(); ++s) {
+      std::vector<cv::KeyPoint>& kps = *sets[s];
+      cv::Mat out(static_cast<int>(kps.size()), kRbriefBytes, CV_8U);
+      size_t kept = 0;
+      for (size_t i = 0; i < kps.size(); ++i) {
+        const auto [level, row] = row_of[offset[s] + i];
+        if (level < 0) continue;
+        level_rows[level].row(row).copyTo(out.row(static_cast<int>(kept)));
+        kps[kept++] = kps[i];
+      }
+      kps.resize(kept);
+      // An empty set still gets its 0 x 32 matrix (a 0-row range would lose the columns).
+      if (kept == 0) {
+        *outputs[s] = cv::Mat(0, kRbriefBytes, CV_8U);
+      } else {
+        *outputs[s] = kept == static_cast<size_t>(out.rows) ? out : out.rowRange(0, static_cast<int>(kept)).clone();
+      }
+    }
   }
 
  private:
@@ -97,7 +144,7 @@ class RbriefDescriptor final : public DescriptorExtractor {
   }
 
   OrbOptions options_;
-  cv::Ptr<cv::ORB> orb_;
+  std::vector<cv::Ptr<cv::ORB>> orbs_;
 };
 
 }  // namespace

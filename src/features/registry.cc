@@ -113,3 +113,17 @@ std::unique_ptr<DescriptorMatcher> CreateMatcher(const MatcherOptions& options) 
 std::vector<std::string> RegisteredMatchers() { return NamesOf(Matchers()); }
 
 }  // namespace mmvo
+
+namespace mmvo {
+
+void DescriptorExtractor::ComputeSets(const FrameImages& images,
+                                      const std::vector<std::vector<cv::KeyPoint>*>& keypoints,
+                                      const std::vector<cv::Mat*>& descriptors) {
+  if (keypoints.size() != descriptors.size()) {
+    throw InvalidInput(Name() + ": ComputeSets got " + std::to_string(keypoints.size()) +
+                       " keypoint sets and " + std::to_string(descriptors.size()) + " outputs");
+  }
+  for (size_t i = 0; i < keypoints.size(); ++i) Compute(images, keypoints[i], descriptors[i]);
+}
+
+}  // namespace mmvo

@@ -247,5 +247,41 @@ TEST(RbriefDescriptor, DropsBorderKeypointsAndKeepsRowsAligned) {
   }
 }
 
+// All detectors' sets are described in one call (each level smoothed once): the rows must be those
+// of one call per set, keypoints dropped per set, and an empty set keeps its 0 x 32 matrix.
+TEST(RbriefDescriptor, ComputeSetsEqualsOneCallPerSet) {
+  const cv::Mat image = test::MakeTexturedImage();
+  const FrameImages gray(image, 1.2, 8);
+  FeatureOptions options;
+  FeatureExtractor extractor(options);  // orb: oriented keypoints on several levels
+  const std::vector<cv::KeyPoint> all = extractor.Extract(image).points[0].keypoints;
+  ASSERT_GT(all.size(), 100u);
+  std::set<int> octaves;
+  for (const auto& k : all) octaves.insert(k.octave);
+  EXPECT_GT(octaves.size(), 3u);
+  // Alternate keypoints in two sets, the second with one keypoint too close to the border.
+  std::vector<cv::KeyPoint> a, b, empty;
+  for (size_t i = 0; i < all.size(); ++i) (i % 2 ? b : a).push_back(all[i]);
+  b.insert(b.begin() + 3, cv::KeyPoint(2.f, 2.f, 31.f, 0.f, 1.f, 0));
+  auto rbrief = CreateDescriptor("rbrief", options);
+  std::vector<cv::KeyPoint> a1 = a, b1 = b, e1 = empty;
+  cv::Mat da1, db1, de1;
+  rbrief->Compute(gray, &a1, &da1);
+  rbrief->Compute(gray, &b1, &db1);
+  rbrief->Compute(gray, &e1, &de1);
+  cv::Mat da, db, de;
+  rbrief->ComputeSets(gray, {&a, &empty, &b}, {&da, &de, &db});
+  ASSERT_EQ(a.size(), a1.size());
+  ASSERT_EQ(b.size(), b1.size());
+  EXPECT_EQ(b.size() + 1, all.size() / 2 + 1);  // the border keypoint is gone
+  for (size_t i = 0; i < b.size(); ++i) EXPECT_EQ(b[i].pt, b1[i].pt) << i;
+  EXPECT_EQ(cv::norm(da, da1, cv::NORM_HAMMING), 0.0);
+  EXPECT_EQ(cv::norm(db, db1, cv::NORM_HAMMING), 0.0);
+  EXPECT_EQ(de.rows, 0);
+  EXPECT_EQ(de.cols, 32);
+  EXPECT_EQ(de1.cols, 32);
+  EXPECT_THROW(rbrief->ComputeSets(gray, {&a}, {&da, &db}), InvalidInput);
+}
+
 }  // namespace
 }  // namespace mmvo

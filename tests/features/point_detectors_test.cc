@@ -87,7 +87,9 @@ TEST(Gftt, ResponseIsTheMinimumEigenvalue) {
     const cv::KeyPoint& k = kps[i];
     EXPECT_FLOAT_EQ(k.response, eig.at<float>(cvRound(k.pt.y), cvRound(k.pt.x))) << i;
     EXPECT_EQ(k.angle, -1.f);  // orientation is the extractor's job
-    if (i > 0) EXPECT_LE(k.response, kps[i - 1].response);
+    if (i > 0) {
+      EXPECT_LE(k.response, kps[i - 1].response);
+    }
     for (size_t j = 0; j < i; ++j)
       EXPECT_GE(cv::norm(k.pt - kps[j].pt), 8.0 - 1e-3);  // min_distance_px
   }

@@ -43,6 +43,12 @@ class DescriptorExtractor {
   // images: those the keypoints were detected on.
   virtual void Compute(const FrameImages& images, std::vector<cv::KeyPoint>* keypoints,
                        cv::Mat* descriptors) = 0;
+  // Several keypoint sets of one frame (one per detector) at once: the same result, set by set, as
+  // Compute() on each (this default does exactly that); keypoints[i] and descriptors[i] go
+  // together. rBRIEF smooths each pyramid level once for all sets instead of once per set.
+  virtual void ComputeSets(const FrameImages& images,
+                           const std::vector<std::vector<cv::KeyPoint>*>& keypoints,
+                           const std::vector<cv::Mat*>& descriptors);
 };
 
 // Unknown name: ConfigError listing the registered names.

@@ -96,13 +96,12 @@ class FeatureExtractor {
 
   // gray: CV_8UC1, non-empty, else InvalidInput. When `stage_ms` is given, sets (overwriting,
   // other keys untouched) per-stage times [ms]: "images" (pyramid), "detect.<detector>" (detection,
-  // grid selection and orientation), "describe.<descriptor>" (summed over the detectors it
-  // described) and "extraction" (the wall time of the whole call). With `parallel`, the detect and
-  // describe times are each thread's own, so they may add up to more than "extraction".
-  // With a `sizer`, detection of all point sets finishes first, then the sizer runs ("sizes" in
-  // stage_ms), then description. With a `plan`, only its stages run, with its feature counts
-  // (sizes must match the configured detectors, else InvalidInput); stages that do not run get no
-  // stage_ms entry.
+  // grid selection and orientation), "describe.<descriptor>" (one call for all point sets, after
+  // all detection) and "extraction" (the wall time of the whole call). With `parallel`, the detect
+  // times are each thread's own, so they may add up to more than "extraction". With a `sizer`, it
+  // runs between detection and description ("sizes" in stage_ms). With a `plan`, only its stages
+  // run, with its feature counts (sizes must match the configured detectors, else InvalidInput);
+  // stages that do not run get no stage_ms entry.
   FrameFeatures Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms = nullptr,
                         KeypointSizer* sizer = nullptr, const ExtractionPlan* plan = nullptr);
 
@@ -111,10 +110,10 @@ class FeatureExtractor {
  private:
   FeatureOptions options_;
   std::vector<std::unique_ptr<FeatureDetector>> detectors_;
-  std::vector<std::unique_ptr<DescriptorExtractor>> descriptors_;  // one per point detector
+  std::unique_ptr<DescriptorExtractor> descriptor_;  // describes every point set
 
   // All point detectors (in parallel if configured); PointFeatures in configuration order.
-  // `extra_job` (if any) runs as one more concurrent stage (with the detection, when there is a sizer).
+  // `extra_job` (if any) runs as one more concurrent stage beside the detection.
   void RunPointStages(const FrameImages& images, KeypointSizer* sizer, const ExtractionPlan* plan,
                       const std::function<void(std::map<std::string, double>*)>& extra_job,
                       std::vector<PointFeatures>* points, std::map<std::string, double>* times);
@@ -124,8 +123,9 @@ class FeatureExtractor {
   // Detect (up to `budget` keypoints), select and orient with detector i; adds its time to *times.
   void DetectPoints(size_t i, int budget, const FrameImages& images, PointFeatures* out,
                     std::map<std::string, double>* times);
-  // Describe point set i; adds its time to *times.
-  void DescribePoints(size_t i, const FrameImages& images, PointFeatures* out, std::map<std::string, double>* times);
+  // Describes the point sets `run` (indices into *points) in one call; adds its time to *times.
+  void DescribePoints(const std::vector<size_t>& run, const FrameImages& images, std::vector<PointFeatures>* points,
+                      std::map<std::string, double>* times);
   std::vector<std::unique_ptr<LineDetector>> line_detectors_;
   std::unique_ptr<LineDescriptorExtractor> line_descriptor_;
 };
