@@ -2,6 +2,7 @@
 #   mmvo_ros   rosbag recordings as SequenceReaders, synthetic sequences written as bags, and the
 #              conversions between ROS messages and MMVO's frame, camera and IMU types.
 add_library(mmvo_ros STATIC
+  src/bag_records.cc
   src/bag_sequence.cc
   src/bag_writer.cc
   src/message_conversion.cc)

@@ -22,6 +22,7 @@
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo_ros/message_conversion.h"
+#include "bag_records.h"
 
 namespace mmvo_ros {
 namespace detail {
@@ -78,99 +79,6 @@ std::string StampText(double t_s) {
   return buf;
 }
 
-// Chunks larger than this (uncompressed) are refused: rosbag would allocate what a damaged length
-// field says (a 2.3 GB allocation was the fuzzer's first finding). Recorders write chunks of
-// 768 KiB by default, and a single 4K RGB image is 25 MB.
-constexpr uint64_t kMaxChunkBytes = 256ull << 20;
-
-uint32_t Le32(const unsigned char* p) {
-  return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 | static_cast<uint32_t>(p[2]) << 16 |
-         static_cast<uint32_t>(p[3]) << 24;
-}
-
-// Walks the record stream of a rosbag 2.0 file before rosbag reads it: every record's header and
-// data lengths must fit in the file, the bag header's index position too, and a chunk's declared
-// size must be plausible — rosbag itself trusts these fields with allocations and seeks. Throws
-// IoError naming the file and the offset.
-void CheckBagRecords(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the rosbag");
-  in.seekg(0, std::ios::end);
-  const uint64_t size = static_cast<uint64_t>(in.tellg());
-  in.seekg(0);
-  static const std::string kMagic = "#ROSBAG V2.0\n";
-  std::string magic(kMagic.size(), '\0');
-  in.read(&magic[0], static_cast<std::streamsize>(magic.size()));
-  if (!in || magic != kMagic) throw IoError(path + ": not a readable rosbag (no '#ROSBAG V2.0' line: only format 2.0 is read)");
-  uint64_t pos = kMagic.size();
-  const auto damaged = [&](uint64_t at, const std::string& what) {
-    return IoError(path + ": damaged rosbag: the record at byte " + std::to_string(at) + " " + what);
-  };
-  std::vector<unsigned char> header;
-  while (pos < size) {
-    const uint64_t at = pos;
-    unsigned char len[4];
-    if (size - pos < 4) throw damaged(at, "is cut off");
-    in.seekg(static_cast<std::streamoff>(pos));
-    in.read(reinterpret_cast<char*>(len), 4);
-    const uint64_t header_len = Le32(len);
-    pos += 4;
-    if (header_len > size - pos || header_len > (16u << 20)) {
-      throw damaged(at, "claims a " + std::to_string(header_len) + "-byte header; " + std::to_string(size - pos) +
-                            " bytes are left");
-    }
-    header.resize(static_cast<size_t>(header_len));
-    if (header_len > 0) in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header_len));
-    if (!in) throw damaged(at, "cannot be read");
-    pos += header_len;
-    // Fields: 4-byte length, then name=value.
-    int op = -1;
-    uint64_t index_pos = 0, chunk_size = 0;
-    bool has_index_pos = false, has_chunk_size = false;
-    for (size_t f = 0; f < header.size();) {
-      if (header.size() - f < 4) throw damaged(at, "has a header field cut off");
-      const size_t field_len = Le32(&header[f]);
-      f += 4;
-      if (field_len > header.size() - f) throw damaged(at, "has a header field longer than its header");
-      const unsigned char* field = &header[f];
-      const unsigned char* eq = static_cast<const unsigned char*>(std::memchr(field, '=', field_len));
-      if (eq != nullptr) {
-        const std::string name(reinterpret_cast<const char*>(field), static_cast<size_t>(eq - field));
-        const size_t value_len = field_len - static_cast<size_t>(eq - field) - 1;
-        const unsigned char* value = eq + 1;
-        if (name == "op" && value_len == 1) op = value[0];
-        if (name == "index_pos" && value_len == 8) {
-          has_index_pos = true;
-          index_pos = Le32(value) | static_cast<uint64_t>(Le32(value + 4)) << 32;
-        }
-        if (name == "size" && value_len == 4) {
-          has_chunk_size = true;
-          chunk_size = Le32(value);
-        }
-      }
-      f += field_len;
-    }
-    if (size - pos < 4) throw damaged(at, "has no data length");
-    in.seekg(static_cast<std::streamoff>(pos));
-    in.read(reinterpret_cast<char*>(len), 4);
-    const uint64_t data_len = Le32(len);
-    pos += 4;
-    if (data_len > size - pos) {
-      throw damaged(at, "claims " + std::to_string(data_len) + " bytes of data; " + std::to_string(size - pos) +
-                            " bytes are left");
-    }
-    if (op == 0x03 && has_index_pos && index_pos > size) {
-      throw damaged(at, "(the bag header) points its index to byte " + std::to_string(index_pos) + ", past the end (" +
-                            std::to_string(size) + " bytes)");
-    }
-    if (op == 0x05 && has_chunk_size && chunk_size > kMaxChunkBytes) {
-      throw damaged(at, "is a chunk of " + std::to_string(chunk_size) + " bytes uncompressed; MMVO reads chunks of up to " +
-                            std::to_string(kMaxChunkBytes >> 20) + " MiB");
-    }
-    pos += data_len;
-  }
-}
-
 struct TopicInfo {
   std::string type;
   size_t messages = 0;
@@ -184,7 +92,7 @@ class BagSequenceReader : public mmvo::SequenceReader {
     name_ = fs::path(path).stem().string();
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw IoError(path + ": no such rosbag file");
-    CheckBagRecords(path);
+    detail::CheckBagRecords(path);
     try {
       bag_.open(path, rosbag::bagmode::Read);
     } catch (const std::exception& e) {  // rosbag::BagException and the like

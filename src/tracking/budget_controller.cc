@@ -79,8 +79,9 @@ BudgetController::BudgetController(const BudgetOptions& options, double budget_m
     stages_.push_back(s);
   }
   for (const Stage& s : stages_) names_.push_back(s.name);
-  if (!features.parallel) parallel_factor_ = 1.0;
-  else parallel_factor_ = kNominalParallel;
+  // Sequential detectors: the wall time is the sum of the stage times.
+  nominal_parallel_ = features.parallel ? kNominalParallel : 1.0;
+  parallel_factor_ = nominal_parallel_;
   SetMeasuredClock(options_.clock == "measured");
 }
 
@@ -102,7 +103,7 @@ double BudgetController::Predict(const std::vector<bool>& run, double scale) con
     if (run[i]) sum += StageCost(stages_[i], scale);
   }
   const double tracking = measured_ && has_tracking_ ? tracking_ms_ : 8.0;
-  return tracking + (measured_ ? parallel_factor_ : kNominalParallel) * sum;
+  return tracking + (measured_ ? parallel_factor_ : nominal_parallel_) * sum;
 }
 
 BudgetPlan BudgetController::Plan(double timestamp_s) {

@@ -86,6 +86,7 @@ class BudgetController {
   double tracking_ms_ = 8.0;    // running mean of the tracking part (nominal until measured)
   bool has_tracking_ = false;
   double parallel_factor_ = 1.0;  // extraction wall time / sum of stage costs
+  double nominal_parallel_ = 1.0;  // its nominal value (1 with features.parallel off)
   double latency_ms_ = 0.0;
   bool has_latency_ = false;
   double scale_ = 1.0;

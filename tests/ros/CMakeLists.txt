@@ -8,8 +8,17 @@ endforeach()
 # the odometry consumer on the other.
 add_executable(mmvo_test_odometry_recorder odometry_recorder.cc)
 target_link_libraries(mmvo_test_odometry_recorder PRIVATE mmvo_ros mmvo_ros1::node)
+# The script tests' timeouts: sanitizer builds play the bag MMVO_TEST_SLOWDOWN (scripts/check.sh: 20)
+# times slower, and render and replay their reference several times slower too (the TSan run of
+# two_host_test passed 900 s on a loaded machine).
+set(mmvo_ros_script_timeout_two_host 900)
+set(mmvo_ros_script_timeout_wire 600)
+if(MMVO_SANITIZE)
+  set(mmvo_ros_script_timeout_two_host 3600)
+  set(mmvo_ros_script_timeout_wire 3600)
+endif()
 add_test(NAME ros/two_host_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_host_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(ros/two_host_test PROPERTIES LABELS "ros;network;threads" TIMEOUT 900
+set_tests_properties(ros/two_host_test PROPERTIES LABELS "ros;network;threads" TIMEOUT ${mmvo_ros_script_timeout_two_host}
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]"
 )
 
@@ -17,7 +26,7 @@ set_tests_properties(ros/two_host_test PROPERTIES LABELS "ros;network;threads" T
 add_executable(mmvo_test_wire_publisher wire_publisher.cc)
 target_link_libraries(mmvo_test_wire_publisher PRIVATE mmvo_ros mmvo_ros1::node)
 add_test(NAME ros/wire_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wire_input_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(ros/wire_input_test PROPERTIES LABELS "ros;network;threads" TIMEOUT 600
+set_tests_properties(ros/wire_input_test PROPERTIES LABELS "ros;network;threads" TIMEOUT ${mmvo_ros_script_timeout_wire}
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]")
 
 # The rosbag reader's fuzz target: replayed over its corpus here; a libFuzzer binary with

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include <rosbag/bag.h>
+
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo_ros/bag_sequence.h"
@@ -18,6 +20,11 @@ int RosbagFile(const uint8_t* data, size_t size) {
     return true;
   }();
   (void)quiet;
+  // Every rosbag::Bag loads its encryption plugin (pluginlib, dlopen) and unloads it when it goes:
+  // half of each execution went to relocating and unmapping that library. A Bag alive for the
+  // whole run keeps it loaded, so each input's Bag only takes a reference.
+  static const rosbag::Bag keep_plugin_loaded;
+  (void)keep_plugin_loaded;
   const char* tmp = std::getenv("TMPDIR");
   const std::string path = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/mmvo_fuzz_" +
                            std::to_string(::getpid()) + "_recording.bag";

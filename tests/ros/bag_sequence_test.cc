@@ -142,6 +142,80 @@ TEST(BagSequence, NotABagIsAnErrorNamingTheFile) {
   EXPECT_THROW(OpenBagSequence(dir + "/missing.bag", BagTopics{}, mmvo::DatasetOptions{}), mmvo::IoError);
 }
 
+// The records of a bag file, walked as the format describes them (for damaging them on purpose).
+struct RawRecord {
+  size_t pos = 0, header_pos = 0, header_len = 0, data_pos = 0, data_len = 0;
+  int op = -1;
+};
+uint32_t Le32At(const std::string& b, size_t p) {
+  return static_cast<uint8_t>(b[p]) | static_cast<uint8_t>(b[p + 1]) << 8 | static_cast<uint8_t>(b[p + 2]) << 16 |
+         static_cast<uint32_t>(static_cast<uint8_t>(b[p + 3])) << 24;
+}
+std::vector<RawRecord> WalkRecords(const std::string& bytes) {
+  std::vector<RawRecord> out;
+  for (size_t pos = 13; pos + 8 <= bytes.size();) {
+    RawRecord r;
+    r.pos = pos;
+    r.header_len = Le32At(bytes, pos);
+    r.header_pos = pos + 4;
+    r.data_len = Le32At(bytes, r.header_pos + r.header_len);
+    r.data_pos = r.header_pos + r.header_len + 4;
+    const size_t op = bytes.find(std::string("op=", 3), r.header_pos);
+    if (op != std::string::npos && op < r.header_pos + r.header_len) r.op = static_cast<uint8_t>(bytes[op + 3]);
+    out.push_back(r);
+    pos = r.data_pos + r.data_len;
+  }
+  return out;
+}
+
+// rosbag reads index offsets and chunk positions without bounds checks (a damaged index offset was
+// a segmentation fault inside rosbag, found by the `rosbag` fuzz target): the reader checks them
+// first and names the record.
+TEST(BagSequence, DamagedIndexOffsetsAndChunkPositionsAreNamedErrors) {
+  HandBag hand("indexed.bag");
+  for (int i = 0; i < 3; ++i) hand.Pair(100.0 + 0.1 * i);
+  hand.Close();
+  const std::string good = mmvo::test::ReadFile(hand.path);
+  const std::vector<RawRecord> records = WalkRecords(good);
+  const auto find = [&](int op) {
+    for (const RawRecord& r : records) {
+      if (r.op == op) return r;
+    }
+    ADD_FAILURE() << "no record of op " << op;
+    return RawRecord{};
+  };
+  const auto expect_error = [&](const std::string& bytes, const std::string& what) {
+    const std::string path = hand.path + ".damaged.bag";
+    mmvo::test::WriteFile(path, bytes);
+    try {
+      OpenBagSequence(path, hand.topics, mmvo::DatasetOptions{});
+      ADD_FAILURE() << "expected an IoError with '" << what << "'";
+    } catch (const mmvo::IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": damaged rosbag: the record at byte "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  EXPECT_NO_THROW(OpenBagSequence(hand.path, hand.topics, mmvo::DatasetOptions{}));
+
+  // The first index entry's offset (after its 8-byte time) far past its chunk.
+  const RawRecord index = find(0x04);
+  ASSERT_GE(index.data_len, 12u);
+  std::string far = good;
+  far.replace(index.data_pos + 8, 4, std::string("\x00\xff\xff\xff", 4));
+  expect_error(far, "(index data) entry 0 points to byte 4294967040 of a chunk of ");
+  // An offset inside the chunk that is not where a record starts.
+  std::string inside = good;
+  inside.replace(index.data_pos + 8, 4, std::string("\x05\x00\x00\x00", 4));
+  expect_error(inside, "(index data) entry 0: ");
+  // A chunk-information record pointing at the bag header instead of a chunk.
+  const RawRecord info = find(0x06);
+  const size_t field = good.find("chunk_pos=", info.header_pos);
+  ASSERT_LT(field, info.header_pos + info.header_len);
+  std::string moved = good;
+  moved.replace(field + 10, 8, std::string("\x0d\x00\x00\x00\x00\x00\x00\x00", 8));
+  expect_error(moved, "(chunk information) points to byte 13, where no chunk record starts");
+}
+
 TEST(BagSequence, PairsByHeaderStampAndKeepsOrDropsUnpairedColour) {
   HandBag b("pairs.bag");
   b.Pair(100.2, "bgr8", 4, 0.005);

@@ -16,13 +16,14 @@
 //
 // Each detector's options live in their own section, read by the detector's factory.
 //
-// Per frame and point detector, in configuration order: the frame's FrameImages (grey image and
-// ORB's pyramid, built once and shared by all point stages) -> Detect(candidate_factor x budget
+// Per frame: the FrameImages (grey image and ORB's pyramid, built once and shared by all point
+// stages); then per point detector, in configuration order, Detect(candidate_factor x budget
 // candidates when the grid is on) -> grid selection down to the budget (grid.h) -> intensity-
-// centroid orientation of the keypoints without one -> descriptor. With `parallel`, the per-detector
-// chains (and the line detectors, as one more chain) run concurrently on OpenCV's thread pool
-// (cv::parallel_for_, 2 threads here); each detector
-// has its own descriptor instance, and the results do not depend on the thread that computed them.
+// centroid orientation of the keypoints without one; then one description of all point sets
+// (DescriptorExtractor::ComputeSets: rBRIEF smooths each pyramid level once for every detector and
+// describes the levels concurrently). With `parallel`, the detector chains (and the line detectors
+// with their descriptor, as one more chain) run concurrently on OpenCV's thread pool
+// (cv::parallel_for_, 2 threads here); the results do not depend on the thread that computed them.
 #pragma once
 
 #include <functional>
