@@ -3,6 +3,7 @@
 #              conversions between ROS messages and MMVO's frame, camera and IMU types.
 add_library(mmvo_ros STATIC
   src/bag_records.cc
+  src/message_bounds.cc
   src/bag_sequence.cc
   src/bag_writer.cc
   src/message_conversion.cc)

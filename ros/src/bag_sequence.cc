@@ -9,8 +9,10 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
+#include <boost/make_shared.hpp>
 #include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -23,6 +25,7 @@
 #include "mmvo/core/logging.h"
 #include "mmvo_ros/message_conversion.h"
 #include "bag_records.h"
+#include "message_bounds.h"
 
 namespace mmvo_ros {
 namespace detail {
@@ -83,6 +86,23 @@ struct TopicInfo {
   std::string type;
   size_t messages = 0;
 };
+
+// m.instantiate<Msg>(), with the variable-length arrays' lengths checked against the message's
+// bytes first (message_bounds.h): roscpp would allocate what a damaged length says. Null when the
+// message is of another type; std::runtime_error when a length does not fit.
+template <typename Msg>
+boost::shared_ptr<Msg> ReadChecked(const rosbag::MessageInstance& m) {
+  if (!m.isType<Msg>()) return {};
+  std::vector<uint8_t> raw(m.size());
+  ros::serialization::OStream out(raw.data(), static_cast<uint32_t>(raw.size()));
+  m.write(out);
+  const std::string bad = detail::CheckArrayLengths(ros::message_traits::DataType<Msg>::value(), raw.data(), raw.size());
+  if (!bad.empty()) throw std::runtime_error("a length does not fit the message's " + std::to_string(raw.size()) + " bytes: " + bad);
+  auto msg = boost::make_shared<Msg>();
+  ros::serialization::IStream in(raw.data(), static_cast<uint32_t>(raw.size()));
+  ros::serialization::deserialize(in, *msg);
+  return msg;
+}
 
 class BagSequenceReader : public mmvo::SequenceReader {
  public:
@@ -172,7 +192,7 @@ class BagSequenceReader : public mmvo::SequenceReader {
   boost::shared_ptr<Msg> Instantiate(const rosbag::MessageInstance& m, const std::string& topic, double t_s,
                                      std::string* error) {
     try {
-      boost::shared_ptr<Msg> msg = m.instantiate<Msg>();
+      boost::shared_ptr<Msg> msg = ReadChecked<Msg>(m);
       if (!msg) *error = Where(topic, t_s) + "not a " + ros::message_traits::DataType<Msg>::value();
       return msg;
     } catch (const std::exception& e) {  // rosbag::BagException, ros::serialization errors
@@ -334,7 +354,7 @@ class BagSequenceReader : public mmvo::SequenceReader {
     if (info) {
       ForEach(topics_.info, [&](const rosbag::MessageInstance& m) {
         if (has_camera_) return;
-        const auto msg = m.instantiate<sensor_msgs::CameraInfo>();
+        const auto msg = ReadChecked<sensor_msgs::CameraInfo>(m);
         if (!msg) return;
         const std::string error = CameraFromInfo(*msg, &camera_);
         if (!error.empty()) throw IoError(path_ + ": " + topics_.info + ": " + error);
