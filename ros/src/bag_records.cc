@@ -163,6 +163,17 @@ class BagWalker {
       chunk_infos_.emplace_back(at, f.chunk_pos);
     }
     if (f.op == kOpIndexData) IndexData(at, f, pos, data_len);
+    if (f.op == kOpConnection) {
+      // A connection's data is itself a field list (topic, type, md5sum, message definition), parsed
+      // by ros::Header::parse, which trusts every field's length.
+      if (data_len > kMaxHeaderBytes) throw Damaged(at, "(a connection) has " + std::to_string(data_len) + " bytes of data");
+      std::vector<unsigned char> fields(static_cast<size_t>(data_len));
+      if (data_len > 0) Read(pos, fields.data(), fields.size());
+      Fields unused;
+      if (!ParseFields(fields.data(), fields.size(), &unused)) {
+        throw Damaged(at, "(a connection) has a field cut off or longer than its data");
+      }
+    }
     return pos + data_len;
   }
 

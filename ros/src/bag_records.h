@@ -11,7 +11,8 @@ namespace mmvo_ros::detail {
 //   - every record's header and data lengths fit in the file, every header field in its header;
 //   - the bag header's index position lies inside the file;
 //   - a chunk declares at most 256 MiB uncompressed (rosbag allocates what it says);
-//   - every chunk-info record points at a chunk record of the stream;
+//   - every chunk-info record points at a chunk record of the stream; every connection record's
+//     data (a field list) has its fields inside it;
 //   - the index-data records after a chunk hold `count` 12-byte entries, and every entry's offset
 //     lies inside the chunk; for an uncompressed chunk, the records rosbag reads there (connection
 //     records, then the message) lie inside the chunk too. rosbag reads these without bounds
