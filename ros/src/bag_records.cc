@@ -85,7 +85,15 @@ class BagWalker {
       throw mmvo::IoError(path_ + ": not a readable rosbag (no '#ROSBAG V2.0' line: only format 2.0 is read)");
     }
     uint64_t pos = kMagic.size();
-    while (pos < size_) pos = Record(pos);
+    while (pos < size_) {
+      records_.insert(pos);
+      pos = Record(pos);
+    }
+    // rosbag seeks to the index and reads records from there: it must be where one starts.
+    if (has_index_pos_ && index_pos_ != 0 && records_.count(index_pos_) == 0) {
+      throw Damaged(index_at_, "(the bag header) points its index to byte " + std::to_string(index_pos_) +
+                                   ", where no record starts");
+    }
     for (const auto& [at, chunk_pos] : chunk_infos_) {
       if (chunks_.count(chunk_pos) == 0) {
         throw Damaged(at, "(chunk information) points to byte " + std::to_string(chunk_pos) +
@@ -137,9 +145,14 @@ class BagWalker {
       throw Damaged(at, "claims " + std::to_string(data_len) + " bytes of data; " + std::to_string(size_ - pos) +
                             " bytes are left");
     }
-    if (f.op == kOpBagHeader && f.has_index_pos && f.index_pos > size_) {
-      throw Damaged(at, "(the bag header) points its index to byte " + std::to_string(f.index_pos) +
-                            ", past the end (" + std::to_string(size_) + " bytes)");
+    if (f.op == kOpBagHeader && f.has_index_pos) {
+      if (f.index_pos > size_) {
+        throw Damaged(at, "(the bag header) points its index to byte " + std::to_string(f.index_pos) +
+                              ", past the end (" + std::to_string(size_) + " bytes)");
+      }
+      has_index_pos_ = true;
+      index_pos_ = f.index_pos;
+      index_at_ = at;
     }
     if (f.op == kOpChunk) {
       if (f.has_size && f.size > kMaxChunkBytes) {
@@ -232,7 +245,10 @@ class BagWalker {
   std::ifstream in_;
   uint64_t size_ = 0;
   std::vector<unsigned char> header_;
-  std::set<uint64_t> chunks_;  // positions of the chunk records
+  std::set<uint64_t> records_;  // positions of all records
+  std::set<uint64_t> chunks_;   // positions of the chunk records
+  bool has_index_pos_ = false;
+  uint64_t index_pos_ = 0, index_at_ = 0;
   std::vector<std::pair<uint64_t, uint64_t>> chunk_infos_;  // (record position, chunk_pos)
   Chunk last_chunk_;
   bool has_chunk_ = false;

@@ -9,7 +9,7 @@ namespace mmvo_ros::detail {
 // Walks the bag's record stream and throws mmvo::IoError naming the file and the byte offset when a
 // length or position that rosbag would trust is impossible:
 //   - every record's header and data lengths fit in the file, every header field in its header;
-//   - the bag header's index position lies inside the file;
+//   - the bag header's index position is where a record starts (rosbag reads records from there);
 //   - a chunk declares at most 256 MiB uncompressed (rosbag allocates what it says);
 //   - every chunk-info record points at a chunk record of the stream; every connection record's
 //     data (a field list) has its fields inside it;
