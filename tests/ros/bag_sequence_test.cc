@@ -262,6 +262,33 @@ TEST(BagSequence, BadMessagesMakeTheirFrameCorruptAndTheRestIsRead) {
   EXPECT_EQ(reader->Next(&f).status, mmvo::ReadStatus::kEnd);
 }
 
+// roscpp resizes an image's data to the length the message states before checking the bytes are
+// there: a damaged length makes that frame corrupt, named, instead of a huge allocation.
+TEST(BagSequence, AnImageLengthPastItsMessageMakesItsFrameCorrupt) {
+  HandBag b("image_length.bag");
+  b.Pair(100.0);
+  b.Pair(100.1);
+  b.Close();
+  std::string bytes = mmvo::test::ReadFile(b.path);
+  // The first colour image: encoding "bgr8", is_bigendian, step 12, then the data length 36.
+  const std::string pattern("\x04\x00\x00\x00" "bgr8" "\x00" "\x0c\x00\x00\x00" "\x24\x00\x00\x00", 17);
+  const size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at + 13, 4, std::string("\xff\xff\xff\x7f", 4));
+  mmvo::test::WriteFile(b.path, bytes);
+  const auto reader = OpenBagSequence(b.path, BagTopics{}, mmvo::DatasetOptions{});
+  ASSERT_EQ(reader->NumFrames(), 2);
+  mmvo::RgbdFrame f;
+  const mmvo::ReadResult r = reader->Next(&f);
+  ASSERT_EQ(r.status, mmvo::ReadStatus::kCorrupt);
+  EXPECT_NE(r.error.find("/camera/color/image_raw at 100.000000: message could not be read (a length does not fit "
+                         "the message's"),
+            std::string::npos)
+      << r.error;
+  EXPECT_NE(r.error.find("data: 2147483647 elements of 1 bytes"), std::string::npos) << r.error;
+  EXPECT_EQ(reader->Next(&f).status, mmvo::ReadStatus::kOk);
+}
+
 TEST(BagTopicsParse, OverridesDefaultsAndNamesBadItems) {
   const BagTopics t = ParseBagTopics("color=/c,depth=/d,imu=,gt=/g");
   EXPECT_EQ(t.color, "/c");
