@@ -7,12 +7,10 @@
 // write.
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <iostream>
-#include <sstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -157,21 +155,16 @@ mmvo::SyntheticOptions MakeOptions(const Args& a) {
 }
 
 void CheckOutputDir(const Args& a) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (a.layout == "rosbag") {
-    if (a.out.size() < 5 || a.out.compare(a.out.size() - 4, 4, ".bag") != 0) {
-      throw UsageError{"--out: a rosbag's file name ends in .bag, got '" + a.out + "'"};
+  try {
+    if (a.layout == "rosbag") {
+#ifdef MMVO_HAVE_ROS
+      mmvo_ros::CheckBagPath(a.out, a.force);
+#endif
+    } else {
+      mmvo::CheckSequenceFolder(a.out, a.force);
     }
-    if (fs::is_directory(a.out, ec)) throw UsageError{"--out: '" + a.out + "' is a folder"};
-    if (!a.force && fs::exists(a.out, ec)) throw UsageError{"--out: '" + a.out + "' exists (use --force to replace it)"};
-    return;
-  }
-  if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec)) {
-    throw UsageError{"--out: '" + a.out + "' exists and is not a folder"};
-  }
-  if (!a.force && fs::is_directory(a.out, ec) && !fs::is_empty(a.out, ec)) {
-    throw UsageError{"--out: '" + a.out + "' is not empty (use --force to write into it)"};
+  } catch (const mmvo::InvalidInput& e) {
+    throw UsageError{std::string("--out: ") + e.what()};
   }
 }
 

@@ -28,6 +28,16 @@ void ApplyRosbagDefaults(mmvo::SyntheticOptions* options) {
   options->depth_scale = kMillimetreDepthUnitsPerMetre;
 }
 
+void CheckBagPath(const std::string& path, bool replace) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.size() < 5 || path.compare(path.size() - 4, 4, ".bag") != 0) {
+    throw mmvo::InvalidInput("a rosbag's file name ends in .bag, got '" + path + "'");
+  }
+  if (fs::is_directory(path, ec)) throw mmvo::InvalidInput("'" + path + "' is a folder");
+  if (!replace && fs::exists(path, ec)) throw mmvo::InvalidInput("'" + path + "' exists (use --force to replace it)");
+}
+
 void WriteRosbag(mmvo::SyntheticSequence& sequence, const std::string& path, const BagWriteOptions& o,
                  const mmvo::WriteProgress& progress) {
   if (!(o.groundtruth_rate_hz >= 0.0)) throw mmvo::InvalidInput("WriteRosbag: groundtruth_rate_hz must be >= 0");

@@ -192,6 +192,16 @@ void ApplyLayoutDefaults(const std::string& layout, SyntheticOptions* options) {
   }
 }
 
+void CheckSequenceFolder(const std::string& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw InvalidInput("'" + dir + "' exists and is not a folder");
+  }
+  if (!force && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
+    throw InvalidInput("'" + dir + "' is not empty (use --force to write into it)");
+  }
+}
+
 void WriteSequence(const std::string& layout, SyntheticSequence& sequence, const std::string& dir,
                    const SequenceWriteOptions& options, const WriteProgress& progress) {
   if (layout == "tum") return WriteTumRgbd(sequence, dir, options, progress);

@@ -50,6 +50,10 @@ std::vector<std::string> SequenceLayouts();
 // layout.
 void ApplyLayoutDefaults(const std::string& layout, SyntheticOptions* options);
 
+// Whether `dir` can take a sequence: missing, an empty folder, or (with `force`) any folder. Throws
+// InvalidInput naming it otherwise ("'DIR' is not empty (use --force to write into it)").
+void CheckSequenceFolder(const std::string& dir, bool force);
+
 // Renders every frame of `sequence` and writes it with its ground truth and IMU. Throws IoError
 // naming the file that could not be written, ConfigError for an unknown layout.
 void WriteSequence(const std::string& layout, SyntheticSequence& sequence, const std::string& dir,
