@@ -9,6 +9,7 @@
 
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
+#include "tracking/p3p.h"
 
 namespace mmvo {
 
@@ -73,6 +74,13 @@ std::vector<int> Inliers(const NormalisedProblem& p, const Isometry3& T, double 
     if (SquaredErrorPx(p, T, i) <= t2) out.push_back(static_cast<int>(i));
   }
   return out;
+}
+
+size_t CountInliers(const NormalisedProblem& p, const Isometry3& T, double threshold_px) {
+  const double t2 = threshold_px * threshold_px;
+  size_t n = 0;
+  for (size_t i = 0; i < p.points.size(); ++i) n += SquaredErrorPx(p, T, i) <= t2;
+  return n;
 }
 
 bool RefineOnInliers(const NormalisedProblem& p, const std::vector<int>& inliers, Isometry3* T) {
@@ -148,28 +156,33 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
         fresh = std::find(idx, idx + k, idx[k]) == idx + k;
       } while (!fresh);
     }
-    std::vector<cv::Point3d> obj{prob.points[idx[0]], prob.points[idx[1]], prob.points[idx[2]], prob.points[idx[3]]};
-    std::vector<cv::Point2d> img{prob.normalised[idx[0]], prob.normalised[idx[1]], prob.normalised[idx[2]],
-                                 prob.normalised[idx[3]]};
-    cv::Mat rvec, tvec;
-    bool ok = false;
-    try {
-      ok = cv::solvePnP(obj, img, cv::Matx33d::eye(), cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_AP3P);
-    } catch (const cv::Exception&) {
-      ok = false;  // degenerate sample (collinear points)
+    // The pose from the first three, chosen among P3P's solutions by the fourth.
+    Vec3 x[3], y[3];
+    for (int k = 0; k < 3; ++k) {
+      x[k] = Vec3(prob.points[idx[k]].x, prob.points[idx[k]].y, prob.points[idx[k]].z);
+      y[k] = Vec3(prob.normalised[idx[k]].x, prob.normalised[idx[k]].y, 1.0);
     }
-    if (!ok) continue;
-    const Isometry3 T = FromCv(rvec, tvec);
-    if (!T.matrix().allFinite()) continue;
-    std::vector<int> inl = Inliers(prob, T, options.max_reprojection_px);
-    if (inl.size() > best_inliers.size()) {
-      best_inliers = std::move(inl);
-      best = T;
-      report->prior_was_best = false;
-      // Samples come from the pool: its inlier ratio decides how many more are needed.
-      const auto in_pool = std::count_if(best_inliers.begin(), best_inliers.end(), [&](int i) { return i < pool; });
-      needed = RequiredIterations(options.confidence, double(in_pool) / pool, 4, options.max_iterations);
+    Isometry3 solutions[4];
+    const int num_solutions = p3p_internal::SolveP3P(x, y, solutions);
+    if (num_solutions == 0) continue;
+    int chosen = 0;
+    double chosen_error = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < num_solutions; ++k) {
+      const double e = SquaredErrorPx(prob, solutions[k], idx[3]);
+      if (e < chosen_error) {
+        chosen_error = e;
+        chosen = k;
+      }
     }
+    const Isometry3& T = solutions[chosen];
+    // Counted first: only a better hypothesis collects its inliers.
+    if (CountInliers(prob, T, options.max_reprojection_px) <= best_inliers.size()) continue;
+    best_inliers = Inliers(prob, T, options.max_reprojection_px);
+    best = T;
+    report->prior_was_best = false;
+    // Samples come from the pool: its inlier ratio decides how many more are needed.
+    const auto in_pool = std::count_if(best_inliers.begin(), best_inliers.end(), [&](int i) { return i < pool; });
+    needed = RequiredIterations(options.confidence, double(in_pool) / pool, 4, options.max_iterations);
   }
   report->iterations = it;
 

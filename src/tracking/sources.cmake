@@ -7,6 +7,7 @@ list(APPEND MMVO_SOURCES
   src/tracking/keyframe_selector.cc
   src/tracking/match_scorer.cc
   src/tracking/motion_model.cc
+  src/tracking/p3p.cc
   src/tracking/pnp_ransac.cc
   src/tracking/tracker.cc
   src/tracking/tracker_options.cc)

@@ -1,5 +1,6 @@
 # Tests of src/tracking (one binary per file).
 mmvo_add_test(tracking pnp_ransac_test.cc)
+mmvo_add_test(tracking p3p_test.cc)
 mmvo_add_test(tracking keyframe_selector_test.cc)
 mmvo_add_test(tracking motion_model_test.cc)
 mmvo_add_test(tracking cme_residuals_test.cc)
