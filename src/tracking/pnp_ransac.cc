@@ -1,10 +1,12 @@
 #include "mmvo/tracking/pnp_ransac.h"
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
+#include <opencv2/core.hpp>
+
+#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "mmvo/config/yaml_options.h"
@@ -39,25 +41,6 @@ struct NormalisedProblem {
   double focal_px = 1.0;
 };
 
-void ToCv(const Isometry3& T, cv::Mat* rvec, cv::Mat* tvec) {
-  cv::Mat R;
-  cv::eigen2cv(Mat3(T.linear()), R);
-  cv::Rodrigues(R, *rvec);
-  const Vec3 t = T.translation();
-  *tvec = (cv::Mat_<double>(3, 1) << t.x(), t.y(), t.z());
-}
-
-Isometry3 FromCv(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Mat3 Re;
-  cv::cv2eigen(R, Re);
-  Isometry3 T = Isometry3::Identity();
-  T.linear() = Re;
-  T.translation() = Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
-  return T;
-}
-
 // Squared reprojection error in pixels; infinity for points behind the camera.
 double SquaredErrorPx(const NormalisedProblem& p, const Isometry3& T, size_t i) {
   const Vec3 q = T * Vec3(p.points[i].x, p.points[i].y, p.points[i].z);
@@ -83,21 +66,71 @@ size_t CountInliers(const NormalisedProblem& p, const Isometry3& T, double thres
   return n;
 }
 
-bool RefineOnInliers(const NormalisedProblem& p, const std::vector<int>& inliers, Isometry3* T) {
+// Levenberg-Marquardt on the inliers' squared reprojection errors in the normalised image plane
+// (the cost of cv::solvePnPRefineLM; 20 iterations or a step below 1e-10 as its termination),
+// with the analytic Jacobian of a left perturbation T <- Exp(w, v) T.
+bool RefineOnInliers(const NormalisedProblem& p, const std::vector<int>& inliers, Isometry3* T_io) {
   if (inliers.size() < 4) return false;
-  std::vector<cv::Point3d> obj;
-  std::vector<cv::Point2d> img;
-  for (int i : inliers) {
-    obj.push_back(p.points[i]);
-    img.push_back(p.normalised[i]);
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  const auto cost = [&](const Isometry3& T) {
+    double c = 0.0;
+    for (const int i : inliers) {
+      const Vec3 q = T * Vec3(p.points[i].x, p.points[i].y, p.points[i].z);
+      if (q.z() <= 1e-9) return std::numeric_limits<double>::infinity();
+      const double dx = q.x() / q.z() - p.normalised[i].x, dy = q.y() / q.z() - p.normalised[i].y;
+      c += dx * dx + dy * dy;
+    }
+    return c;
+  };
+  Isometry3 T = *T_io;
+  double current = cost(T);
+  if (!std::isfinite(current)) return false;
+  double lambda = 1e-3;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    Mat6 H = Mat6::Zero();
+    Vec6 g = Vec6::Zero();
+    for (const int i : inliers) {
+      const Vec3 q = T * Vec3(p.points[i].x, p.points[i].y, p.points[i].z);
+      const double iz = 1.0 / q.z(), x = q.x() * iz, y = q.y() * iz;
+      const Eigen::Vector2d r(x - p.normalised[i].x, y - p.normalised[i].y);
+      // d(x, y)/dq, then dq/d(w, v) = [-[q]x  I].
+      Eigen::Matrix<double, 2, 3> dproj;
+      dproj << iz, 0.0, -x * iz, 0.0, iz, -y * iz;
+      Eigen::Matrix<double, 2, 6> J;
+      J.leftCols<3>() = -dproj * Skew(q);
+      J.rightCols<3>() = dproj;
+      H.noalias() += J.transpose() * J;
+      g.noalias() += J.transpose() * r;
+    }
+    bool stepped = false;
+    for (int attempt = 0; attempt < 10 && !stepped; ++attempt) {
+      Mat6 A = H;
+      A.diagonal() *= 1.0 + lambda;
+      const Vec6 delta = -A.ldlt().solve(g);
+      if (!delta.allFinite()) return false;
+      Isometry3 next = Isometry3::Identity();
+      const Mat3 dR = ExpSO3(delta.head<3>());
+      next.linear() = dR * T.linear();
+      next.translation() = dR * T.translation() + delta.tail<3>();
+      const double c = cost(next);
+      if (c < current) {
+        T = next;
+        current = c;
+        lambda = std::max(lambda * 0.1, 1e-12);
+        stepped = true;
+        if (delta.norm() < 1e-10) {
+          *T_io = T;
+          return T.matrix().allFinite();
+        }
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!stepped) break;  // no step lowers the cost: at the minimum (to round-off)
   }
-  cv::Mat rvec, tvec;
-  ToCv(*T, &rvec, &tvec);
-  cv::solvePnPRefineLM(obj, img, cv::Matx33d::eye(), cv::noArray(), rvec, tvec,
-                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 20, 1e-10));
-  const Isometry3 refined = FromCv(rvec, tvec);
-  if (!refined.matrix().allFinite()) return false;
-  *T = refined;
+  if (!T.matrix().allFinite()) return false;
+  *T_io = T;
   return true;
 }
 

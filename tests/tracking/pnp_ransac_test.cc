@@ -1,6 +1,8 @@
 #include "mmvo/tracking/pnp_ransac.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 
 #include <cstdio>
 #include <random>
@@ -71,6 +73,49 @@ TEST(PnpRansac, RecoversPoseWithHalfOutliers) {
   EXPECT_GE(true_inliers, 0.95 * total_inliers);
   EXPECT_LE(wrong, 3);  // a random outlier can land within 3 px by chance
   EXPECT_LT(report.inlier_rmse_px, 1.0);
+}
+
+// The refinement minimises the inliers' squared reprojection error: OpenCV's Levenberg-Marquardt
+// (cv::solvePnPRefineLM, the same cost), started at the result on the same inliers, finds no
+// lower cost and stays put.
+TEST(PnpRansac, RefinedPoseIsTheLeastSquaresPoseOfItsInliers) {
+  const PinholeCamera cam(Fr1Like());
+  const Problem p = MakeProblem(cam, 300, 0.3, 0.7, 21);
+  PnpRansacOptions o;
+  o.refine_iterations = 1;
+  Isometry3 T;
+  PnpReport report;
+  ASSERT_TRUE(EstimatePosePnpRansac(o, p.points, p.pixels, cam, Isometry3::Identity(), &T, &report)) << report.failure;
+  std::vector<cv::Point3d> obj;
+  std::vector<cv::Point2d> img;
+  for (const int i : report.inliers) {
+    obj.emplace_back(p.points[i].x(), p.points[i].y(), p.points[i].z());
+    const Vec2 u = cam.Undistort(p.pixels[i]);
+    img.emplace_back((u.x() - cam.options().cx) / cam.options().fx, (u.y() - cam.options().cy) / cam.options().fy);
+  }
+  const auto cost = [&](const Isometry3& pose) {
+    double c = 0.0;
+    for (size_t k = 0; k < obj.size(); ++k) {
+      const Vec3 q = pose * Vec3(obj[k].x, obj[k].y, obj[k].z);
+      c += std::pow(q.x() / q.z() - img[k].x, 2) + std::pow(q.y() / q.z() - img[k].y, 2);
+    }
+    return c;
+  };
+  cv::Mat R, rvec, tvec;
+  cv::eigen2cv(Mat3(T.linear()), R);
+  cv::Rodrigues(R, rvec);
+  tvec = (cv::Mat_<double>(3, 1) << T.translation().x(), T.translation().y(), T.translation().z());
+  cv::solvePnPRefineLM(obj, img, cv::Matx33d::eye(), cv::noArray(), rvec, tvec,
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-12));
+  cv::Rodrigues(rvec, R);
+  Mat3 Re;
+  cv::cv2eigen(R, Re);
+  Isometry3 T_cv = Isometry3::Identity();
+  T_cv.linear() = Re;
+  T_cv.translation() = Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  EXPECT_LE(cost(T), cost(T_cv) * (1.0 + 1e-9));
+  EXPECT_LT((T.inverse() * T_cv).translation().norm(), 1e-7);
+  EXPECT_LT(RotationAngle(T.inverse() * T_cv), 1e-7);
 }
 
 TEST(PnpRansac, DeterministicForASeed) {
