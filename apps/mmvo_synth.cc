@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/timing.h"
+#include "mmvo/pipeline/progress.h"
 #include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
 #ifdef MMVO_HAVE_ROS
@@ -192,12 +194,8 @@ int main(int argc, char** argv) {
   try {
     mmvo::SyntheticSequence sequence(options);
     const mmvo::Stopwatch watch;
-    auto progress = [&](int done, int total) {
-      if (args.quiet || (done % 10 != 0 && done != total)) return;
-      std::fprintf(stderr, "\rmmvo_synth: frame %d/%d (%.0f ms/frame)", done, total,
-                   watch.ElapsedMs() / done);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
+    mmvo::ProgressReporter progress_line("mmvo_synth", options.frames, stderr, !args.quiet);
+    auto progress = [&](int done, int) { progress_line.Update(done); };
     if (args.layout == "rosbag") {
 #ifdef MMVO_HAVE_ROS
       const mmvo_ros::BagWriteOptions bag_options;
@@ -206,6 +204,7 @@ int main(int argc, char** argv) {
     } else {
       mmvo::WriteSequence(args.layout, sequence, args.out, {}, progress);
     }
+    progress_line.Finish();
     if (!args.quiet) {
       std::fprintf(stderr, "mmvo_synth: wrote %d frames (%s, %s) to %s in %.1f s\n", options.frames,
                    args.layout.c_str(), options.trajectory.type.c_str(), args.out.c_str(),

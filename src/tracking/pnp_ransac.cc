@@ -1,7 +1,5 @@
 #include "mmvo/tracking/pnp_ransac.h"
 
-#include <opencv2/core.hpp>
-
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -11,6 +9,7 @@
 
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
+#include "tracking/cme_residuals.h"
 #include "tracking/p3p.h"
 
 namespace mmvo {
@@ -36,17 +35,17 @@ namespace {
 // Correspondences in the normalised image plane of the target camera; errors are scaled back to
 // pixels with the mean focal length, which is exact for the threshold test up to distortion.
 struct NormalisedProblem {
-  std::vector<cv::Point3d> points;
-  std::vector<cv::Point2d> normalised;
+  const std::vector<Vec3>& points;  // the source points, as given
+  std::vector<Vec2> normalised;
   double focal_px = 1.0;
 };
 
 // Squared reprojection error in pixels; infinity for points behind the camera.
 double SquaredErrorPx(const NormalisedProblem& p, const Isometry3& T, size_t i) {
-  const Vec3 q = T * Vec3(p.points[i].x, p.points[i].y, p.points[i].z);
+  const Vec3 q = T * p.points[i];
   if (q.z() <= 1e-6) return std::numeric_limits<double>::infinity();
-  const double dx = q.x() / q.z() - p.normalised[i].x;
-  const double dy = q.y() / q.z() - p.normalised[i].y;
+  const double dx = q.x() / q.z() - p.normalised[i].x();
+  const double dy = q.y() / q.z() - p.normalised[i].y();
   return (dx * dx + dy * dy) * p.focal_px * p.focal_px;
 }
 
@@ -76,9 +75,9 @@ bool RefineOnInliers(const NormalisedProblem& p, const std::vector<int>& inliers
   const auto cost = [&](const Isometry3& T) {
     double c = 0.0;
     for (const int i : inliers) {
-      const Vec3 q = T * Vec3(p.points[i].x, p.points[i].y, p.points[i].z);
+      const Vec3 q = T * p.points[i];
       if (q.z() <= 1e-9) return std::numeric_limits<double>::infinity();
-      const double dx = q.x() / q.z() - p.normalised[i].x, dy = q.y() / q.z() - p.normalised[i].y;
+      const double dx = q.x() / q.z() - p.normalised[i].x(), dy = q.y() / q.z() - p.normalised[i].y();
       c += dx * dx + dy * dy;
     }
     return c;
@@ -91,9 +90,9 @@ bool RefineOnInliers(const NormalisedProblem& p, const std::vector<int>& inliers
     Mat6 H = Mat6::Zero();
     Vec6 g = Vec6::Zero();
     for (const int i : inliers) {
-      const Vec3 q = T * Vec3(p.points[i].x, p.points[i].y, p.points[i].z);
+      const Vec3 q = T * p.points[i];
       const double iz = 1.0 / q.z(), x = q.x() * iz, y = q.y() * iz;
-      const Eigen::Vector2d r(x - p.normalised[i].x, y - p.normalised[i].y);
+      const Eigen::Vector2d r(x - p.normalised[i].x(), y - p.normalised[i].y());
       // d(x, y)/dq, then dq/d(w, v) = [-[q]x  I].
       Eigen::Matrix<double, 2, 3> dproj;
       dproj << iz, 0.0, -x * iz, 0.0, iz, -y * iz;
@@ -158,15 +157,9 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
     return false;
   }
 
-  NormalisedProblem prob;
-  prob.focal_px = 0.5 * (camera.options().fx + camera.options().fy);
-  const auto& o = camera.options();
-  for (int i = 0; i < n; ++i) {
-    const Vec2 u = camera.Undistort(pixels_target[i]);
-    const double yn = (u.y() - o.cy) / o.fy;
-    prob.normalised.emplace_back((u.x() - o.cx - o.skew * yn) / o.fx, yn);
-    prob.points.emplace_back(points_source[i].x(), points_source[i].y(), points_source[i].z());
-  }
+  NormalisedProblem prob{points_source, {}, 0.5 * (camera.options().fx + camera.options().fy)};
+  prob.normalised.reserve(n);
+  for (const Vec2& px : pixels_target) prob.normalised.push_back(cme_internal::Normalise(camera, px));
 
   Isometry3 best = T_target_source_prior;
   std::vector<int> best_inliers;
@@ -192,8 +185,8 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
     // The pose from the first three, chosen among P3P's solutions by the fourth.
     Vec3 x[3], y[3];
     for (int k = 0; k < 3; ++k) {
-      x[k] = Vec3(prob.points[idx[k]].x, prob.points[idx[k]].y, prob.points[idx[k]].z);
-      y[k] = Vec3(prob.normalised[idx[k]].x, prob.normalised[idx[k]].y, 1.0);
+      x[k] = prob.points[idx[k]];
+      y[k] = prob.normalised[idx[k]].homogeneous();
     }
     Isometry3 solutions[4];
     const int num_solutions = p3p_internal::SolveP3P(x, y, solutions);

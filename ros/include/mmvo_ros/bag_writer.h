@@ -29,12 +29,12 @@ struct BagWriteOptions {
 // The layout defaults of a bag: 30 Hz, millimetre depth (what a RealSense records).
 void ApplyRosbagDefaults(mmvo::SyntheticOptions* options);
 
-// Renders every frame and writes the bag to `path` (replaced if it exists). Throws mmvo::IoError
-// naming the file when it cannot be written.
 // Whether `path` can take a bag: a name ending in .bag, not a folder, not an existing file unless
 // `replace`. Throws mmvo::InvalidInput naming it otherwise.
 void CheckBagPath(const std::string& path, bool replace);
 
+// Renders every frame and writes the bag to `path` (replaced if it exists). Throws mmvo::IoError
+// naming the file when it cannot be written.
 void WriteRosbag(mmvo::SyntheticSequence& sequence, const std::string& path, const BagWriteOptions& options = {},
                  const mmvo::WriteProgress& progress = {});
 
