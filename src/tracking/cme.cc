@@ -172,24 +172,44 @@ double Cost(const Problem& p, const Isometry3& T, Loss loss, double k) {
   return cost;
 }
 
-// Weighted normal equations at T with the IRLS weights of T.
-void Normal(const Problem& p, const Isometry3& T, Loss loss, double k, Mat6* H, Vec6* g) {
-  H->setZero();
-  g->setZero();
+// Everything one pass over the blocks at T gives: the robust cost, the normal equations with the
+// IRLS weights of T, and the weighted residual sum of squares the covariance is scaled by.
+struct Evaluation {
+  double cost = 0.0;
+  Mat6 H = Mat6::Zero();
+  Vec6 g = Vec6::Zero();
+  double weighted_ss = 0.0;  // sum of w_i e_i² over the valid blocks [px²]
+  int rows = 0;              // residual rows of the valid blocks
+};
+
+// One pass at T: LM needs the cost of a candidate and, once it is accepted, its normal equations;
+// computing both together (instead of a cost pass, then a Jacobian pass over the same blocks) does
+// one pass per LM step instead of two, at the price of Jacobians for rejected candidates, and leaves
+// Summarise() nothing to recompute. Same values as the separate passes (same block order).
+void Evaluate(const Problem& p, const Isometry3& T, Loss loss, double k, Evaluation* out) {
+  Evaluation& e = *out;
+  e = Evaluation{};
   ForEachBlock(p, T, true, [&](const Block& b, double w) {
-    if (!b.valid) return;
-    const double e = b.r.head(b.dim).norm();
-    const double wi = w * (b.robust ? IrlsWeight(loss, k, e) : 1.0);
+    if (!b.valid) {
+      e.cost += w * (b.robust ? Rho(loss, k, kInvalidErrorPx * kInvalidErrorPx) : kInvalidErrorPx * kInvalidErrorPx);
+      return;
+    }
+    const double s = b.r.head(b.dim).squaredNorm();
+    e.cost += w * (b.robust ? Rho(loss, k, s) : s);
+    const double norm = b.r.head(b.dim).norm();
+    const double wi = w * (b.robust ? IrlsWeight(loss, k, norm) : 1.0);
     // Fixed-size products for the two block sizes (a runtime-sized J goes through Eigen's general
     // matrix product: measured 5 % of a full_map replay).
     if (b.dim == 2) {
-      H->noalias() += wi * b.J.transpose() * b.J;
-      g->noalias() += wi * b.J.transpose() * b.r;
+      e.H.noalias() += wi * b.J.transpose() * b.J;
+      e.g.noalias() += wi * b.J.transpose() * b.r;
     } else {
       const Vec6 j = b.J.row(0).transpose();
-      H->noalias() += (wi * j) * j.transpose();
-      g->noalias() += (wi * b.r(0)) * j;
+      e.H.noalias() += (wi * j) * j.transpose();
+      e.g.noalias() += (wi * b.r(0)) * j;
     }
+    e.weighted_ss += wi * norm * norm;
+    e.rows += b.dim;
   });
 }
 
@@ -202,34 +222,33 @@ struct PassResult {
 
 // Levenberg–Marquardt with IRLS weights recomputed at every accepted estimate. A step is accepted
 // only when it lowers the robust cost, so the iteration is monotone in the cost it reports.
-PassResult RunPass(const Problem& p, const CmeOptions& o, Loss loss, double k, Isometry3* T) {
+// `at_T` receives the evaluation at the final estimate.
+PassResult RunPass(const Problem& p, const CmeOptions& o, Loss loss, double k, Isometry3* T, Evaluation* at_T) {
   PassResult res;
-  double cost = Cost(p, *T, loss, k);
-  res.initial_cost = cost;
+  Evaluation current, candidate_eval;
+  Evaluate(p, *T, loss, k, &current);
+  res.initial_cost = current.cost;
   double lambda = o.initial_lambda;
-  Mat6 H;
-  Vec6 g;
-  Normal(p, *T, loss, k, &H, &g);
   while (res.iterations < o.max_iterations) {
     ++res.iterations;
+    const Mat6& H = current.H;
     Mat6 A = H;
     // Damping relative to the diagonal, with a floor so that an unobserved direction stays solvable.
     const double floor = 1e-12 * std::max(1.0, H.diagonal().maxCoeff());
     for (int d = 0; d < 6; ++d) A(d, d) += lambda * std::max(H(d, d), floor) + floor;
-    const Vec6 xi = A.ldlt().solve(-g);
+    const Vec6 xi = A.ldlt().solve(-current.g);
     if (!xi.allFinite()) break;
     const Isometry3 candidate = cme_internal::Retract(xi, *T);
-    const double new_cost = Cost(p, candidate, loss, k);
-    if (new_cost < cost) {
-      const double decrease = (cost - new_cost) / std::max(cost, 1e-300);
+    Evaluate(p, candidate, loss, k, &candidate_eval);
+    if (candidate_eval.cost < current.cost) {
+      const double decrease = (current.cost - candidate_eval.cost) / std::max(current.cost, 1e-300);
       *T = candidate;
-      cost = new_cost;
+      std::swap(current, candidate_eval);
       lambda = std::max(lambda / 3.0, 1e-12);
       if (xi.norm() < o.min_step_norm || decrease < o.min_relative_decrease) {
         res.converged = true;
         break;
       }
-      Normal(p, *T, loss, k, &H, &g);
     } else {
       if (xi.norm() < o.min_step_norm) {  // no better point within numerical reach
         res.converged = true;
@@ -239,13 +258,14 @@ PassResult RunPass(const Problem& p, const CmeOptions& o, Loss loss, double k, I
       if (lambda > 1e12) break;
     }
   }
-  res.final_cost = cost;
+  res.final_cost = current.cost;
+  *at_T = current;
   return res;
 }
 
-// Fills statistics, inlier lists and the covariance of the report at T. Returns false when JᵀWJ
-// is singular (the pose is not determined by the data).
-bool Summarise(const Problem& p, const CmeOptions& o, Loss loss, double k, const Isometry3& T, CmeReport* r) {
+// Fills statistics, inlier lists and the covariance of the report at T (`at_T`: the evaluation at
+// T). Returns false when JᵀWJ is singular (the pose is not determined by the data).
+bool Summarise(const Problem& p, const CmeOptions& o, const Isometry3& T, const Evaluation& at_T, CmeReport* r) {
   double sp = 0.0, sl = 0.0;
   int rows_p = 0, rows_l = 0;
   r->inlier_points.clear();
@@ -272,18 +292,8 @@ bool Summarise(const Problem& p, const CmeOptions& o, Loss loss, double k, const
   r->line_rmse_px = rows_l > 0 ? std::sqrt(sl / rows_l) : 0.0;
 
   // sigma² from the IRLS-weighted residuals; H in px² per (m, rad)², so Sigma in (m, rad)².
-  Mat6 H;
-  Vec6 g;
-  Normal(p, T, loss, k, &H, &g);
-  double wss = 0.0;
-  int rows = 0;
-  ForEachBlock(p, T, false, [&](const Block& b, double w) {
-    if (!b.valid) return;
-    const double e = b.r.head(b.dim).norm();
-    wss += w * (b.robust ? IrlsWeight(loss, k, e) : 1.0) * e * e;
-    rows += b.dim;
-  });
-  const double sigma2 = rows > 6 ? wss / (rows - 6) : 0.0;
+  const Mat6& H = at_T.H;
+  const double sigma2 = at_T.rows > 6 ? at_T.weighted_ss / (at_T.rows - 6) : 0.0;
   Eigen::SelfAdjointEigenSolver<Mat6> eig(H);
   if (eig.info() == Eigen::Success && eig.eigenvalues()(0) > 1e-9 * std::max(1.0, eig.eigenvalues()(5))) {
     r->covariance = sigma2 * H.inverse();
@@ -306,13 +316,13 @@ bool EnoughData(const Problem& p, const CmeOptions& o, CmeReport* r) {
 }
 
 // Final checks shared by both arrangements; on success stores the pose.
-bool Finish(const Problem& p, const CmeOptions& o, Loss loss, double k, const Isometry3& T,
+bool Finish(const Problem& p, const CmeOptions& o, const Isometry3& T, const Evaluation& at_T,
             Isometry3* out, CmeReport* r) {
   if (!T.matrix().allFinite()) {
     r->failure = "refinement diverged (non-finite pose)";
     return false;
   }
-  const bool determined = Summarise(p, o, loss, k, T, r);
+  const bool determined = Summarise(p, o, T, at_T, r);
   if (r->num_inlier_points < o.min_points && r->num_inlier_lines < o.min_lines) {
     r->failure = "too few inliers after refinement: " + std::to_string(r->num_inlier_points) +
                  " points, " + std::to_string(r->num_inlier_lines) + " lines";
@@ -338,12 +348,13 @@ bool RefinePoseCme(const CmeOptions& options, const CmeInput& input, const Pinho
   const Problem p = Prepare(options, input, camera);
   if (!EnoughData(p, options, report)) return false;
   Isometry3 T = *T_target_source;
-  const PassResult pass = RunPass(p, options, loss, k, &T);
+  Evaluation at_T;
+  const PassResult pass = RunPass(p, options, loss, k, &T, &at_T);
   report->iterations = pass.iterations;
   report->converged = pass.converged;
   report->initial_cost = pass.initial_cost;
   report->final_cost = pass.final_cost;
-  return Finish(p, options, loss, k, T, T_target_source, report);
+  return Finish(p, options, T, at_T, T_target_source, report);
 }
 
 namespace {
@@ -364,7 +375,8 @@ bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCame
     r->started_from_prior = false;
   }
   const Isometry3 T_start = T;
-  const PassResult wide = RunPass(p, o, loss, k_wide, &T);
+  Evaluation at_T;
+  const PassResult wide = RunPass(p, o, loss, k_wide, &T, &at_T);
   for (size_t i = 0; i < p.points.size(); ++i) {
     const Block b = PointBlockAt(p, i, T, false);
     p.point_active[i] = b.valid && b.r.norm() <= o.gate_px;
@@ -380,13 +392,13 @@ bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCame
   }
   // Over the gated set and the final loss, so that it compares with final_cost.
   r->initial_cost = Cost(p, T_start, loss, k);
-  const PassResult fine = RunPass(p, o, loss, k, &T);
+  const PassResult fine = RunPass(p, o, loss, k, &T, &at_T);
   r->iterations = wide.iterations + fine.iterations;
   r->converged = fine.converged;
   r->final_cost = fine.final_cost;
   r->num_points = gated.num_points;
   r->num_lines = gated.num_lines;
-  return Finish(p, o, loss, k, T, out, r);
+  return Finish(p, o, T, at_T, out, r);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/features2d.hpp>
+#include <map>
 #include <set>
 
 #include "features/synthetic_views.h"
@@ -236,6 +237,58 @@ TEST(BruteForceMatcher, AgreesWithOpenCvKnn) {
   }
   ASSERT_EQ(ours.size(), expected);
   for (const auto& m : ours) EXPECT_EQ(m.distance, best.at(m.target));
+}
+
+// The exact search has a path for 32-byte rows (two targets per pass) and one for any width; both
+// must give the nearest source and a match exactly when it is strictly nearer than the second,
+// whatever the parity of the target count. Near copies and exact ties are mixed in.
+TEST(BruteForceMatcher, EveryRowWidthAndTargetCountGivesTheExactNearest) {
+  MatcherOptions o;
+  o.ratio = 1.0;
+  o.max_distance = 1 << 20;
+  o.unique_source = false;
+  for (const int width : {32, 8, 16, 20, 33, 64}) {
+    for (const int targets : {1, 2, 7, 8}) {
+      for (const int sources : {2, 3, 9}) {
+        cv::Mat source(sources, width, CV_8UC1), target(targets, width, CV_8UC1);
+        cv::RNG rng(static_cast<uint64_t>(1000 * width + 10 * targets + sources));
+        rng.fill(source, cv::RNG::UNIFORM, 0, 256);
+        rng.fill(target, cv::RNG::UNIFORM, 0, 256);
+        for (int t = 0; t < targets; t += 2) {  // a near copy of some source
+          source.row(t % sources).copyTo(target.row(t));
+          target.at<uint8_t>(t, width - 1) ^= 0x5;
+        }
+        if (targets > 1) source.row(0).copyTo(source.row(1)), source.row(0).copyTo(target.row(1));  // a tie
+        auto matcher = CreateMatcher(o);
+        matcher->SetSource(source);
+        std::map<int, FeatureMatch> got;
+        for (const FeatureMatch& m : matcher->Match(target)) got[m.target] = m;
+        for (int t = 0; t < targets; ++t) {
+          int best = -1;
+          double d1 = 1e9, d2 = 1e9;
+          for (int s = 0; s < sources; ++s) {
+            const double d = cv::norm(target.row(t), source.row(s), cv::NORM_HAMMING);
+            if (d < d1) {
+              d2 = d1;
+              d1 = d;
+              best = s;
+            } else if (d < d2) {
+              d2 = d;
+            }
+          }
+          const std::string where = "width " + std::to_string(width) + ", " + std::to_string(targets) +
+                                    " targets, " + std::to_string(sources) + " sources, target " + std::to_string(t);
+          if (d1 < d2) {
+            ASSERT_TRUE(got.count(t)) << where;
+            EXPECT_EQ(got[t].source, best) << where;
+            EXPECT_EQ(got[t].distance, static_cast<float>(d1)) << where;
+          } else {
+            EXPECT_FALSE(got.count(t)) << where << ": a tie is no match";
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(FlannLshMatcher, SameSeedSameMatches) {
