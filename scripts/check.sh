@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sanitizers and fuzzing: ./scripts/check.sh [--fuzz-seconds N] [--fuzz-runs R] [--fuzz-jobs J] [--fuzz-only A,B]
-#                                            [--quick | --ci | --fuzz-only-run] [--soak FRAMES [--soak-sequence DIR]]
-#                                            [--skip-tsan]
+#                                            [--quick | --ci | --fuzz-only-run] [--soak FRAMES [--soak-sequence DIR]
+#                                            [--soak-set KEY=VALUE]...] [--skip-tsan]
 #   build-asan/  clang, AddressSanitizer + UndefinedBehaviorSanitizer, and the libFuzzer targets:
 #                the whole ctest suite runs under ASan/UBSan (--quick: without the `dataset`,
 #                `long` and `benchmark` labels), then every fuzz target for N seconds (default 60),
@@ -17,6 +17,9 @@
 #   --soak FRAMES  also tracks FRAMES synthetic frames with mmvo_bench under ASan (leaks, RSS); with
 #                --soak-sequence DIR, FRAMES frames of a recorded sequence played again and again
 #                (mmvo_bench --loops: no rendering, which under ASan costs more than tracking).
+#   --soak-set KEY=VALUE  a configuration override for the soak (mmvo_bench --set), e.g.
+#                tracker.map.ba.enabled=false: under ASan the window bundle adjustment makes the
+#                default configuration ~1 frame a second, too slow for 20,000 frames.
 # Prints `fuzz NAME: E execs, C crashes` per target and exits non-zero on any finding. Findings are
 # kept in build-asan/fuzz-findings/<target>/; copy one into tests/fuzz/regressions/<target>/ with its
 # fix so that the normal suite replays it.
@@ -32,6 +35,7 @@ quick=0
 ci=0
 soak_frames=0
 soak_sequence=""
+soak_set=()
 tsan=1
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -44,8 +48,9 @@ while [ $# -gt 0 ]; do
     --ci) ci=1; tsan=0; shift ;;
     --soak) soak_frames="${2:?--soak needs a frame count}"; shift 2 ;;
     --soak-sequence) soak_sequence="${2:?--soak-sequence needs a folder}"; shift 2 ;;
+    --soak-set) soak_set+=(--set "${2:?--soak-set needs KEY=VALUE}"); shift 2 ;;
     --skip-tsan) tsan=0; shift ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) mmvo_log "check.sh: unknown option '$1' (see --help)"; exit 2 ;;
   esac
 done
@@ -56,6 +61,9 @@ done
 if [ -n "$soak_sequence" ]; then
   [ -d "$soak_sequence" ] || { mmvo_log "check.sh: --soak-sequence: no folder '$soak_sequence'"; exit 2; }
   [ "$soak_frames" -gt 0 ] || { mmvo_log "check.sh: --soak-sequence needs --soak FRAMES"; exit 2; }
+fi
+if [ ${#soak_set[@]} -gt 0 ] && [ "$soak_frames" -eq 0 ]; then
+  mmvo_log "check.sh: --soak-set needs --soak FRAMES"; exit 2
 fi
 
 # clang 14 is Debian 12's default clang; libclang-rt-14-dev holds its sanitizer and libFuzzer runtimes.
@@ -231,10 +239,23 @@ if [ "$soak_frames" -gt 0 ]; then
     [ "$n" -gt 0 ] || { mmvo_log "check.sh: --soak-sequence: no frames found in $soak_sequence"; exit 2; }
     soak_input=("$soak_sequence" --loops $(( (soak_frames + n - 1) / n )) --frames "$soak_frames" --warmup 0)
   fi
-  mmvo_log "soak: $soak_frames frames (${soak_input[*]}) under ASan (LeakSanitizer at exit)"
-  if ! "$asan_dir/apps/mmvo_bench" "${soak_input[@]}" --rss-every 500 --no-progress \
-      --json "$asan_dir/soak.json"; then
-    mmvo_log "soak: mmvo_bench failed under ASan"; failed=1
+  mmvo_log "soak: $soak_frames frames (${soak_input[*]} ${soak_set[*]}) under ASan (LeakSanitizer at exit)"
+  set +e
+  "$asan_dir/apps/mmvo_bench" "${soak_input[@]}" "${soak_set[@]}" --rss-every 500 --no-progress \
+    --json "$asan_dir/soak.json" | tee "$asan_dir/soak.txt"
+  code=${PIPESTATUS[0]}
+  set -e
+  if [ "$code" -ne 0 ]; then
+    mmvo_log "soak: mmvo_bench failed under ASan (exit $code; a LeakSanitizer report ends it so)"; failed=1
+  else
+    # Flat RSS: the last sample within 10 % + 32 MiB of the first one at or after frame 1,000 (the
+    # map's window is full by then; ASan's quarantine and shadow move RSS by tens of MiB).
+    if ! awk '/^memory after/ { f = $3 + 0; line = $0; sub(/.*RSS +/, "", line); r = line + 0; if (f >= 1000 && ref == "") { ref = r; rf = f } last = r; lf = f }
+              END { if (ref == "") { print "soak: no RSS sample at or after frame 1000"; exit 1 }
+                    printf "soak: RSS %.1f MiB after %d frames, %.1f MiB after %d\n", ref, rf, last, lf
+                    exit !(last <= 1.10 * ref + 32) }' "$asan_dir/soak.txt"; then
+      mmvo_log "soak: RSS not flat (see the samples above)"; failed=1
+    fi
   fi
 fi
 
