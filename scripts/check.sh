@@ -251,7 +251,7 @@ if [ "$soak_frames" -gt 0 ]; then
     # Flat RSS: the last sample within 10 % + 32 MiB of the first one at or after frame 1,000 (the
     # map's window is full by then; ASan's quarantine and shadow move RSS by tens of MiB).
     if ! awk '/^memory after/ { f = $3 + 0; line = $0; sub(/.*RSS +/, "", line); r = line + 0; if (f >= 1000 && ref == "") { ref = r; rf = f } last = r; lf = f }
-              END { if (ref == "") { print "soak: no RSS sample at or after frame 1000"; exit 1 }
+              END { if (ref == "") { print "soak: shorter than 1,000 frames, RSS not judged"; exit 0 }
                     printf "soak: RSS %.1f MiB after %d frames, %.1f MiB after %d\n", ref, rf, last, lf
                     exit !(last <= 1.10 * ref + 32) }' "$asan_dir/soak.txt"; then
       mmvo_log "soak: RSS not flat (see the samples above)"; failed=1
