@@ -1,6 +1,6 @@
 // Exact 2-nearest-neighbour search by Hamming distance. A plain popcount loop: on 500 x 500 rBRIEF
-// descriptors it measured ~0.5 ms against ~2.3 ms for cv::BFMatcher::knnMatch(k=2), provided the
-// CPU's popcnt instruction is used. The build targets baseline x86-64 (no -mpopcnt), so the loop
+// descriptors it measured ~0.5 ms against ~2.3 ms for cv::BFMatcher::knnMatch(k=2), and ~0.3 ms with
+// the 32-byte path below, provided the CPU's popcnt instruction is used. The build targets baseline x86-64 (no -mpopcnt), so the loop
 // is compiled twice and the popcnt variant chosen at run time.
 #include <cstdint>
 #include <cstring>
@@ -55,6 +55,12 @@ __attribute__((always_inline)) inline void SearchRowsAnyWidth(const cv::Mat& sou
   }
 }
 
+// Hamming distance of two 32-byte rows held as four words.
+__attribute__((always_inline)) inline int Hamming256(const uint64_t* a, const uint64_t* x) {
+  return __builtin_popcountll(a[0] ^ x[0]) + __builtin_popcountll(a[1] ^ x[1]) +
+         __builtin_popcountll(a[2] ^ x[2]) + __builtin_popcountll(a[3] ^ x[3]);
+}
+
 // 32-byte rows (rBRIEF, LBD), two targets per pass over the sources: the targets' words stay in
 // registers and each source row is loaded once for both. Measured on 500 x 500 rows: ~0.30 ms
 // against ~0.48 ms for the any-width loop (whose runtime word count keeps it from unrolling).
@@ -73,12 +79,8 @@ __attribute__((always_inline)) inline void SearchRows32(const cv::Mat& source, c
     for (int s = 0; s < source.rows; ++s) {
       uint64_t x[4];
       load(source.ptr<uint8_t>(s), x);
-      const int da = __builtin_popcountll(a[0] ^ x[0]) + __builtin_popcountll(a[1] ^ x[1]) +
-                     __builtin_popcountll(a[2] ^ x[2]) + __builtin_popcountll(a[3] ^ x[3]);
-      const int db = __builtin_popcountll(b[0] ^ x[0]) + __builtin_popcountll(b[1] ^ x[1]) +
-                     __builtin_popcountll(b[2] ^ x[2]) + __builtin_popcountll(b[3] ^ x[3]);
-      ba.Add(da, s);
-      bb.Add(db, s);
+      ba.Add(Hamming256(a, x), s);
+      bb.Add(Hamming256(b, x), s);
     }
     ba.Store(source.rows, &(*out)[t]);
     bb.Store(source.rows, &(*out)[t + 1]);
@@ -90,9 +92,7 @@ __attribute__((always_inline)) inline void SearchRows32(const cv::Mat& source, c
     for (int s = 0; s < source.rows; ++s) {
       uint64_t x[4];
       load(source.ptr<uint8_t>(s), x);
-      ba.Add(__builtin_popcountll(a[0] ^ x[0]) + __builtin_popcountll(a[1] ^ x[1]) +
-                 __builtin_popcountll(a[2] ^ x[2]) + __builtin_popcountll(a[3] ^ x[3]),
-             s);
+      ba.Add(Hamming256(a, x), s);
     }
     ba.Store(source.rows, &(*out)[t]);
   }
