@@ -20,6 +20,7 @@
 #include "cli.h"
 #include "looped_sequence.h"
 #include "sequence_opener.h"
+#include "stop_signal.h"
 
 namespace {
 
@@ -33,7 +34,9 @@ constexpr const char* kUsage =
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
     "  --topics        a rosbag's topics, as in mmvo_replay\n"
     "  --loops K       play the sequence K times in a row (stamps shifted; long runs without rendering)\n"
-    "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n";
+    "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n"
+    "  SIGINT / SIGTERM stop at the next frame: the figures so far are printed and written (\"interrupted\": true),\n"
+    "  exit status 128 + the signal; a second signal ends it at once\n";
 
 }  // namespace
 
@@ -110,10 +113,19 @@ int main(int argc, char** argv) {
     // Opened before the run: a path that cannot be written fails now, not after it.
     std::optional<mmvo::TextFileOutput> json_out;
     if (!json.empty()) json_out.emplace(json);
+    // SIGINT / SIGTERM: stop at a frame boundary and report what was measured (a soak stopped
+    // early still gets its JSON and, under ASan, LeakSanitizer's check at exit).
+    options.stop = &mmvo_cli::StopFlag();
+    mmvo_cli::InstallStopSignalHandlers();
     mmvo::BenchmarkResult result = mmvo::RunBenchmark(*reader, tracker, options);
     result.config = pipeline.name;
     std::cout << mmvo::BenchmarkText(result);
     if (json_out) json_out->Write(mmvo::BenchmarkJson(result));
+    if (result.interrupted) {
+      std::cerr << "mmvo_bench: interrupted by signal " << mmvo_cli::StopSignal() << " after " << result.frames
+                << " measured frames\n";
+      return 128 + mmvo_cli::StopSignal();
+    }
     return 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_bench: error: " << e.what() << "\n";

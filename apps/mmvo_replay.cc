@@ -12,37 +12,13 @@
 
 #include "cli.h"
 #include "sequence_opener.h"
+#include "stop_signal.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/pipeline/session.h"
 
 namespace {
-
-// SIGINT / SIGTERM: the replay stops at the next frame boundary and completes its outputs; a
-// second signal ends the process at once (the default action).
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_signal = 0;
-static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from a signal handler");
-
-extern "C" void OnSignal(int sig) {
-  if (g_stop.load()) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-    return;
-  }
-  g_signal = sig;
-  g_stop.store(true);
-}
-
-void InstallSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 constexpr const char* kUsage =
     "usage: mmvo_replay SEQUENCE_DIR|RECORDING.bag [--config NAME|FILE] [--set KEY=VALUE]... [--camera FILE|NAME]\n"
@@ -105,16 +81,16 @@ int main(int argc, char** argv) {
     for (const std::string& o : args.overrides) config_name += " --set " + o;
     mmvo::ReplayOptions options = args.ToReplayOptions(config.dataset.on_corrupt_frame == "stop", config_name);
     options.keyframes_path = args.keyframes;
-    options.stop = &g_stop;
-    InstallSignalHandlers();
+    options.stop = &mmvo_cli::StopFlag();  // SIGINT / SIGTERM: stop at a frame boundary, outputs complete
+    mmvo_cli::InstallStopSignalHandlers();
     const mmvo::ReplaySummary summary = mmvo::RunReplay(*session.reader, tracker, options);
     std::cout << mmvo::ReplaySummaryText(summary);
     args.PrintOutputs();
     if (!args.keyframes.empty()) std::cout << "keyframes: " << args.keyframes << "\n";
     if (summary.interrupted) {
-      std::cerr << "mmvo_replay: interrupted by signal " << static_cast<int>(g_signal) << " after " << summary.frames
+      std::cerr << "mmvo_replay: interrupted by signal " << mmvo_cli::StopSignal() << " after " << summary.frames
                 << " frames; the outputs hold them\n";
-      return 128 + static_cast<int>(g_signal);
+      return 128 + mmvo_cli::StopSignal();
     }
     return 0;
   } catch (const mmvo::Error& e) {

@@ -66,6 +66,10 @@ BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const Ben
   ImuFeed imu(reader.Imu());
   int done = 0;
   while (done < total) {
+    if (options.stop != nullptr && options.stop->load()) {
+      result.interrupted = true;
+      break;
+    }
     const ReadResult read = reader.Next(&frame);
     if (read.status == ReadStatus::kEnd) break;
     if (read.status == ReadStatus::kCorrupt) continue;
@@ -91,6 +95,7 @@ std::string BenchmarkJson(const BenchmarkResult& b) {
   j["config"] = b.config;
   j["frames"] = b.frames;
   j["wall_s"] = b.wall_s;
+  j["interrupted"] = b.interrupted;
   j["stages"] = StagesJson(b.timings);
   Json features = Json::object();
   for (const auto& kv : b.features) {
@@ -135,6 +140,7 @@ std::string BenchmarkText(const BenchmarkResult& b) {
   }
   std::snprintf(line, sizeof(line), "wall %.1f s\n", b.wall_s);
   os << line;
+  if (b.interrupted) os << "interrupted: the figures are those of the frames above\n";
   return os.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +41,60 @@ TEST(Benchmark, MeasuresFramesAfterWarmupWithStagesAndFeatureCounts) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
   EXPECT_NE(BenchmarkText(r).find("total"), std::string::npos);
+}
+
+// Raises `stop` (as mmvo_bench's signal handler does) when the reader hands out frame `at`.
+class StopAtFrame final : public SequenceReader {
+ public:
+  StopAtFrame(SequenceReader& inner, int at, std::atomic<bool>* stop) : inner_(inner), at_(at), stop_(stop) {}
+  std::string Name() const override { return inner_.Name(); }
+  int NumFrames() const override { return inner_.NumFrames(); }
+  ReadResult Next(RgbdFrame* frame) override {
+    if (++read_ == at_) stop_->store(true);
+    return inner_.Next(frame);
+  }
+  const Trajectory& GroundTruth() const override { return inner_.GroundTruth(); }
+  const ImuSamples& Imu() const override { return inner_.Imu(); }
+  std::vector<double> FrameTimestamps() const override { return inner_.FrameTimestamps(); }
+
+ private:
+  SequenceReader& inner_;
+  int at_, read_ = 0;
+  std::atomic<bool>* stop_;
+};
+
+TEST(Benchmark, StopEndsTheRunAtAFrameBoundaryWithWhatItMeasured) {
+  SyntheticOptions o;
+  o.frames = 20;
+  SyntheticSequence seq(o);
+  std::atomic<bool> stop{false};
+  StopAtFrame reader(seq, 9, &stop);
+  Tracker tracker(LoadPipelineConfig("orb").tracker, seq.camera());
+  BenchmarkOptions options;
+  options.frames = 15;
+  options.warmup_frames = 2;
+  options.rss_every = 4;
+  options.progress = false;
+  options.stop = &stop;
+  const BenchmarkResult r = RunBenchmark(reader, tracker, options);
+  // Frame 9 was read and tracked (the flag is looked at between frames), then the run stopped.
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.frames, 9 - 2);
+  EXPECT_EQ(r.timings.Summary("total").count, 9 - 2);
+  ASSERT_FALSE(r.memory.empty());
+  EXPECT_EQ(r.memory.back().frame, 9);  // the last sample is taken at the stop too
+  const std::string json = BenchmarkJson(r);
+  EXPECT_NE(json.find("\"interrupted\":true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"frames\":7"), std::string::npos) << json;
+  EXPECT_NE(BenchmarkText(r).find("interrupted"), std::string::npos);
+  // Without a stop the same run measures every frame and says it was not interrupted.
+  SyntheticSequence again(o);
+  Tracker fresh(LoadPipelineConfig("orb").tracker, again.camera());
+  options.stop = nullptr;
+  const BenchmarkResult full = RunBenchmark(again, fresh, options);
+  EXPECT_FALSE(full.interrupted);
+  EXPECT_EQ(full.frames, 15);
+  EXPECT_NE(BenchmarkJson(full).find("\"interrupted\":false"), std::string::npos);
 }
 
 TEST(BenchmarkMemory, ParsesProcStatusAndNamesTheSourceOnBadInput) {

@@ -1,4 +1,4 @@
-// mmvo_replay stopped by SIGINT / SIGTERM in each mode loses nothing: it stops at a frame boundary,
+// mmvo_replay (and mmvo_bench) stopped by SIGINT / SIGTERM in each mode loses nothing: it stops at a frame boundary,
 // every output ends with a complete line, the JSON summary says "interrupted" with the counts so
 // far, and the exit status is 128 + the signal. Outputs that cannot be written fail before the run
 // (missing folder, a file where a folder should be, /dev/full) or, when the disk fills during the
@@ -188,6 +188,62 @@ TEST_F(ReplayInterruption, StopFlagOfTheLibraryEndsTheRunAtAFrameBoundary) {
   EXPECT_TRUE(s.interrupted);
   EXPECT_EQ(s.frames, 0);
   EXPECT_TRUE(Has(test::ReadFile(out_ + "/stats.json"), "\"interrupted\":true"));
+}
+
+// mmvo_bench (a soak's tool) stopped by a signal prints and writes what it measured, says so in its
+// JSON and exits with 128 + the signal; it is signalled once its progress shows 30 frames.
+TEST_F(ReplayInterruption, BenchStopsAtAFrameAndWritesWhatItMeasured) {
+  const std::string bench = std::string(MMVO_BINARY_DIR) + "/apps/mmvo_bench";
+  if (!std::filesystem::exists(bench)) GTEST_SKIP() << "not built: " << bench;
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig);
+    // Files of their own per signal: the parent must not read the first run's progress.
+    const std::string json = out_ + "/bench" + std::to_string(sig) + ".json",
+                      err = out_ + "/bench" + std::to_string(sig) + ".err";
+    std::vector<std::string> args = {bench, *sequence_, "--config", "orb", "--frames", std::to_string(kFrames),
+                                     "--warmup", "0", "--rss-every", "10", "--json", json, "--log-level", "error"};
+    const pid_t pid = fork();
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      const int null = ::open("/dev/null", O_WRONLY);
+      if (null >= 0) ::dup2(null, 1);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (e >= 0) ::dup2(e, 2);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    bool sent = false;
+    int status = 0;
+    for (;;) {
+      if (waitpid(pid, &status, WNOHANG) == pid) break;
+      // Progress lines (not a terminal): "[bench] 30/150 frames ...", one per tenth of the run.
+      if (!sent && Has(test::ReadFile(err), "[bench] 30/")) {
+        kill(pid, sig);
+        sent = true;
+      }
+      if (std::chrono::steady_clock::now() > deadline) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        FAIL() << "mmvo_bench did not end";
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_TRUE(sent) << "the run ended before the signal could be sent";
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << test::ReadFile(err);
+    const std::string text = test::ReadFile(json);
+    EXPECT_TRUE(Has(text, "\"interrupted\":true")) << text;
+    const size_t at = text.find("\"frames\":");
+    ASSERT_NE(at, std::string::npos) << text;
+    const int frames = std::atoi(text.c_str() + at + 9);
+    EXPECT_GE(frames, 30);
+    EXPECT_LT(frames, kFrames);
+    EXPECT_TRUE(Has(text, "\"samples\":")) << "the memory samples up to the stop";
+    EXPECT_TRUE(Has(test::ReadFile(err), "interrupted by signal " + std::to_string(sig)));
+  }
 }
 
 // Runs mmvo_replay through bash (for ulimit), returns exit status and stderr; `command` ends with

@@ -3,6 +3,7 @@
 // memory (resident set) sampled every N frames, to show that memory stays bounded.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@ struct BenchmarkOptions {
   int warmup_frames = 5;  // frames tracked but not measured (caches, first keyframe)
   int rss_every = 0;      // memory sample every this many tracked frames (0 = no sampling)
   bool progress = true;   // progress line on stderr
+  // When set (e.g. by a signal handler), the run stops at the next frame boundary and returns what
+  // it measured so far, with BenchmarkResult::interrupted.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Memory of this process, from /proc/self/status (Linux), in MiB.
@@ -41,6 +45,7 @@ struct BenchmarkResult {
   StageTimings timings;                          // per stage [ms]
   std::map<std::string, StageTimings> features;  // per detector: counts per frame (stored as "ms")
   std::vector<MemorySample> memory;              // with rss_every > 0: frame 1, every N, the last
+  bool interrupted = false;                      // BenchmarkOptions::stop ended the run early
 };
 
 // Parses the VmRSS / VmHWM lines of a /proc/<pid>/status text (kB) into MiB. Throws IoError
