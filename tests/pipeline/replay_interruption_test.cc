@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -56,6 +57,45 @@ int PoseFields(const std::string& line) {
   return n;
 }
 
+// Starts `args` (stdout to /dev/null; stderr to `err` unless empty), sends `sig` once `ready()`
+// holds, and returns the exit status (-1: not a normal exit, or no end within `limit`). `*sent`
+// says whether the signal went out before the process ended.
+int RunAndSignalWhen(std::vector<std::string> args, const std::string& err, int sig,
+                     const std::function<bool()>& ready, std::chrono::seconds limit, bool* sent) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 1);
+    if (!err.empty()) {
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (e >= 0) ::dup2(e, 2);
+    }
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  *sent = false;
+  int status = 0;
+  for (;;) {
+    if (waitpid(pid, &status, WNOHANG) == pid) break;
+    if (!*sent && ready()) {
+      kill(pid, sig);
+      *sent = true;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      ADD_FAILURE() << args[0] << " did not end";
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // One synthetic TUM folder for the whole file (rendering is the slow part).
 class ReplayInterruption : public ::testing::Test {
  protected:
@@ -87,36 +127,13 @@ class ReplayInterruption : public ::testing::Test {
       args.push_back("--opencv-threads");
       args.push_back(n);
     }
-    const pid_t pid = fork();
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      const int null = ::open("/dev/null", O_WRONLY);
-      if (null >= 0) ::dup2(null, 1);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     bool sent = false;
-    int status = 0;
-    for (;;) {
-      const pid_t done = waitpid(pid, &status, WNOHANG);
-      if (done == pid) break;
-      if (!sent && static_cast<int>(Lines(test::ReadFile(out_ + "/frames.csv")).size()) > after_rows) {
-        kill(pid, sig);
-        sent = true;
-      }
-      if (std::chrono::steady_clock::now() > deadline) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        ADD_FAILURE() << "mmvo_replay did not end";
-        return -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+    const int code = RunAndSignalWhen(
+        args, "", sig,
+        [&] { return static_cast<int>(Lines(test::ReadFile(out_ + "/frames.csv")).size()) > after_rows; },
+        std::chrono::seconds(120), &sent);
     EXPECT_TRUE(sent) << "the run ended before the signal could be sent";
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return code;
   }
 
   // Every output complete, the summary interrupted, and as many frames in each as were tracked.
@@ -202,38 +219,12 @@ TEST_F(ReplayInterruption, BenchStopsAtAFrameAndWritesWhatItMeasured) {
                       err = out_ + "/bench" + std::to_string(sig) + ".err";
     std::vector<std::string> args = {bench, *sequence_, "--config", "orb", "--frames", std::to_string(kFrames),
                                      "--warmup", "0", "--rss-every", "10", "--json", json, "--log-level", "error"};
-    const pid_t pid = fork();
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      const int null = ::open("/dev/null", O_WRONLY);
-      if (null >= 0) ::dup2(null, 1);
-      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (e >= 0) ::dup2(e, 2);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
     bool sent = false;
-    int status = 0;
-    for (;;) {
-      if (waitpid(pid, &status, WNOHANG) == pid) break;
-      // Progress lines (not a terminal): "[bench] 30/150 frames ...", one per tenth of the run.
-      if (!sent && Has(test::ReadFile(err), "[bench] 30/")) {
-        kill(pid, sig);
-        sent = true;
-      }
-      if (std::chrono::steady_clock::now() > deadline) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        FAIL() << "mmvo_bench did not end";
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+    // Progress lines (not a terminal): "[bench] 30/150 frames ...", one per tenth of the run.
+    const int code = RunAndSignalWhen(args, err, sig, [&] { return Has(test::ReadFile(err), "[bench] 30/"); },
+                                      std::chrono::seconds(300), &sent);
     ASSERT_TRUE(sent) << "the run ended before the signal could be sent";
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << test::ReadFile(err);
+    EXPECT_EQ(code, 128 + sig) << test::ReadFile(err);
     const std::string text = test::ReadFile(json);
     EXPECT_TRUE(Has(text, "\"interrupted\":true")) << text;
     const size_t at = text.find("\"frames\":");
