@@ -163,12 +163,15 @@ void ForEachBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
   }
 }
 
+// A block's share of the robust cost (an invalid block is charged kInvalidErrorPx).
+double BlockCost(const Block& b, double w, Loss loss, double k) {
+  const double s = b.valid ? b.r.head(b.dim).squaredNorm() : kInvalidErrorPx * kInvalidErrorPx;
+  return w * (b.robust ? Rho(loss, k, s) : s);
+}
+
 double Cost(const Problem& p, const Isometry3& T, Loss loss, double k) {
   double cost = 0.0;
-  ForEachBlock(p, T, false, [&](const Block& b, double w) {
-    const double s = b.valid ? b.r.head(b.dim).squaredNorm() : kInvalidErrorPx * kInvalidErrorPx;
-    cost += w * (b.robust ? Rho(loss, k, s) : s);
-  });
+  ForEachBlock(p, T, false, [&](const Block& b, double w) { cost += BlockCost(b, w, loss, k); });
   return cost;
 }
 
@@ -191,12 +194,8 @@ void Evaluate(const Problem& p, const Isometry3& T, Loss loss, double k, Evaluat
   Evaluation& e = *out;
   e = Evaluation{};
   ForEachBlock(p, T, true, [&](const Block& b, double w) {
-    if (!b.valid) {
-      e.cost += w * (b.robust ? Rho(loss, k, kInvalidErrorPx * kInvalidErrorPx) : kInvalidErrorPx * kInvalidErrorPx);
-      return;
-    }
-    const double s = b.r.head(b.dim).squaredNorm();
-    e.cost += w * (b.robust ? Rho(loss, k, s) : s);
+    e.cost += BlockCost(b, w, loss, k);
+    if (!b.valid) return;
     const double norm = b.r.head(b.dim).norm();
     const double wi = w * (b.robust ? IrlsWeight(loss, k, norm) : 1.0);
     // Fixed-size products for the two block sizes (a runtime-sized J goes through Eigen's general
