@@ -1,8 +1,10 @@
 #include "mmvo/features/extractor.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
+#include <numeric>
 #include <set>
 #include <opencv2/core/utility.hpp>
 
@@ -36,14 +38,19 @@ void CheckNames(const std::vector<std::string>& names, const std::vector<std::st
   }
 }
 
-// Runs fn(i) for i in [0, n): with `parallel`, as the stripes of one cv::parallel_for_, i.e. on
-// OpenCV's pool (2 threads on this machine), inside which OpenCV runs nested parallel loops
-// serially, so detectors never oversubscribe the cores. Measured at 640 x 480 for orb + gftt +
-// censure, interleaved runs on 2 loaded cores: median 17.2 ms against 18.6 ms sequential (whose
-// stages use the pool internally) and 18.1 ms with a std::thread per frame. Every index runs
-// exactly once; the first exception (by index) is rethrown after all have finished.
+// Runs fn(i) for i in [0, n), handed out in the order `order` (a permutation of [0, n)): with
+// `parallel`, by the stripes of one cv::parallel_for_, i.e. on OpenCV's pool (2 threads on this
+// machine), inside which OpenCV runs nested parallel loops serially, so detectors never
+// oversubscribe the cores. Each stripe takes the next job of `order` until none is left, so a
+// thread that finishes early takes the next job rather than the one the pool's split of the
+// index range would give it (with 4 jobs and 2 threads, TBB's split gave each thread a fixed pair).
+// Measured at 640 x 480 for orb + gftt + censure, interleaved runs on 2 loaded cores: median 17.2
+// ms against 18.6 ms sequential (whose stages use the pool internally) and 18.1 ms with a
+// std::thread per frame. Every index runs exactly once; the first exception (by index) is rethrown
+// after all have finished.
 template <class Fn>
-void ForEachStage(size_t n, bool parallel, Fn fn) {
+void ForEachStage(const std::vector<size_t>& order, bool parallel, Fn fn) {
+  const size_t n = order.size();
   std::vector<std::exception_ptr> errors(n);
   auto run = [&](size_t i) {
     try {
@@ -53,18 +60,35 @@ void ForEachStage(size_t n, bool parallel, Fn fn) {
     }
   };
   if (parallel && n > 1) {
+    std::atomic<size_t> next{0};
     cv::parallel_for_(
         cv::Range(0, static_cast<int>(n)),
-        [&](const cv::Range& range) {
-          for (int i = range.start; i < range.end; ++i) run(static_cast<size_t>(i));
+        [&](const cv::Range&) {
+          for (size_t k = next++; k < n; k = next++) run(order[k]);
         },
         static_cast<double>(n));
   } else {
-    for (size_t i = 0; i < n; ++i) run(i);
+    for (size_t i : order) run(i);
   }
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
+}
+
+// Jobs by decreasing expected time (the longest first, so that the last job to start is a short
+// one), ties in index order.
+std::vector<size_t> LongestFirst(const std::vector<double>& expected_ms) {
+  std::vector<size_t> order(expected_ms.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return expected_ms[a] > expected_ms[b]; });
+  return order;
+}
+
+double SumMs(const std::map<std::string, double>& times) {
+  double sum = 0.0;
+  for (const auto& [stage, ms] : times) sum += ms;
+  return sum;
 }
 
 std::string DescribeImage(const cv::Mat& m) {
@@ -186,14 +210,25 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     if (!plan || plan->feature_scale >= 1.0) return configured;
     return std::max(1, static_cast<int>(std::lround(plan->feature_scale * configured)));
   };
-  const size_t jobs = run.size() + (extra_job ? 1 : 0);
   // Detection of every set (and the extra job) first; then, with a sizer, the sizes; then one
-  // description of all sets together (rBRIEF smooths each level once for all of them).
-  ForEachStage(jobs, options_.parallel, [&](size_t k) {
-    if (k == run.size()) return extra_job(&extra_times);
-    const size_t i = run[k];
+  // description of all sets together (rBRIEF smooths each level once for all of them). Job k < n
+  // is detector run[k], job n the extra job; they start longest first by the time each took in
+  // the frames before (job_ms_, a moving average; the extra job first while nothing is measured).
+  // The order only decides which thread computes what: each job writes its own output.
+  job_ms_.resize(detectors_.size() + 1, 0.0);
+  std::vector<double> expected;
+  if (extra_job) expected.push_back(job_ms_.back());
+  for (size_t i : run) expected.push_back(job_ms_[i]);
+  const size_t first_point = extra_job ? 1 : 0;
+  ForEachStage(LongestFirst(expected), options_.parallel, [&](size_t k) {
+    if (k < first_point) return extra_job(&extra_times);
+    const size_t i = run[k - first_point];
     DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
   });
+  constexpr double kNewWeight = 0.25;
+  const auto update = [&](double* average, double ms) { *average += kNewWeight * (ms - *average); };
+  if (extra_job) update(&job_ms_.back(), SumMs(extra_times));
+  for (size_t i : run) update(&job_ms_[i], SumMs(stage_times[i]));
   if (sizer) {
     const Stopwatch watch;
     sizer->AssignSizes(images, points);

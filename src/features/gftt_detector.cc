@@ -6,8 +6,10 @@
 // spent after the eigenvalue image) and cv::GFTTDetector wraps the same call.
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "features/corner_response.h"
 #include "features/factories.h"
 #include "mmvo/config/yaml_options.h"
 
@@ -49,6 +51,8 @@ class GfttDetector final : public FeatureDetector {
     constexpr int kGradientSize = 3;
     if (o_.use_harris) {
       cv::cornerHarris(gray, response_, o_.block_size, kGradientSize, o_.harris_k);
+    } else if (o_.block_size == 3) {
+      MinEigenResponse3x3(gray, &response_);
     } else {
       cv::cornerMinEigenVal(gray, response_, o_.block_size, kGradientSize);
     }
@@ -73,17 +77,36 @@ class GfttDetector final : public FeatureDetector {
   // order wins), in raster order.
   std::vector<Corner> LocalMaxima(const cv::Rect& inside, float threshold) const {
     std::vector<Corner> out;
+    const int x_end = inside.x + inside.width;
     for (int y = inside.y; y < inside.y + inside.height; ++y) {
       const float* up = response_.ptr<float>(y - 1);
       const float* mid = response_.ptr<float>(y);
       const float* down = response_.ptr<float>(y + 1);
-      for (int x = inside.x; x < inside.x + inside.width; ++x) {
+      const auto is_maximum = [&](int x) {
         const float v = mid[x];
-        if (v < threshold) continue;
-        if (v > up[x - 1] && v > up[x] && v > up[x + 1] && v > mid[x - 1] && v >= mid[x + 1] &&
-            v >= down[x - 1] && v >= down[x] && v >= down[x + 1]) {
-          out.push_back({v, x, y});
+        return v >= threshold && v > up[x - 1] && v > up[x] && v > up[x + 1] && v > mid[x - 1] &&
+               v >= mid[x + 1] && v >= down[x - 1] && v >= down[x] && v >= down[x + 1];
+      };
+      int x = inside.x;
+#if CV_SIMD
+      // The same test on a vector of pixels; most fail the threshold, and a vector with no maximum
+      // costs one branch. The maxima of a vector are appended in raster order.
+      const int lanes = cv::v_float32::nlanes;
+      const cv::v_float32 vthreshold = cv::vx_setall_f32(threshold);
+      for (; x + lanes <= x_end; x += lanes) {
+        const cv::v_float32 v = cv::vx_load(mid + x);
+        const cv::v_float32 is_max =
+            (v >= vthreshold) & (v > cv::vx_load(up + x - 1)) & (v > cv::vx_load(up + x)) &
+            (v > cv::vx_load(up + x + 1)) & (v > cv::vx_load(mid + x - 1)) & (v >= cv::vx_load(mid + x + 1)) &
+            (v >= cv::vx_load(down + x - 1)) & (v >= cv::vx_load(down + x)) & (v >= cv::vx_load(down + x + 1));
+        if (!cv::v_check_any(is_max)) continue;
+        for (int k = 0; k < lanes; ++k) {
+          if (is_maximum(x + k)) out.push_back({mid[x + k], x + k, y});
         }
+      }
+#endif
+      for (; x < x_end; ++x) {
+        if (is_maximum(x)) out.push_back({mid[x], x, y});
       }
     }
     return out;

@@ -2,6 +2,7 @@ list(APPEND MMVO_SOURCES
   src/features/brute_force_matcher.cc
   src/features/censure_detector.cc
   src/features/censure_filters.cc
+  src/features/corner_response.cc
   src/features/extractor.cc
   src/features/flann_lsh_matcher.cc
   src/features/frame_images.cc

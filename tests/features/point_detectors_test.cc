@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "features/censure_filters.h"
+#include "features/corner_response.h"
 #include "features/synthetic_views.h"
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
@@ -83,9 +84,12 @@ TEST(Gftt, ResponseIsTheMinimumEigenvalue) {
   ASSERT_EQ(kps.size(), 200u);
   cv::Mat eig;
   cv::cornerMinEigenVal(gray, eig, 3, 3);
+  double best = 0.0;
+  cv::minMaxLoc(eig, nullptr, &best);
   for (size_t i = 0; i < kps.size(); ++i) {
     const cv::KeyPoint& k = kps[i];
-    EXPECT_FLOAT_EQ(k.response, eig.at<float>(cvRound(k.pt.y), cvRound(k.pt.x))) << i;
+    // The detector's own response computation agrees with OpenCV's to float rounding.
+    EXPECT_NEAR(k.response, eig.at<float>(cvRound(k.pt.y), cvRound(k.pt.x)), 1e-5 * best) << i;
     EXPECT_EQ(k.angle, -1.f);  // orientation is the extractor's job
     if (i > 0) {
       EXPECT_LE(k.response, kps[i - 1].response);
@@ -93,6 +97,43 @@ TEST(Gftt, ResponseIsTheMinimumEigenvalue) {
     for (size_t j = 0; j < i; ++j)
       EXPECT_GE(cv::norm(k.pt - kps[j].pt), 8.0 - 1e-3);  // min_distance_px
   }
+}
+
+// The largest |ours - cv::cornerMinEigenVal| over the image, relative to OpenCV's best response.
+double MinEigenDifference(const cv::Mat& gray) {
+  cv::Mat ours, theirs;
+  internal::MinEigenResponse3x3(gray, &ours);
+  // A region of a larger image is an image of its own to ours; OpenCV's filters would read the
+  // pixels around the region, so OpenCV gets a copy.
+  cv::cornerMinEigenVal(gray.clone(), theirs, 3, 3);
+  EXPECT_EQ(ours.type(), CV_32F);
+  EXPECT_EQ(ours.size(), gray.size());
+  if (ours.size() != gray.size() || ours.type() != CV_32F) return 1.0;
+  double best = 0.0, diff = 0.0;
+  cv::minMaxLoc(cv::abs(theirs), nullptr, &best);
+  cv::minMaxLoc(cv::abs(ours - theirs), nullptr, &diff);
+  return best > 0.0 ? diff / best : diff;
+}
+
+TEST(Gftt, OwnResponseEqualsOpenCvsAtEveryPixelAndBorder) {
+  // Textured, pure noise, every small size (the reflect-101 borders of rows and columns, the SIMD
+  // loop's tail), a region of a larger image (row stride), a flat image.
+  EXPECT_LT(MinEigenDifference(test::MakeTexturedImage()), 1e-5);
+  cv::RNG rng(7);
+  cv::Mat noise(97, 131, CV_8UC1);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  EXPECT_LT(MinEigenDifference(noise), 1e-5);
+  for (int rows = 1; rows <= 9; ++rows) {
+    for (int cols = 1; cols <= 11; ++cols) {
+      EXPECT_LT(MinEigenDifference(noise(cv::Rect(3, 5, cols, rows))), 1e-5) << rows << " x " << cols;
+    }
+  }
+  EXPECT_LT(MinEigenDifference(noise(cv::Rect(10, 20, 64, 40))), 1e-5);
+  cv::Mat flat(20, 30, CV_8UC1, cv::Scalar(77)), response;
+  internal::MinEigenResponse3x3(flat, &response);
+  EXPECT_EQ(cv::countNonZero(response), 0);
+  EXPECT_THROW(internal::MinEigenResponse3x3(cv::Mat(8, 8, CV_32F, cv::Scalar(0)), &response), InvalidInput);
+  EXPECT_THROW(internal::MinEigenResponse3x3(cv::Mat(), &response), InvalidInput);
 }
 
 TEST(Rbrief, SharedPyramidGivesCvOrbsDescriptors) {
@@ -128,26 +169,36 @@ TEST(Rbrief, SharedPyramidGivesCvOrbsDescriptors) {
 TEST(FeatureExtractor, ParallelEqualsSequentialInConfigurationOrder) {
   FeatureOptions o;
   o.detectors = {"censure", "orb", "gftt"};
+  o.line_detectors = {"lsd"};
   o.parallel = false;
   FeatureExtractor sequential(o);
   o.parallel = true;
   FeatureExtractor parallel(o);
   const cv::Mat gray = test::MakeTexturedImage();
-  std::map<std::string, double> ms;
-  const FrameFeatures a = sequential.Extract(gray), b = parallel.Extract(gray, &ms);
-  ASSERT_EQ(b.points.size(), 3u);
-  for (size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(b.points[i].detector, o.detectors[i]);
-    ASSERT_EQ(a.points[i].keypoints.size(), b.points[i].keypoints.size());
-    for (size_t j = 0; j < a.points[i].keypoints.size(); ++j) {
-      EXPECT_EQ(a.points[i].keypoints[j].pt, b.points[i].keypoints[j].pt);
-      EXPECT_EQ(a.points[i].keypoints[j].angle, b.points[i].keypoints[j].angle);
+  const FrameFeatures a = sequential.Extract(gray);
+  // The parallel extractor hands its jobs out longest first by the times of the frames before, so
+  // the order changes after the first frame: every frame must still give the same features.
+  for (int frame = 0; frame < 3; ++frame) {
+    std::map<std::string, double> ms;
+    const FrameFeatures b = parallel.Extract(gray, &ms);
+    ASSERT_EQ(b.points.size(), 3u);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(b.points[i].detector, o.detectors[i]);
+      ASSERT_EQ(a.points[i].keypoints.size(), b.points[i].keypoints.size());
+      for (size_t j = 0; j < a.points[i].keypoints.size(); ++j) {
+        EXPECT_EQ(a.points[i].keypoints[j].pt, b.points[i].keypoints[j].pt);
+        EXPECT_EQ(a.points[i].keypoints[j].angle, b.points[i].keypoints[j].angle);
+      }
+      EXPECT_EQ(cv::norm(a.points[i].descriptors, b.points[i].descriptors, cv::NORM_HAMMING), 0.0);
     }
-    EXPECT_EQ(cv::norm(a.points[i].descriptors, b.points[i].descriptors, cv::NORM_HAMMING), 0.0);
-  }
-  for (const char* stage :
-       {"images", "detect.orb", "detect.gftt", "detect.censure", "describe.rbrief", "extraction"}) {
-    EXPECT_GT(ms.count(stage) ? ms.at(stage) : 0.0, 0.0) << stage;
+    ASSERT_EQ(b.lines.size(), 1u);
+    ASSERT_EQ(a.lines[0].keylines.size(), b.lines[0].keylines.size());
+    EXPECT_GT(b.lines[0].keylines.size(), 0u);
+    EXPECT_EQ(cv::norm(a.lines[0].descriptors, b.lines[0].descriptors, cv::NORM_HAMMING), 0.0);
+    for (const char* stage : {"images", "detect.orb", "detect.gftt", "detect.censure", "detect.lsd",
+                              "describe.rbrief", "describe.lbd", "extraction"}) {
+      EXPECT_GT(ms.count(stage) ? ms.at(stage) : 0.0, 0.0) << stage;
+    }
   }
 }
 

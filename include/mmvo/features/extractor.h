@@ -129,6 +129,9 @@ class FeatureExtractor {
                       std::map<std::string, double>* times);
   std::vector<std::unique_ptr<LineDetector>> line_detectors_;
   std::unique_ptr<LineDescriptorExtractor> line_descriptor_;
+  // Moving average of each concurrent job's time [ms]: the point detectors, then the line job.
+  // It orders the jobs (longest first); it never changes what they compute.
+  std::vector<double> job_ms_;
 };
 
 }  // namespace mmvo
