@@ -75,14 +75,65 @@ void ForEachStage(const std::vector<size_t>& order, bool parallel, Fn fn) {
   }
 }
 
-// Jobs by decreasing expected time (the longest first, so that the last job to start is a short
-// one), ties in index order.
-std::vector<size_t> LongestFirst(const std::vector<double>& expected_ms) {
-  std::vector<size_t> order(expected_ms.size());
+// The time list scheduling on `workers` threads takes for the jobs in `order` (each thread that
+// becomes free takes the next job; expected times `ms`), where the thread that finishes the last
+// job with `is_point` runs `tail_ms` (the description, which needs every point set) before it
+// takes another.
+double Makespan(const std::vector<size_t>& order, const std::vector<double>& ms, const std::vector<char>& is_point,
+                double tail_ms, int workers) {
+  struct Worker {
+    double t = 0.0;
+    int job = -1;
+    bool done = false;
+  };
+  std::vector<Worker> w(static_cast<size_t>(std::max(1, workers)));
+  int points_left = static_cast<int>(std::count(is_point.begin(), is_point.end(), 1));
+  size_t next = 0;
+  double makespan = 0.0;
+  for (;;) {
+    Worker* cur = nullptr;
+    for (Worker& x : w) {
+      if (!x.done && (!cur || x.t < cur->t)) cur = &x;
+    }
+    if (!cur) break;
+    const int finished = cur->job;
+    cur->job = -1;
+    if (finished >= 0 && is_point[finished] && --points_left == 0) {
+      cur->t += tail_ms;
+      continue;
+    }
+    if (next < order.size()) {
+      cur->job = static_cast<int>(order[next++]);
+      cur->t += ms[cur->job];
+    } else {
+      cur->done = true;
+      makespan = std::max(makespan, cur->t);
+    }
+  }
+  return makespan;
+}
+
+// The order of the jobs that Makespan() finds shortest for the expected times: every order for up
+// to 6 jobs (720 simulations of a few steps), else longest first. Ties keep the earlier order (the
+// index order first), so with nothing measured yet the jobs start in index order.
+std::vector<size_t> ShortestOrder(const std::vector<double>& ms, const std::vector<char>& is_point, double tail_ms,
+                                  int workers) {
+  std::vector<size_t> order(ms.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return expected_ms[a] > expected_ms[b]; });
-  return order;
+  if (order.size() > 6) {
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] > ms[b]; });
+    return order;
+  }
+  std::vector<size_t> best = order;
+  double best_ms = Makespan(order, ms, is_point, tail_ms, workers);
+  while (std::next_permutation(order.begin(), order.end())) {
+    const double m = Makespan(order, ms, is_point, tail_ms, workers);
+    if (m < best_ms) {
+      best_ms = m;
+      best = order;
+    }
+  }
+  return best;
 }
 
 double SumMs(const std::map<std::string, double>& times) {
@@ -155,9 +206,9 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   const Stopwatch total;
   std::map<std::string, double> times;
   FrameFeatures frame;
-  const Stopwatch images_watch;
+  // The pyramid is built by the first stage that reads a level above 0 (oFAST's job, beside the
+  // other detectors); "images" is its time, which is also inside that stage's own time.
   const FrameImages images(gray, options_.orb.scale_factor, options_.orb.levels);
-  times["images"] = images_watch.ElapsedMs();
   // Every set is named, whether or not the plan runs its detector (sets keep configuration order).
   frame.points.resize(detectors_.size());
   for (size_t i = 0; i < detectors_.size(); ++i) frame.points[i].detector = detectors_[i]->Name();
@@ -172,6 +223,7 @@ FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::strin
   std::function<void(std::map<std::string, double>*)> lines_job;
   if (any_lines) lines_job = [&](std::map<std::string, double>* t) { ExtractLines(gray, plan, &frame.lines, t); };
   RunPointStages(images, sizer, plan, lines_job, &frame.points, &times);
+  times["images"] = images.PyramidMs();
   times["extraction"] = total.ElapsedMs();
   if (stage_ms) {
     for (const auto& [stage, ms] : times) (*stage_ms)[stage] = ms;
@@ -210,33 +262,70 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     if (!plan || plan->feature_scale >= 1.0) return configured;
     return std::max(1, static_cast<int>(std::lround(plan->feature_scale * configured)));
   };
-  // Detection of every set (and the extra job) first; then, with a sizer, the sizes; then one
-  // description of all sets together (rBRIEF smooths each level once for all of them). Job k < n
-  // is detector run[k], job n the extra job; they start longest first by the time each took in
-  // the frames before (job_ms_, a moving average; the extra job first while nothing is measured).
-  // The order only decides which thread computes what: each job writes its own output.
-  job_ms_.resize(detectors_.size() + 1, 0.0);
-  std::vector<double> expected;
-  if (extra_job) expected.push_back(job_ms_.back());
-  for (size_t i : run) expected.push_back(job_ms_[i]);
+  // Detection of every set, and the extra job beside it; with a sizer, the sizes once every set is
+  // detected; then one description of all sets together (rBRIEF smooths each level once for all of
+  // them). The sizes and the description (the tail) run on the thread that finishes the last
+  // detector, while the extra job may still run on the other. Job 0 is the extra job (if any), the
+  // others are the detectors run[]; they are handed out in the order that finishes soonest for
+  // the times the jobs took in the frames before (job_ms_, moving averages). The order only
+  // decides which thread computes what: each job writes its own output.
+  job_ms_.resize(detectors_.size() + 2, 0.0);  // the detectors, the extra job, the tail
   const size_t first_point = extra_job ? 1 : 0;
-  ForEachStage(LongestFirst(expected), options_.parallel, [&](size_t k) {
+  std::vector<double> expected;
+  std::vector<char> is_point;
+  if (extra_job) {
+    expected.push_back(job_ms_[detectors_.size()]);
+    is_point.push_back(0);
+  }
+  for (size_t i : run) {
+    expected.push_back(job_ms_[i]);
+    is_point.push_back(1);
+  }
+  const bool parallel = options_.parallel && expected.size() > 1;
+  const std::vector<size_t> order =
+      parallel ? ShortestOrder(expected, is_point, job_ms_.back(), cv::getNumThreads())
+               : [&] {
+                   std::vector<size_t> o(expected.size());
+                   std::iota(o.begin(), o.end(), size_t{0});
+                   return o;
+                 }();
+  double tail_ms = 0.0;
+  const auto tail = [&] {
+    const Stopwatch watch;
+    if (sizer) {
+      const Stopwatch sizes_watch;
+      sizer->AssignSizes(images, points);
+      // Keypoints moved to another pyramid level are re-oriented there (the sizer clears their angle).
+      for (auto& set : *points) internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
+      (*times)["sizes"] = sizes_watch.ElapsedMs();
+    }
+    if (!run.empty()) DescribePoints(run, images, points, times);
+    tail_ms = watch.ElapsedMs();
+  };
+  std::atomic<size_t> points_left{run.size()};
+  std::atomic<bool> point_failed{false};
+  // Called once per point job, after it: the last one runs the tail (unless a detector failed).
+  const auto point_done = [&](bool ok) {
+    if (!ok) point_failed = true;
+    if (points_left.fetch_sub(1) == 1 && !point_failed) tail();
+  };
+  ForEachStage(order, parallel, [&](size_t k) {
     if (k < first_point) return extra_job(&extra_times);
     const size_t i = run[k - first_point];
-    DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
+    try {
+      DetectPoints(i, budget(i), images, &(*points)[i], &stage_times[i]);
+    } catch (...) {
+      point_done(false);
+      throw;
+    }
+    point_done(true);
   });
+  if (run.empty()) tail();  // the sizer still runs (no set to describe)
   constexpr double kNewWeight = 0.25;
   const auto update = [&](double* average, double ms) { *average += kNewWeight * (ms - *average); };
-  if (extra_job) update(&job_ms_.back(), SumMs(extra_times));
+  if (extra_job) update(&job_ms_[detectors_.size()], SumMs(extra_times));
   for (size_t i : run) update(&job_ms_[i], SumMs(stage_times[i]));
-  if (sizer) {
-    const Stopwatch watch;
-    sizer->AssignSizes(images, points);
-    // Keypoints moved to another pyramid level are re-oriented there (the sizer clears their angle).
-    for (auto& set : *points) internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
-    (*times)["sizes"] = watch.ElapsedMs();
-  }
-  if (!run.empty()) DescribePoints(run, images, points, times);
+  update(&job_ms_.back(), tail_ms);
   for (const auto& t : stage_times) {
     for (const auto& [stage, ms] : t) (*times)[stage] += ms;
   }

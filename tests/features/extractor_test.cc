@@ -69,8 +69,18 @@ TEST(FeatureExtractor, ReportsStageTimes) {
   EXPECT_GT(ms.at("images"), 0.0);
   EXPECT_GT(ms.at("detect.orb"), 0.0);
   EXPECT_GT(ms.at("describe.rbrief"), 0.0);
-  // One detector runs on the calling thread: the stages add up.
-  EXPECT_GE(ms.at("extraction"), ms.at("images") + ms.at("detect.orb") + ms.at("describe.rbrief"));
+  // One detector runs on the calling thread: the stages add up; oFAST builds the pyramid, so
+  // "images" is inside "detect.orb".
+  EXPECT_GE(ms.at("extraction"), ms.at("detect.orb") + ms.at("describe.rbrief"));
+  EXPECT_LE(ms.at("images"), ms.at("detect.orb"));
+  // GFTT reads only the grey image and describes at level 0: no pyramid is built.
+  FeatureOptions gftt_only;
+  gftt_only.detectors = {"gftt"};
+  FeatureExtractor gftt{gftt_only};
+  std::map<std::string, double> gftt_ms;
+  gftt.Extract(test::MakeTexturedImage(), &gftt_ms);
+  EXPECT_EQ(gftt_ms.at("images"), 0.0);
+  EXPECT_GT(gftt_ms.at("detect.gftt"), 0.0);
 }
 
 TEST(FeatureExtractor, IsDeterministic) {

@@ -16,14 +16,15 @@
 //
 // Each detector's options live in their own section, read by the detector's factory.
 //
-// Per frame: the FrameImages (grey image and ORB's pyramid, built once and shared by all point
-// stages); then per point detector, in configuration order, Detect(candidate_factor x budget
+// Per frame: the FrameImages (grey image and ORB's pyramid, built once, by the first stage that
+// needs it, and shared by all point stages); then per point detector, in configuration order, Detect(candidate_factor x budget
 // candidates when the grid is on) -> grid selection down to the budget (grid.h) -> intensity-
 // centroid orientation of the keypoints without one; then one description of all point sets
 // (DescriptorExtractor::ComputeSets: rBRIEF smooths each pyramid level once for every detector and
 // describes the levels concurrently). With `parallel`, the detector chains (and the line detectors
 // with their descriptor, as one more chain) run concurrently on OpenCV's thread pool
-// (cv::parallel_for_, 2 threads here); the results do not depend on the thread that computed them.
+// (cv::parallel_for_, 2 threads here), handed out longest first by their time in the frames
+// before; the results do not depend on the thread that computed them or on the order.
 #pragma once
 
 #include <functional>
@@ -96,7 +97,9 @@ class FeatureExtractor {
   explicit FeatureExtractor(const FeatureOptions& options);  // validates, creates the stages
 
   // gray: CV_8UC1, non-empty, else InvalidInput. When `stage_ms` is given, sets (overwriting,
-  // other keys untouched) per-stage times [ms]: "images" (pyramid), "detect.<detector>" (detection,
+  // other keys untouched) per-stage times [ms]: "images" (the pyramid, built inside the first
+  // stage that reads a level above 0, so also part of that stage's time; 0 when no stage needs
+  // it), "detect.<detector>" (detection,
   // grid selection and orientation), "describe.<descriptor>" (one call for all point sets, after
   // all detection) and "extraction" (the wall time of the whole call). With `parallel`, the detect
   // times are each thread's own, so they may add up to more than "extraction". With a `sizer`, it
