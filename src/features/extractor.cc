@@ -8,6 +8,7 @@
 #include <set>
 #include <opencv2/core/utility.hpp>
 
+#include "features/job_schedule.h"
 #include "features/orientation.h"
 
 #include "mmvo/config/yaml_options.h"
@@ -73,67 +74,6 @@ void ForEachStage(const std::vector<size_t>& order, bool parallel, Fn fn) {
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
-}
-
-// The time list scheduling on `workers` threads takes for the jobs in `order` (each thread that
-// becomes free takes the next job; expected times `ms`), where the thread that finishes the last
-// job with `is_point` runs `tail_ms` (the description, which needs every point set) before it
-// takes another.
-double Makespan(const std::vector<size_t>& order, const std::vector<double>& ms, const std::vector<char>& is_point,
-                double tail_ms, int workers) {
-  struct Worker {
-    double t = 0.0;
-    int job = -1;
-    bool done = false;
-  };
-  std::vector<Worker> w(static_cast<size_t>(std::max(1, workers)));
-  int points_left = static_cast<int>(std::count(is_point.begin(), is_point.end(), 1));
-  size_t next = 0;
-  double makespan = 0.0;
-  for (;;) {
-    Worker* cur = nullptr;
-    for (Worker& x : w) {
-      if (!x.done && (!cur || x.t < cur->t)) cur = &x;
-    }
-    if (!cur) break;
-    const int finished = cur->job;
-    cur->job = -1;
-    if (finished >= 0 && is_point[finished] && --points_left == 0) {
-      cur->t += tail_ms;
-      continue;
-    }
-    if (next < order.size()) {
-      cur->job = static_cast<int>(order[next++]);
-      cur->t += ms[cur->job];
-    } else {
-      cur->done = true;
-      makespan = std::max(makespan, cur->t);
-    }
-  }
-  return makespan;
-}
-
-// The order of the jobs that Makespan() finds shortest for the expected times: every order for up
-// to 6 jobs (720 simulations of a few steps), else longest first. Ties keep the earlier order (the
-// index order first), so with nothing measured yet the jobs start in index order.
-std::vector<size_t> ShortestOrder(const std::vector<double>& ms, const std::vector<char>& is_point, double tail_ms,
-                                  int workers) {
-  std::vector<size_t> order(ms.size());
-  std::iota(order.begin(), order.end(), size_t{0});
-  if (order.size() > 6) {
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] > ms[b]; });
-    return order;
-  }
-  std::vector<size_t> best = order;
-  double best_ms = Makespan(order, ms, is_point, tail_ms, workers);
-  while (std::next_permutation(order.begin(), order.end())) {
-    const double m = Makespan(order, ms, is_point, tail_ms, workers);
-    if (m < best_ms) {
-      best_ms = m;
-      best = order;
-    }
-  }
-  return best;
 }
 
 double SumMs(const std::map<std::string, double>& times) {
@@ -283,7 +223,7 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
   }
   const bool parallel = options_.parallel && expected.size() > 1;
   const std::vector<size_t> order =
-      parallel ? ShortestOrder(expected, is_point, job_ms_.back(), cv::getNumThreads())
+      parallel ? internal::ShortestOrder(expected, is_point, job_ms_.back(), cv::getNumThreads())
                : [&] {
                    std::vector<size_t> o(expected.size());
                    std::iota(o.begin(), o.end(), size_t{0});
