@@ -538,8 +538,8 @@ def realtime_configs(special):
 
 
 def targets_section(entries, special, real_seqs, mem):
-    """Issue 5's targets for `full` (the thesis system) and the local map's for `full_map`, all from the
-    measured data; a row is left out when its measurement is missing from this run."""
+    """Issue 5's targets for `full` (the thesis system), the local map's for `full_map` and the speed
+    targets, all from the measured data; a row is left out when its measurement is missing from this run."""
     out = ["| target | measured here | met |", "|---|---|---|"]
     budget_mean, budget_p95 = FRAME_BUDGET_MS
 
@@ -625,6 +625,33 @@ def targets_section(entries, special, real_seqs, mem):
                 f"{spread([m['ba_mean_ms'] for m in maps])} / {spread([m['ba_p95_ms'] for m in maps])} ms "
                 f"({spread([m['ba_runs'] for m in maps], 0)} BAs per run{', inline' if inline else ''})", None)
     dropped_rows([c for c in realtime_configs(special) if c != "full"], tag)
+
+    # Speed (60 Hz on two cores): the default configuration's frame without its bundle adjustment
+    # (sequential replay: extraction and tracking one after the other; BA inline is taken out, as it
+    # runs on its own thread live), the same in the real-time replay (BA on its own thread beside
+    # the tracker, competing for the two cores), and `orb`.
+    tag = "(speed)"
+    for seq in real_seqs:
+        fm = entries.get((seq, "full_map"))
+        whole = []
+        for r in (fm.runs if fm else []):
+            tot, ba = (csv_column(r["frames_csv"], c) for c in ("total_ms", "ba_ms"))
+            if tot and len(tot) == len(ba):
+                whole.append(np.array(tot) - np.array(ba))
+        if whole:
+            w_mean, w_p95 = [float(np.mean(t)) for t in whole], [float(np.percentile(t, 95)) for t in whole]
+            row(f"{tag} `full_map` frame without BA mean ≤ 16 ms, p95 ≤ 25 ms, sequential ({seq})",
+                f"{spread(w_mean)} / {spread(w_p95)} ms", statistics.mean(w_mean) <= 16 and statistics.mean(w_p95) <= 25)
+        for r in special:
+            if r["kind"] == "realtime" and r["config"] == "full_map" and r["sequence"] == seq and r["stats"]:
+                t = (r["stats"].get("stages") or {}).get("total") or {}
+                if "mean_ms" in t:
+                    row(f"{tag} `full_map` `--realtime` tracker time per frame (BA on its own thread) mean ≤ 16 ms, "
+                        f"p95 ≤ 25 ms ({seq})", f"{t['mean_ms']:.1f} / {t['p95_ms']:.1f} ms",
+                        t["mean_ms"] <= 16 and t["p95_ms"] <= 25)
+        orb = entries.get((seq, "orb"))
+        if orb and orb.totals():
+            row(f"{tag} `orb` mean ≤ 4 ms ({seq})", f"{spread(orb.totals())} ms", statistics.mean(orb.totals()) <= 4)
     return out
 
 
