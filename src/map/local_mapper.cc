@@ -41,7 +41,8 @@ void LowerThreadPriority(int nice) {
 // of an older generation (the map was reset meanwhile) are dropped.
 class LocalMapper::Worker {
  public:
-  explicit Worker(const MapBaOptions& options) : options_(options), thread_([this] { Run(); }) {}
+  Worker(const MapBaOptions& options, const std::atomic<int>* hold)
+      : options_(options), hold_(hold), thread_([this] { Run(); }) {}
   ~Worker() {
     {
       const std::lock_guard<std::mutex> lock(mu_);
@@ -98,7 +99,7 @@ class LocalMapper::Worker {
       running_ = true;
       cancel_ = false;
       lock.unlock();
-      auto result = std::make_unique<BaResult>(SolveWindowBa(options_, *job, &cancel_));
+      auto result = std::make_unique<BaResult>(SolveWindowBa(options_, *job, &cancel_, hold_));
       lock.lock();
       running_ = false;
       if (!cancel_) {
@@ -110,6 +111,7 @@ class LocalMapper::Worker {
   }
 
   MapBaOptions options_;
+  const std::atomic<int>* hold_;  // frames being extracted (the tracker's), or null
   std::mutex mu_;
   std::condition_variable cv_;
   std::unique_ptr<BaProblem> job_;
@@ -123,9 +125,9 @@ class LocalMapper::Worker {
 };
 
 LocalMapper::LocalMapper(const MapOptions& options, const CmeOptions& cme, const PyramidScale& pyramid,
-                         const PinholeCamera& camera)
+                         const PinholeCamera& camera, const std::atomic<int>* extracting)
     : options_(options), cme_(cme), camera_(camera), map_(options, camera, pyramid),
-      background_(options.ba.thread == "background") {}
+      background_(options.ba.thread == "background"), extracting_(extracting) {}
 
 LocalMapper::~LocalMapper() = default;
 
@@ -169,7 +171,7 @@ MapOptimisationUpdate LocalMapper::Apply(const BaResult& result) {
 }
 
 void LocalMapper::StartBackgroundSolve() {
-  if (!worker_) worker_ = std::make_unique<Worker>(options_.ba);
+  if (!worker_) worker_ = std::make_unique<Worker>(options_.ba, extracting_);
   worker_->Submit(BuildWindowProblem(map_, camera_), generation_);
   solve_wanted_ = false;
 }

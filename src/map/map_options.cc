@@ -34,6 +34,8 @@ void MapBaOptions::Visit(OptionVisitor& v) {
   v.Field("thread", &thread, "where BA runs", {"auto", "inline", "background"});
   v.Field("thread_nice", &thread_nice, "scheduling niceness of the background BA thread (Linux)",
           Range::Closed(0, 19));
+  v.Field("extraction_yield_ms", &extraction_yield_ms,
+          "background BA: longest wait per iteration while a frame is extracted [ms] (0: none)", Range::Closed(0.0, 1000.0));
 }
 
 void MapCullingOptions::Visit(OptionVisitor& v) {

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <thread>
 
 #include "map/ba_residuals.h"
 #include "mmvo/core/logging.h"
@@ -56,6 +58,25 @@ class CancelCallback : public ceres::IterationCallback {
 
  private:
   const std::atomic<bool>* cancel_;
+};
+
+// Waits at an iteration boundary while *hold > 0 (a frame is being extracted), polling every
+// 0.2 ms, up to `max_ms`; the solve then goes on whatever the hold says.
+class HoldCallback : public ceres::IterationCallback {
+ public:
+  HoldCallback(const std::atomic<int>* hold, double max_ms) : hold_(hold), max_ms_(max_ms) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    if (!hold_ || !(max_ms_ > 0.0)) return ceres::SOLVER_CONTINUE;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(max_ms_);
+    while (hold_->load() > 0 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::atomic<int>* hold_;
+  double max_ms_;
 };
 
 // Squared residual norm of one observation, without loss [sigma²]; false when it lies behind.
@@ -144,8 +165,8 @@ void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<c
 }
 
 // Levenberg–Marquardt on the problem. Returns false when Ceres reports a failure.
-bool RunPass(int iterations, const std::atomic<bool>* cancel, ceres::Problem* problem,
-             ceres::Solver::Summary* summary) {
+bool RunPass(int iterations, const std::atomic<bool>* cancel, const std::atomic<int>* hold, double hold_ms,
+             ceres::Problem* problem, ceres::Solver::Summary* summary) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;  // few keyframes: the reduced camera system is small and dense
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -155,6 +176,8 @@ bool RunPass(int iterations, const std::atomic<bool>* cancel, ceres::Problem* pr
   so.minimizer_progress_to_stdout = false;
   CancelCallback callback(cancel);
   so.callbacks.push_back(&callback);
+  HoldCallback hold_callback(hold, hold_ms);
+  so.callbacks.push_back(&hold_callback);
   ceres::Solve(so, problem, summary);
   Logger("map")->trace("BA pass: {}", summary->FullReport());
   return summary->termination_type != ceres::FAILURE && summary->termination_type != ceres::USER_FAILURE;
@@ -169,7 +192,8 @@ bool BaProblem::IsFixed(int keyframe_id) const {
 namespace {
 
 // The solve; the problem and its cost objects end with this scope, inside the timed region.
-void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel, BaResult* out) {
+void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel, const std::atomic<int>* hold,
+           BaResult* out) {
   BaResult& result = *out;
   result.newest_keyframe = p.newest_keyframe;
   result.num_keyframes = static_cast<int>(p.T_origin_kf.size());
@@ -199,7 +223,7 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
   std::vector<ceres::ResidualBlockId> blocks;
   BuildProblem(p, o, active, &x, &costs, &problem, &blocks);
   ceres::Solver::Summary first;
-  if (!RunPass(o.first_pass_iterations, cancel, &problem, &first)) {
+  if (!RunPass(o.first_pass_iterations, cancel, hold, o.extraction_yield_ms, &problem, &first)) {
     result.failure = cancel && cancel->load() ? "cancelled" : "first pass: " + first.message;
     return;
   }
@@ -217,7 +241,7 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
   if (o.second_pass_iterations > 0 && !(cancel && cancel->load()) &&
       (removed > 0 || first.termination_type == ceres::NO_CONVERGENCE)) {
     ceres::Solver::Summary second;
-    if (!RunPass(o.second_pass_iterations, cancel, &problem, &second)) {
+    if (!RunPass(o.second_pass_iterations, cancel, hold, o.extraction_yield_ms, &problem, &second)) {
       result.failure = cancel && cancel->load() ? "cancelled" : "second pass: " + second.message;
       return;
     }
@@ -241,10 +265,11 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
 
 }  // namespace
 
-BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel) {
+BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel,
+                       const std::atomic<int>* hold) {
   const Stopwatch sw;
   BaResult result;
-  Solve(o, p, cancel, &result);
+  Solve(o, p, cancel, hold, &result);
   result.solve_ms = sw.ElapsedMs();
   return result;
 }

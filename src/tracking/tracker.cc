@@ -1,5 +1,7 @@
 #include "mmvo/tracking/tracker.h"
 
+#include <atomic>
+
 #include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
@@ -32,10 +34,11 @@ TrackerOptions WithImageSize(TrackerOptions o, const PinholeCamera& camera) {
   return o;
 }
 
-std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCamera& camera) {
+std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCamera& camera,
+                                        const std::atomic<int>* extracting) {
   if (!o.map.enabled) return nullptr;
   return std::make_unique<LocalMapper>(o.map, o.cme, PyramidScale{o.features.orb.scale_factor, o.features.orb.levels},
-                                       camera);
+                                       camera, extracting);
 }
 
 // What the time budget's controller learns from a tracked frame: per stage whether it ran, whether
@@ -95,13 +98,16 @@ struct Tracker::Extraction {
   PinholeCamera camera;
   FeatureExtractor extractor;
   std::unique_ptr<GfttSizer> sizer;  // FEF²'s GFTT sizes; carries the previous frame's oFAST size
+  // Frames being extracted now (0 or 1): the map's background bundle adjustment waits at its
+  // iteration boundaries while a frame is extracted (map.ba.extraction_yield_ms).
+  std::atomic<int> extracting{0};
 };
 
 // Tracking state: what Track(PreparedFrame) touches.
 struct Tracker::State {
-  State(const TrackerOptions& o, const PinholeCamera& c)
+  State(const TrackerOptions& o, const PinholeCamera& c, const std::atomic<int>* extracting)
       : options(WithImageSize(o, c)), camera(c), scorer(CreateScorer(options.scoring)),
-        selector(CreateKeyframeSelector(o.keyframe)), mapper(MakeMapper(options, c)),
+        selector(CreateKeyframeSelector(o.keyframe)), mapper(MakeMapper(options, c, extracting)),
         inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr), log(Logger("tracker")) {}
 
   TrackerOptions options;
@@ -171,7 +177,7 @@ Tracker::Tracker(const TrackerOptions& options, const PinholeCamera& camera) {
                                                  camera.width() * camera.height());
   }
   extraction_ = std::make_unique<Extraction>(options, camera);
-  state_ = std::make_unique<State>(options, camera);
+  state_ = std::make_unique<State>(options, camera, &extraction_->extracting);
 }
 
 Tracker::~Tracker() = default;
@@ -550,6 +556,12 @@ PreparedFrame Tracker::Prepare(const RgbdFrame& frame) {
   const Stopwatch sw;
   cv::Mat gray;
   cv::cvtColor(frame.color, gray, cv::COLOR_BGR2GRAY);
+  // Counted while extracting (also when it throws), for the map's background bundle adjustment.
+  struct Extracting {
+    explicit Extracting(std::atomic<int>* n) : n_(n) { ++*n_; }
+    ~Extracting() { --*n_; }
+    std::atomic<int>* n_;
+  } extracting(&e.extracting);
   if (budget_) {
     BudgetPlan plan = budget_->Plan(frame.timestamp_s);
     p.features = e.extractor.Extract(gray, &p.stage_ms, e.sizer.get(), &plan.extraction);

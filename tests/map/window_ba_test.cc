@@ -3,6 +3,8 @@
 // outliers are reported, and the same problem gives the same result.
 #include "mmvo/map/window_ba.h"
 
+#include <atomic>
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -120,6 +122,36 @@ TEST(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
   const Mat3 R_01 = r.T_origin_kf.count(0) ? r.T_origin_kf.at(0).linear() : f.truth[0].linear();
   const Mat3 solved = R_01.transpose() * r.T_origin_kf.at(1).linear();
   EXPECT_LT(LogSO3(solved.transpose() * p.rotation_priors[0].R_from_to).norm(), 1e-5);
+}
+
+// While frames are being extracted the solve waits at its iteration boundaries (up to
+// extraction_yield_ms an iteration), and goes on after: the result is the one it gives without
+// waiting, to the bit; a hold that is never released costs at most the bound per iteration.
+TEST(WindowBa, AHeldSolveWaitsAndGivesTheSameResult) {
+  Fixture f(4, 8, 1e-3);
+  for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
+  const BaProblem p = BuildWindowProblem(f.map, f.camera);
+  MapBaOptions o = MapOptions{}.ba;
+  const BaResult free_run = SolveWindowBa(o, p);
+  ASSERT_TRUE(free_run.success) << free_run.failure;
+  ASSERT_GT(free_run.iterations, 0);
+  o.extraction_yield_ms = 5.0;
+  const std::atomic<int> held{1};
+  const BaResult held_run = SolveWindowBa(o, p, nullptr, &held);
+  ASSERT_TRUE(held_run.success) << held_run.failure;
+  EXPECT_EQ(held_run.iterations, free_run.iterations);
+  for (const auto& [id, T] : free_run.T_origin_kf) {
+    EXPECT_EQ(held_run.T_origin_kf.at(id).matrix(), T.matrix()) << "keyframe " << id;
+  }
+  EXPECT_EQ(held_run.landmarks, free_run.landmarks);
+  // Every iteration waited its 5 ms (one callback per iteration of each pass).
+  EXPECT_GE(held_run.solve_ms, 5.0 * held_run.iterations);
+  // Released (0): no wait.
+  const std::atomic<int> released{0};
+  o.extraction_yield_ms = 1000.0;
+  const BaResult released_run = SolveWindowBa(o, p, nullptr, &released);
+  EXPECT_EQ(released_run.iterations, free_run.iterations);
+  EXPECT_LT(released_run.solve_ms, 1000.0);
 }
 
 TEST(WindowBa, KeyframesOutsideTheWindowAreFixed) {

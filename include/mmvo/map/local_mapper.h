@@ -12,6 +12,7 @@
 // running solve's result without waiting for it.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <vector>
@@ -36,8 +37,11 @@ struct MapOptimisationUpdate {
 
 class LocalMapper {
  public:
+  // `extracting`, when given: the number of frames being extracted right now (the tracker's); the
+  // background solve waits at its iteration boundaries while it is above 0 (ba.extraction_yield_ms).
+  // It must outlive the mapper.
   LocalMapper(const MapOptions& options, const CmeOptions& cme, const PyramidScale& pyramid,
-              const PinholeCamera& camera);
+              const PinholeCamera& camera, const std::atomic<int>* extracting = nullptr);
   ~LocalMapper();  // cancels and joins a running background solve
   LocalMapper(const LocalMapper&) = delete;
   LocalMapper& operator=(const LocalMapper&) = delete;
@@ -73,6 +77,7 @@ class LocalMapper {
   PinholeCamera camera_;
   LocalMap map_;
   bool background_ = false;
+  const std::atomic<int>* extracting_ = nullptr;  // see the constructor
   int generation_ = 0;          // counts resets: a solve of an older map is not applied
   bool solve_wanted_ = false;   // a keyframe arrived while a solve was running
   std::unique_ptr<BaResult> inline_result_;  // inline: solved in AddKeyframe, applied at the next boundary
