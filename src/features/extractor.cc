@@ -222,13 +222,9 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     is_point.push_back(1);
   }
   const bool parallel = options_.parallel && expected.size() > 1;
-  const std::vector<size_t> order =
-      parallel ? internal::ShortestOrder(expected, is_point, job_ms_.back(), cv::getNumThreads())
-               : [&] {
-                   std::vector<size_t> o(expected.size());
-                   std::iota(o.begin(), o.end(), size_t{0});
-                   return o;
-                 }();
+  std::vector<size_t> order(expected.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  if (parallel) order = internal::ShortestOrder(expected, is_point, job_ms_.back(), cv::getNumThreads());
   double tail_ms = 0.0;
   const auto tail = [&] {
     const Stopwatch watch;
