@@ -8,6 +8,7 @@
 #include <set>
 #include <opencv2/core/utility.hpp>
 
+#include "features/job_pool.h"
 #include "features/job_schedule.h"
 #include "features/orientation.h"
 
@@ -39,18 +40,15 @@ void CheckNames(const std::vector<std::string>& names, const std::vector<std::st
   }
 }
 
-// Runs fn(i) for i in [0, n), handed out in the order `order` (a permutation of [0, n)): with
-// `parallel`, by the stripes of one cv::parallel_for_, i.e. on OpenCV's pool (2 threads on this
-// machine), inside which OpenCV runs nested parallel loops serially, so detectors never
-// oversubscribe the cores. Each stripe takes the next job of `order` until none is left, so a
-// thread that finishes early takes the next job rather than the one the pool's split of the
-// index range would give it (with 4 jobs and 2 threads, TBB's split gave each thread a fixed pair).
-// Measured at 640 x 480 for orb + gftt + censure, interleaved runs on 2 loaded cores: median 17.2
-// ms against 18.6 ms sequential (whose stages use the pool internally) and 18.1 ms with a
-// std::thread per frame. Every index runs exactly once; the first exception (by index) is rethrown
-// after all have finished.
+// Runs fn(i) for i in [0, n), handed out in the order `order` (a permutation of [0, n)): with a
+// `pool` of more than one thread, each of its threads takes the next job of `order` until none is
+// left, so a thread that finishes early takes the next job. OpenCV's parallel loops inside the
+// detectors then run serially on whichever thread runs them (JobPool::Run), so the detectors never
+// oversubscribe the cores. Before the pool, the jobs were the stripes of a cv::parallel_for_,
+// whose TBB worker joined 3-4 ms late after a frame period idle (job_pool.h). Every index runs
+// exactly once; the first exception (by index) is rethrown after all have finished.
 template <class Fn>
-void ForEachStage(const std::vector<size_t>& order, bool parallel, Fn fn) {
+void ForEachStage(const std::vector<size_t>& order, internal::JobPool* pool, Fn fn) {
   const size_t n = order.size();
   std::vector<std::exception_ptr> errors(n);
   auto run = [&](size_t i) {
@@ -60,14 +58,8 @@ void ForEachStage(const std::vector<size_t>& order, bool parallel, Fn fn) {
       errors[i] = std::current_exception();
     }
   };
-  if (parallel && n > 1) {
-    std::atomic<size_t> next{0};
-    cv::parallel_for_(
-        cv::Range(0, static_cast<int>(n)),
-        [&](const cv::Range&) {
-          for (size_t k = next++; k < n; k = next++) run(order[k]);
-        },
-        static_cast<double>(n));
+  if (pool && pool->Threads() > 1 && n > 1) {
+    pool->Run(n, [&](size_t k) { run(order[k]); });
   } else {
     for (size_t i : order) run(i);
   }
@@ -130,6 +122,8 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(opt
   }
   if (!line_detectors_.empty()) line_descriptor_ = CreateLineDescriptor(options_.line_descriptor, options_);
 }
+
+FeatureExtractor::~FeatureExtractor() = default;
 
 FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms,
                                         KeypointSizer* sizer, const ExtractionPlan* plan) {
@@ -222,9 +216,15 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     is_point.push_back(1);
   }
   const bool parallel = options_.parallel && expected.size() > 1;
+  if (parallel && !pool_) {
+    // Threads for at most every detector and the line job, and no more than OpenCV would use
+    // (cv::getNumThreads(): one per core unless the application set it, --opencv-threads).
+    const int jobs = static_cast<int>(detectors_.size()) + (line_detectors_.empty() ? 0 : 1);
+    pool_ = std::make_unique<internal::JobPool>(std::max(1, std::min(jobs, cv::getNumThreads())));
+  }
   std::vector<size_t> order(expected.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  if (parallel) order = internal::ShortestOrder(expected, is_point, job_ms_.back(), cv::getNumThreads());
+  if (parallel) order = internal::ShortestOrder(expected, is_point, job_ms_.back(), pool_->Threads());
   double tail_ms = 0.0;
   const auto tail = [&] {
     const Stopwatch watch;
@@ -245,7 +245,7 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     if (!ok) point_failed = true;
     if (points_left.fetch_sub(1) == 1 && !point_failed) tail();
   };
-  ForEachStage(order, parallel, [&](size_t k) {
+  ForEachStage(order, parallel ? pool_.get() : nullptr, [&](size_t k) {
     if (k < first_point) return extra_job(&extra_times);
     const size_t i = run[k - first_point];
     try {

@@ -1,5 +1,6 @@
 // Which concurrent extraction job starts first (FeatureExtractor, parallel mode): a model of
-// OpenCV's pool taking jobs from a shared queue, and the order it finds quickest. Only the
+// the extractor's threads taking jobs from a shared queue (job_pool.h), and the order it finds
+// quickest. Only the
 // scheduling depends on it, never a result. Internal to libmmvo.
 #pragma once
 

@@ -12,7 +12,7 @@
 //     grid: {enabled: true, columns: 64, rows: 48, ...}   # grid.h
 //     lsd: {variant: grow, max_lines: 150, ...}   # line_options.h
 //     lbd: {variant: bands, ...}
-//     parallel: true         # run the point detectors concurrently (OpenCV's pool)
+//     parallel: true         # run the detector chains concurrently (the extractor's own threads)
 //
 // Each detector's options live in their own section, read by the detector's factory.
 //
@@ -22,8 +22,9 @@
 // centroid orientation of the keypoints without one; then one description of all point sets
 // (DescriptorExtractor::ComputeSets: rBRIEF smooths each pyramid level once for every detector and
 // describes the levels concurrently). With `parallel`, the detector chains (and the line detectors
-// with their descriptor, as one more chain) run concurrently on OpenCV's thread pool
-// (cv::parallel_for_, 2 threads here), handed out longest first by their time in the frames
+// with their descriptor, as one more chain) run concurrently on the extractor's own threads (as
+// many as cv::getNumThreads(), 2 here, at most one per chain; OpenCV's loops inside the chains
+// then run serially), started in the order that finishes soonest for their times in the frames
 // before; the results do not depend on the thread that computed them or on the order.
 #pragma once
 
@@ -46,6 +47,9 @@
 #include "mmvo/features/types.h"
 
 namespace mmvo {
+namespace internal {
+class JobPool;  // features/job_pool.h
+}
 
 // The `features:` section of the pipeline YAML.
 struct FeatureOptions {
@@ -95,6 +99,7 @@ struct ExtractionPlan {
 class FeatureExtractor {
  public:
   explicit FeatureExtractor(const FeatureOptions& options);  // validates, creates the stages
+  ~FeatureExtractor();
 
   // gray: CV_8UC1, non-empty, else InvalidInput. When `stage_ms` is given, sets (overwriting,
   // other keys untouched) per-stage times [ms]: "images" (the pyramid, built inside the first
@@ -135,6 +140,8 @@ class FeatureExtractor {
   // Moving average of each concurrent job's time [ms]: the point detectors, then the line job.
   // It orders the jobs (longest first); it never changes what they compute.
   std::vector<double> job_ms_;
+  // The threads of the concurrent jobs, created by the first parallel extraction.
+  std::unique_ptr<internal::JobPool> pool_;
 };
 
 }  // namespace mmvo
