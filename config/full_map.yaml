@@ -84,7 +84,7 @@ tracker:
       window_keyframes: 8
       thread: auto            # inline in sequential replay (deterministic), own thread when live or pipelined
       thread_nice: 10         # the own thread yields the CPU to extraction and tracking
-      extraction_yield_ms: 20 # ... and waits at its iteration boundaries while a frame is extracted
+      extraction_yield_ms: 20 # ... and waits while a frame is extracted (iteration boundaries, evaluations)
   # Time budget (tracker/budget.h): the frame period. Offline the controller uses its nominal stage
   # costs, which fit a 30 Hz (or slower) frame period, so replays are exactly those without a budget;
   # with --realtime or live input it measures, and under CPU contention it drops the detectors that

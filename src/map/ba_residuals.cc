@@ -1,6 +1,8 @@
 #include "map/ba_residuals.h"
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 namespace mmvo {
 namespace ba_internal {
@@ -45,7 +47,17 @@ void Reprojection(const Vec3& p, const Vec2& m, double scale, const RowMajor36& 
 
 }  // namespace
 
+void ExtractionYield::WaitWhileHeld() {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const Clock::time_point until = start + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double, std::milli>(max_ms_ - waited_ms_));
+  while (hold_->load() > 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  waited_ms_ += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
 bool AnalyticReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  if (yield_) yield_->Wait();
   Vec3 p;
   RowMajor36 dp_dpose;
   Mat3 dp_dX;
@@ -56,6 +68,7 @@ bool AnalyticReprojectionCost::Evaluate(double const* const* parameters, double*
 
 bool AnalyticReprojectionDepthCost::Evaluate(double const* const* parameters, double* residuals,
                                              double** jacobians) const {
+  if (yield_) yield_->Wait();
   Vec3 p;
   RowMajor36 dp_dpose;
   Mat3 dp_dX;

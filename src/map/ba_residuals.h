@@ -6,6 +6,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <atomic>
+
 #include "mmvo/core/pose.h"
 
 namespace mmvo {
@@ -67,25 +69,49 @@ struct ReprojectionDepthResidual {
   double bf_scale;
 };
 
+// Lets a background solve step aside while the tracker extracts a frame (*hold > 0): Wait()
+// sleeps while the hold lasts, polling every 0.2 ms, for at most `max_ms` in all between two
+// NewIteration() calls (so the solve still advances an iteration per max_ms under a hold that never
+// ends). The solve calls it at its iteration boundaries and from its cost functions, so it also
+// pauses inside an iteration's evaluations (not inside the linear solve). One thread only (the
+// solve runs with num_threads = 1). A null hold or max_ms <= 0 never waits.
+class ExtractionYield {
+ public:
+  ExtractionYield(const std::atomic<int>* hold, double max_ms) : hold_(hold), max_ms_(max_ms) {}
+  void Wait() {
+    if (hold_ && hold_->load(std::memory_order_relaxed) > 0 && waited_ms_ < max_ms_) WaitWhileHeld();
+  }
+  void NewIteration() { waited_ms_ = 0.0; }
+
+ private:
+  void WaitWhileHeld();
+  const std::atomic<int>* hold_;
+  double max_ms_;
+  double waited_ms_ = 0.0;
+};
+
 // The same residuals with analytic Jacobians (what the solve uses; the functors above are their
 // reference in the tests): for p = R(w) X + t, dp/dw = -R [X]x Jr(w) with Jr the right Jacobian
-// of SO(3), dp/dt = I, dp/dX = R.
+// of SO(3), dp/dt = I, dp/dX = R. With a `yield`, each evaluation first waits on it.
 class AnalyticReprojectionCost : public ceres::SizedCostFunction<2, 6, 3> {
  public:
-  AnalyticReprojectionCost(const Vec2& normalised, double focal_px, double inv_sigma)
-      : m_(normalised), scale_(focal_px * inv_sigma) {}
+  AnalyticReprojectionCost(const Vec2& normalised, double focal_px, double inv_sigma,
+                           ExtractionYield* yield = nullptr)
+      : m_(normalised), scale_(focal_px * inv_sigma), yield_(yield) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   Vec2 m_;
   double scale_;
+  ExtractionYield* yield_;
 };
 
 class AnalyticReprojectionDepthCost : public ceres::SizedCostFunction<3, 6, 3> {
  public:
   AnalyticReprojectionDepthCost(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
-                                double bf_px_m)
-      : m_(normalised), scale_(focal_px * inv_sigma), inv_depth_(1.0 / depth_m), bf_scale_(bf_px_m * inv_sigma) {}
+                                double bf_px_m, ExtractionYield* yield = nullptr)
+      : m_(normalised), scale_(focal_px * inv_sigma), inv_depth_(1.0 / depth_m), bf_scale_(bf_px_m * inv_sigma),
+        yield_(yield) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
@@ -93,6 +119,7 @@ class AnalyticReprojectionDepthCost : public ceres::SizedCostFunction<3, 6, 3> {
   double scale_;
   double inv_depth_;
   double bf_scale_;
+  ExtractionYield* yield_;
 };
 
 // T_kf_origin <-> the 6 pose parameters.

@@ -60,23 +60,19 @@ class CancelCallback : public ceres::IterationCallback {
   const std::atomic<bool>* cancel_;
 };
 
-// Waits at an iteration boundary while *hold > 0 (a frame is being extracted), polling every
-// 0.2 ms, up to `max_ms`; the solve then goes on whatever the hold says.
+// At each iteration boundary: waits while the tracker extracts a frame (ExtractionYield), then
+// starts the next iteration's wait budget.
 class HoldCallback : public ceres::IterationCallback {
  public:
-  HoldCallback(const std::atomic<int>* hold, double max_ms) : hold_(hold), max_ms_(max_ms) {}
+  explicit HoldCallback(ba_internal::ExtractionYield* yield) : yield_(yield) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    if (!hold_ || !(max_ms_ > 0.0)) return ceres::SOLVER_CONTINUE;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(max_ms_);
-    while (hold_->load() > 0 && std::chrono::steady_clock::now() < until) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
+    yield_->Wait();
+    yield_->NewIteration();
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
-  const std::atomic<int>* hold_;
-  double max_ms_;
+  ba_internal::ExtractionYield* yield_;
 };
 
 // Squared residual norm of one observation, without loss [sigma²]; false when it lies behind.
@@ -124,14 +120,16 @@ struct RelativeRotationCost {
 // The cost objects of one solve, owned here rather than by the problem: one allocation for all
 // of them and one robust loss per kind instead of one per observation.
 struct CostStore {
-  explicit CostStore(const MapBaOptions& o)
-      : reprojection_loss(std::sqrt(o.chi2_reprojection)), depth_loss(std::sqrt(o.chi2_reprojection_depth)) {}
+  CostStore(const MapBaOptions& o, ba_internal::ExtractionYield* yield)
+      : reprojection_loss(std::sqrt(o.chi2_reprojection)), depth_loss(std::sqrt(o.chi2_reprojection_depth)),
+        yield(yield) {}
   // Deques: elements never move, and they are allocated in chunks.
   std::deque<ba_internal::AnalyticReprojectionCost> reprojection;
   std::deque<ba_internal::AnalyticReprojectionDepthCost> depth;
   std::deque<std::unique_ptr<ceres::CostFunction>> rotation;  // the gyro's relative rotations
   ceres::HuberLoss reprojection_loss;
   ceres::HuberLoss depth_loss;
+  ba_internal::ExtractionYield* yield;  // every observation's evaluation waits on it
 };
 
 // The problem over the active observations; residual block ids in `blocks` (null where inactive).
@@ -144,10 +142,10 @@ void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<c
     double* pose = x->poses.at(obs.keyframe_id).data();
     double* point = x->points.at(obs.landmark_id).data();
     if (obs.depth_m > 0.0) {
-      costs->depth.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m, o.depth_bf_px_m);
+      costs->depth.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m, o.depth_bf_px_m, costs->yield);
       (*blocks)[i] = problem->AddResidualBlock(&costs->depth.back(), &costs->depth_loss, pose, point);
     } else {
-      costs->reprojection.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma);
+      costs->reprojection.emplace_back(obs.normalised, p.focal_px, obs.inv_sigma, costs->yield);
       (*blocks)[i] = problem->AddResidualBlock(&costs->reprojection.back(), &costs->reprojection_loss, pose, point);
     }
   }
@@ -165,7 +163,7 @@ void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<c
 }
 
 // Levenberg–Marquardt on the problem. Returns false when Ceres reports a failure.
-bool RunPass(int iterations, const std::atomic<bool>* cancel, const std::atomic<int>* hold, double hold_ms,
+bool RunPass(int iterations, const std::atomic<bool>* cancel, ba_internal::ExtractionYield* yield,
              ceres::Problem* problem, ceres::Solver::Summary* summary) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;  // few keyframes: the reduced camera system is small and dense
@@ -176,7 +174,7 @@ bool RunPass(int iterations, const std::atomic<bool>* cancel, const std::atomic<
   so.minimizer_progress_to_stdout = false;
   CancelCallback callback(cancel);
   so.callbacks.push_back(&callback);
-  HoldCallback hold_callback(hold, hold_ms);
+  HoldCallback hold_callback(yield);
   so.callbacks.push_back(&hold_callback);
   ceres::Solve(so, problem, summary);
   Logger("map")->trace("BA pass: {}", summary->FullReport());
@@ -218,12 +216,13 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
   po.enable_fast_removal = true;  // the second pass removes the outliers' blocks
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // CostStore owns them
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  CostStore costs(o);  // outlives the problem, which is destroyed first
+  ba_internal::ExtractionYield yield(hold, o.extraction_yield_ms);
+  CostStore costs(o, &yield);  // outlives the problem, which is destroyed first
   ceres::Problem problem(po);
   std::vector<ceres::ResidualBlockId> blocks;
   BuildProblem(p, o, active, &x, &costs, &problem, &blocks);
   ceres::Solver::Summary first;
-  if (!RunPass(o.first_pass_iterations, cancel, hold, o.extraction_yield_ms, &problem, &first)) {
+  if (!RunPass(o.first_pass_iterations, cancel, &yield, &problem, &first)) {
     result.failure = cancel && cancel->load() ? "cancelled" : "first pass: " + first.message;
     return;
   }
@@ -241,7 +240,7 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
   if (o.second_pass_iterations > 0 && !(cancel && cancel->load()) &&
       (removed > 0 || first.termination_type == ceres::NO_CONVERGENCE)) {
     ceres::Solver::Summary second;
-    if (!RunPass(o.second_pass_iterations, cancel, hold, o.extraction_yield_ms, &problem, &second)) {
+    if (!RunPass(o.second_pass_iterations, cancel, &yield, &problem, &second)) {
       result.failure = cancel && cancel->load() ? "cancelled" : "second pass: " + second.message;
       return;
     }

@@ -2,6 +2,8 @@
 // automatic Jacobians against central differences, for poses and landmarks around a keyframe.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <memory>
 
 #include "map/ba_residuals.h"
@@ -152,6 +154,67 @@ TEST(BaResiduals, AnalyticAndAutomaticAgree) {
     for (int k = 0; k < 18; ++k) EXPECT_NEAR(Ja[k], Jb[k], 1e-6 * std::max(1.0, std::abs(Ja[k])));
     for (int k = 0; k < 9; ++k) EXPECT_NEAR(Xa[k], Xb[k], 1e-6 * std::max(1.0, std::abs(Xa[k])));
   }
+}
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The background solve's pause while a frame is extracted: a budget per iteration.
+TEST(BaResiduals, TheExtractionYieldWaitsItsBudgetPerIteration) {
+  std::atomic<int> hold{1};
+  ba_internal::ExtractionYield yield(&hold, 30.0);
+  Clock::time_point t = Clock::now();
+  yield.Wait();
+  EXPECT_GE(MsSince(t), 30.0);
+  // The budget is spent: until the next iteration, no call waits (100 of them would take 3 s).
+  t = Clock::now();
+  for (int k = 0; k < 100; ++k) yield.Wait();
+  EXPECT_LT(MsSince(t), 30.0);
+  yield.NewIteration();
+  t = Clock::now();
+  yield.Wait();
+  EXPECT_GE(MsSince(t), 30.0);
+  // Released: no wait, even with a fresh budget.
+  hold = 0;
+  yield.NewIteration();
+  t = Clock::now();
+  for (int k = 0; k < 100; ++k) yield.Wait();
+  EXPECT_LT(MsSince(t), 30.0);
+  // No hold or no budget: never waits.
+  hold = 1;
+  ba_internal::ExtractionYield none(nullptr, 30.0), zero(&hold, 0.0);
+  t = Clock::now();
+  for (int k = 0; k < 100; ++k) {
+    none.Wait();
+    zero.Wait();
+  }
+  EXPECT_LT(MsSince(t), 30.0);
+}
+
+// A cost with a yield waits on it before it evaluates, and evaluates the same.
+TEST(BaResiduals, AnEvaluationWaitsOnItsYieldAndGivesTheSameResiduals) {
+  const Case c = Cases().front();
+  double pose[6], point[3] = {c.p_origin.x(), c.p_origin.y(), c.p_origin.z()};
+  PoseToParameters(c.T_kf_origin, pose);
+  double* blocks[2] = {pose, point};
+  std::atomic<int> hold{1};
+  ba_internal::ExtractionYield yield(&hold, 20.0);
+  const ba_internal::AnalyticReprojectionDepthCost plain(Vec2(0.03, 0.01), 525.0, 1.0 / 1.2, 1.9, 40.0);
+  const ba_internal::AnalyticReprojectionDepthCost waiting(Vec2(0.03, 0.01), 525.0, 1.0 / 1.2, 1.9, 40.0, &yield);
+  const ba_internal::AnalyticReprojectionCost waiting2(Vec2(0.03, 0.01), 525.0, 1.0 / 1.2, &yield);
+  double ra[3], rb[3], rc[2];
+  ASSERT_TRUE(plain.Evaluate(blocks, ra, nullptr));
+  Clock::time_point t = Clock::now();
+  ASSERT_TRUE(waiting.Evaluate(blocks, rb, nullptr));
+  EXPECT_GE(MsSince(t), 20.0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(ra[k], rb[k]);
+  yield.NewIteration();
+  t = Clock::now();
+  ASSERT_TRUE(waiting2.Evaluate(blocks, rc, nullptr));
+  EXPECT_GE(MsSince(t), 20.0);
+  EXPECT_EQ(rc[0], ra[0]);
+  EXPECT_EQ(rc[1], ra[1]);
 }
 
 }  // namespace

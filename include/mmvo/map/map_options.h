@@ -53,9 +53,10 @@ struct MapBaOptions {
   // only uses the CPU the frame threads leave: on two cores, extraction and tracking keep theirs
   // and the solve takes longer instead of delaying frames. 0: the frame threads' priority.
   int thread_nice = 10;
-  // The background solve, at each of its iterations, waits while the tracker extracts a frame, up
-  // to this long [ms] an iteration (0: never waits): on two cores its iterations then fall between
-  // the frames' extractions instead of slowing them. Inline solves never wait.
+  // The background solve waits while the tracker extracts a frame, at its iteration boundaries and
+  // between its residual evaluations (not inside a linear solve), up to this long [ms] in all per
+  // iteration (0: never waits): on two cores its work then falls between the frames' extractions
+  // instead of slowing them. Inline solves never wait.
   double extraction_yield_ms = 20.0;
 
   void Visit(OptionVisitor& v);

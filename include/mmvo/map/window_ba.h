@@ -76,8 +76,9 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera);
 
 // Solves the problem (single-threaded: the same problem gives the same result). `cancel`, when
 // given and set, stops the solve early (result.success = false). `hold`, when given: at each
-// iteration boundary the solve waits while *hold > 0, up to options.extraction_yield_ms an
-// iteration; the waiting changes when the result is ready, never the result.
+// iteration boundary and before each residual evaluation the solve waits while *hold > 0, up to
+// options.extraction_yield_ms in all per iteration; the waiting changes when the result is ready,
+// never the result.
 BaResult SolveWindowBa(const MapBaOptions& options, const BaProblem& problem,
                        const std::atomic<bool>* cancel = nullptr, const std::atomic<int>* hold = nullptr);
 
