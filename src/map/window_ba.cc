@@ -6,11 +6,9 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
-#include <thread>
 
 #include "map/ba_residuals.h"
 #include "mmvo/core/logging.h"
