@@ -46,7 +46,8 @@ constexpr const char* kUsage =
     "  --read-ahead  realtime: frames the simulated camera decodes before its clock starts and keeps ahead\n"
     "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n"
     "  --opencv-threads  worker threads of OpenCV's parallel loops (0: none, OpenCV runs serially; default:\n"
-    "             OpenCV's choice, one per core)\n";
+    "             OpenCV's choice, one per core); the extractor's concurrent jobs have their own threads\n"
+    "             (tracker.features.parallel)\n";
 
 struct Args : mmvo_cli::ReplayFlags {
   std::string keyframes;

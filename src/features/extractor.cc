@@ -6,6 +6,7 @@
 #include <exception>
 #include <numeric>
 #include <set>
+#include <thread>
 #include <opencv2/core/utility.hpp>
 
 #include "features/job_pool.h"
@@ -217,10 +218,11 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
   }
   const bool parallel = options_.parallel && expected.size() > 1;
   if (parallel && !pool_) {
-    // Threads for at most every detector and the line job, and no more than OpenCV would use
-    // (cv::getNumThreads(): one per core unless the application set it, --opencv-threads).
+    // One thread per core, at most one per job (every detector and the line job). Independent of
+    // OpenCV's own pool (cv::setNumThreads, --opencv-threads), whose loops run serially inside.
     const int jobs = static_cast<int>(detectors_.size()) + (line_detectors_.empty() ? 0 : 1);
-    pool_ = std::make_unique<internal::JobPool>(std::max(1, std::min(jobs, cv::getNumThreads())));
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 when unknown
+    pool_ = std::make_unique<internal::JobPool>(std::max(1, std::min(jobs, cores)));
   }
   std::vector<size_t> order(expected.size());
   std::iota(order.begin(), order.end(), size_t{0});

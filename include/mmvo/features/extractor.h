@@ -22,9 +22,9 @@
 // centroid orientation of the keypoints without one; then one description of all point sets
 // (DescriptorExtractor::ComputeSets: rBRIEF smooths each pyramid level once for every detector and
 // describes the levels concurrently). With `parallel`, the detector chains (and the line detectors
-// with their descriptor, as one more chain) run concurrently on the extractor's own threads (as
-// many as cv::getNumThreads(), 2 here, at most one per chain; OpenCV's loops inside the chains
-// then run serially), started in the order that finishes soonest for their times in the frames
+// with their descriptor, as one more chain) run concurrently on the extractor's own threads (one
+// per core, 2 here, at most one per chain, whatever cv::setNumThreads says; OpenCV's loops inside
+// the chains run serially), started in the order that finishes soonest for their times in the frames
 // before; the results do not depend on the thread that computed them or on the order.
 #pragma once
 
