@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -46,11 +47,26 @@ class Parser {
   const char* usage_;
 };
 
+// The whole of `v` as a number (with `integer`, a whole number of magnitude <= 2e9); false if it is not.
+inline bool ParseNumber(const std::string& v, bool integer, double* x) {
+  char* end = nullptr;
+  *x = std::strtod(v.c_str(), &end);
+  return !v.empty() && *end == '\0' && (!integer || (*x == std::floor(*x) && std::fabs(*x) <= 2e9));
+}
+
+// `v` split at commas (an empty string gives no item).
+inline std::vector<std::string> SplitCommas(const std::string& v) {
+  std::vector<std::string> out;
+  std::stringstream in(v);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+
 // Validators with the tools' own words ("" = valid).
 inline std::string PositiveNumber(const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x > 0.0) || !std::isfinite(x)) return "must be a number > 0, got '" + v + "'";
+  double x = 0.0;
+  if (!ParseNumber(v, false, &x) || !(x > 0.0) || !std::isfinite(x)) return "must be a number > 0, got '" + v + "'";
   return "";
 }
 inline CLI::Validator IntegerIn(long lo, long hi) {

@@ -6,12 +6,9 @@
 // then the other flags. Exit codes: 0 done, 2 bad command line or configuration, 1 failure to
 // write.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -64,23 +61,13 @@ struct Args {
   int opencv_threads = -1;  // -1: OpenCV's default
 };
 
-// Parses the whole of `value` as a number (an integer when `integer`), or throws naming the flag.
+// The whole of `value` as a number (an integer when `integer`), or throws naming the flag.
 double ToNumber(const std::string& flag, const std::string& value, bool integer) {
-  char* end = nullptr;
-  const double x = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != '\0' || (integer && (x != std::floor(x) || std::fabs(x) > 2e9))) {
-    throw UsageError{flag + ": expected " + (integer ? "an integer" : "a number") + ", got '" +
-                     value + "'"};
+  double x = 0.0;
+  if (!mmvo_cli::ParseNumber(value, integer, &x)) {
+    throw UsageError{flag + ": expected " + (integer ? "an integer" : "a number") + ", got '" + value + "'"};
   }
   return x;
-}
-
-std::vector<std::string> SplitCommas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
 }
 
 Args ParseArgs(int argc, char** argv) {
@@ -113,22 +100,26 @@ Args ParseArgs(int argc, char** argv) {
   return a;
 }
 
-mmvo::SyntheticOptions MakeOptions(const Args& a) {
-  mmvo::SyntheticOptions o;
-  try {
-    if (a.layout == "rosbag") {
+// The layout named by --layout (the rosbag only in a build with the ROS adapter).
+mmvo::SequenceLayout LayoutFor(const std::string& name) {
+  if (name == "rosbag") {
 #ifdef MMVO_HAVE_ROS
-      mmvo_ros::ApplyRosbagDefaults(&o);
+    return mmvo_ros::RosbagLayout(mmvo_ros::BagWriteOptions());
 #else
-      throw UsageError{"--layout rosbag: this build has no ROS adapter (install Debian's ROS 1 packages, "
-                       "scripts/common.sh MMVO_ROS_PACKAGES, and rebuild with MMVO_WITH_ROS=AUTO or ON)"};
+    throw UsageError{"--layout rosbag: this build has no ROS adapter (install Debian's ROS 1 packages, "
+                     "scripts/common.sh MMVO_ROS_PACKAGES, and rebuild with MMVO_WITH_ROS=AUTO or ON)"};
 #endif
-    } else {
-      mmvo::ApplyLayoutDefaults(a.layout, &o);
-    }
-  } catch (const mmvo::ConfigError&) {
-    throw UsageError{"--layout: unknown layout '" + a.layout + "' (valid: tum, indoormcd, rosbag)"};
   }
+  try {
+    return mmvo::FolderLayout(name);
+  } catch (const mmvo::ConfigError&) {
+    throw UsageError{"--layout: unknown layout '" + name + "' (valid: tum, indoormcd, rosbag)"};
+  }
+}
+
+mmvo::SyntheticOptions MakeOptions(const Args& a, const mmvo::SequenceLayout& layout) {
+  mmvo::SyntheticOptions o;
+  layout.apply_defaults(&o);
   if (!a.config.empty()) mmvo::ApplyYamlFile(a.config, mmvo::VisitOf(&o), "synthetic");
   for (const auto& [flag, v] : a.settings) {
     if (flag == "--frames")
@@ -140,7 +131,7 @@ mmvo::SyntheticOptions MakeOptions(const Args& a) {
     else if (flag == "--seed")
       o.seed = static_cast<int>(ToNumber(flag, v, true));
     else if (flag == "--black-frames")
-      o.black_frames = SplitCommas(v);
+      o.black_frames = mmvo_cli::SplitCommas(v);
     else if (flag == "--motion-blur")
       o.motion_blur.enabled = true;
     else if (flag == "--no-noise")
@@ -156,29 +147,21 @@ mmvo::SyntheticOptions MakeOptions(const Args& a) {
   return o;
 }
 
-void CheckOutputDir(const Args& a) {
-  try {
-    if (a.layout == "rosbag") {
-#ifdef MMVO_HAVE_ROS
-      mmvo_ros::CheckBagPath(a.out, a.force);
-#endif
-    } else {
-      mmvo::CheckSequenceFolder(a.out, a.force);
-    }
-  } catch (const mmvo::InvalidInput& e) {
-    throw UsageError{std::string("--out: ") + e.what()};
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   Args args;
+  mmvo::SequenceLayout layout;
   mmvo::SyntheticOptions options;
   try {
     args = ParseArgs(argc, argv);
-    options = MakeOptions(args);
-    CheckOutputDir(args);
+    layout = LayoutFor(args.layout);
+    options = MakeOptions(args, layout);
+    try {
+      layout.check_destination(args.out, args.force);
+    } catch (const mmvo::InvalidInput& e) {
+      throw UsageError{std::string("--out: ") + e.what()};
+    }
   } catch (const UsageError& e) {
     if (e.message.empty()) {
       std::cout << kUsage;
@@ -195,15 +178,7 @@ int main(int argc, char** argv) {
     mmvo::SyntheticSequence sequence(options);
     const mmvo::Stopwatch watch;
     mmvo::ProgressReporter progress_line("mmvo_synth", options.frames, stderr, !args.quiet);
-    auto progress = [&](int done, int) { progress_line.Update(done); };
-    if (args.layout == "rosbag") {
-#ifdef MMVO_HAVE_ROS
-      const mmvo_ros::BagWriteOptions bag_options;
-      mmvo_ros::WriteRosbag(sequence, args.out, bag_options, progress);
-#endif
-    } else {
-      mmvo::WriteSequence(args.layout, sequence, args.out, {}, progress);
-    }
+    layout.write(sequence, args.out, [&](int done, int) { progress_line.Update(done); });
     progress_line.Finish();
     if (!args.quiet) {
       std::fprintf(stderr, "mmvo_synth: wrote %d frames (%s, %s) to %s in %.1f s\n", options.frames,

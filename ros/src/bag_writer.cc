@@ -86,4 +86,11 @@ void WriteRosbag(mmvo::SyntheticSequence& sequence, const std::string& path, con
   }
 }
 
+mmvo::SequenceLayout RosbagLayout(const BagWriteOptions& options) {
+  return {ApplyRosbagDefaults, CheckBagPath,
+          [options](mmvo::SyntheticSequence& s, const std::string& path, const mmvo::WriteProgress& progress) {
+            WriteRosbag(s, path, options, progress);
+          }};
+}
+
 }  // namespace mmvo_ros

@@ -1,5 +1,6 @@
 #include "mmvo/synth/sequence_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -207,6 +208,17 @@ void WriteSequence(const std::string& layout, SyntheticSequence& sequence, const
   if (layout == "tum") return WriteTumRgbd(sequence, dir, options, progress);
   if (layout == "indoormcd") return WriteIndoorMcd(sequence, dir, options, progress);
   throw ConfigError("layout: unknown value '" + layout + "'; valid values: tum, indoormcd");
+}
+
+SequenceLayout FolderLayout(const std::string& name) {
+  const std::vector<std::string> names = SequenceLayouts();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    throw ConfigError("layout: unknown value '" + name + "'; valid values: tum, indoormcd");
+  }
+  return {[name](SyntheticOptions* o) { ApplyLayoutDefaults(name, o); }, CheckSequenceFolder,
+          [name](SyntheticSequence& s, const std::string& dir, const WriteProgress& progress) {
+            WriteSequence(name, s, dir, {}, progress);
+          }};
 }
 
 void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir_name,

@@ -197,6 +197,24 @@ TEST(SequenceWriter, ErrorsNameTheFileOrTheLayout) {
   }
   SyntheticOptions o;
   EXPECT_THROW(ApplyLayoutDefaults("euroc", &o), ConfigError);
+  EXPECT_THROW(FolderLayout("euroc"), ConfigError);
+}
+
+TEST(SequenceWriter, AFolderLayoutBundlesItsDefaultsCheckAndWriter) {
+  const SequenceLayout layout = FolderLayout("indoormcd");
+  SyntheticOptions o;
+  o.frames = 2;
+  layout.apply_defaults(&o);
+  EXPECT_EQ(o.fps, 15.0);
+  const std::string dir = test::MakeTempDir("layout-mcd");
+  layout.check_destination(dir, false);
+  SyntheticSequence seq(o);
+  int reported = 0;
+  layout.write(seq, dir, [&](int done, int) { reported = done; });
+  EXPECT_EQ(reported, 2);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/gt.txt"));
+  EXPECT_THROW(layout.check_destination(dir, false), InvalidInput);  // no longer empty
+  layout.check_destination(dir, true);
 }
 
 }  // namespace

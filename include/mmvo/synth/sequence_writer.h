@@ -66,6 +66,17 @@ Trajectory GroundTruthPoses(const SyntheticSequence& sequence, double rate_hz);
 // for writers of other formats that must carry the same samples as the folder layouts.
 ImuSamples ImuAsWritten(const ImuSamples& imu);
 
+// One output layout as a whole, for tools that write any of them: its defaults (applied before
+// the user's settings), the check of the destination (InvalidInput naming it) and the writer.
+// FolderLayout gives "tum" and "indoormcd" (ConfigError for another name); the ROS adapter adds
+// the rosbag (mmvo_ros::RosbagLayout).
+struct SequenceLayout {
+  std::function<void(SyntheticOptions*)> apply_defaults;
+  std::function<void(const std::string& destination, bool force)> check_destination;
+  std::function<void(SyntheticSequence&, const std::string& destination, const WriteProgress&)> write;
+};
+SequenceLayout FolderLayout(const std::string& name);
+
 void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir,
                   const SequenceWriteOptions& options = {}, const WriteProgress& progress = {});
 void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir,

@@ -38,4 +38,8 @@ void CheckBagPath(const std::string& path, bool replace);
 void WriteRosbag(mmvo::SyntheticSequence& sequence, const std::string& path, const BagWriteOptions& options = {},
                  const mmvo::WriteProgress& progress = {});
 
+// The bag as one of mmvo_synth's layouts (mmvo::SequenceLayout): the defaults, CheckBagPath, and
+// WriteRosbag with `options`.
+mmvo::SequenceLayout RosbagLayout(const BagWriteOptions& options);
+
 }  // namespace mmvo_ros
