@@ -98,8 +98,8 @@ struct Tracker::Extraction {
   PinholeCamera camera;
   FeatureExtractor extractor;
   std::unique_ptr<GfttSizer> sizer;  // FEF²'s GFTT sizes; carries the previous frame's oFAST size
-  // Frames being extracted now (0 or 1): the map's background bundle adjustment waits at its
-  // iteration boundaries while a frame is extracted (map.ba.extraction_yield_ms).
+  // Frames being extracted now (0 or 1): the map's background bundle adjustment waits while a
+  // frame is extracted (map.ba.extraction_yield_ms; map/ba_residuals.h, ExtractionYield).
   std::atomic<int> extracting{0};
 };
 

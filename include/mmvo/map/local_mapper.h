@@ -38,7 +38,8 @@ struct MapOptimisationUpdate {
 class LocalMapper {
  public:
   // `extracting`, when given: the number of frames being extracted right now (the tracker's); the
-  // background solve waits at its iteration boundaries while it is above 0 (ba.extraction_yield_ms).
+  // background solve waits while it is above 0, at its iteration boundaries and between its residual
+  // evaluations (ba.extraction_yield_ms).
   // It must outlive the mapper.
   LocalMapper(const MapOptions& options, const CmeOptions& cme, const PyramidScale& pyramid,
               const PinholeCamera& camera, const std::atomic<int>* extracting = nullptr);
