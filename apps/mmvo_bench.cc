@@ -17,6 +17,7 @@
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/session.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 #include "cli.h"
 #include "looped_sequence.h"
 #include "sequence_opener.h"

@@ -17,6 +17,7 @@
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/pipeline/session.h"
+#include "mmvo/tracking/tracker.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 # sequentially with both mmvo_replay on every sequence (rendered, plus the TUM clips in ../shared/data
 # when present) and compares the trajectories, the keyframe files and the per-frame reports without
 # their timing columns (*_ms, which measure the machine). Prints one line per run and exits 1 on
-# the first difference's summary (every run is still compared). --quick: 100 frames a run.
+# any difference (every run is still compared); the old build's runs are reused while its binaries stay the same. --quick: 100 frames a run.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -73,6 +73,13 @@ strip_times() {
            { line = ""; for (i = 1; i <= NF; ++i) if (keep[i]) line = line (line == "" ? "" : ",") $i; print line }' "$1"
 }
 
+# The old build's runs are kept between calls while its binaries and the frame count stay the same.
+stamp="$(cat "$old/mmvo_replay" "$old/mmvo_synth" | md5sum | cut -d' ' -f1) ${max_frames:-all}"
+if [ "$(cat "$out/runs/old.stamp" 2> /dev/null || true)" != "$stamp" ]; then
+  rm -f "$out/runs/old."*
+  echo "$stamp" > "$out/runs/old.stamp"
+fi
+
 runs=0
 for seq in "${sequences[@]}"; do
   for config in "${configs[@]}"; do
@@ -81,6 +88,7 @@ for seq in "${sequences[@]}"; do
     for side in old new; do
       bin="$old"; [ "$side" = new ] && bin="$new"
       base="$out/runs/$side.$tag"
+      if [ "$side" = old ] && [ -f "$base.csv.notime" ]; then continue; fi
       "$bin/mmvo_replay" "$seq" --config "$config" --out "$base.txt" --frames-report "$base.csv" \
         --keyframes-out "$base.kf.txt" --no-progress --log-level error "${extra[@]}" > /dev/null 2> "$base.log" ||
         echo "exit $?" >> "$base.log"

@@ -57,7 +57,7 @@ function(mmvo_add_test module file)
   endif()
 endfunction()
 
-foreach(module core config io eval synth features fef2 imu tracking map baseline pipeline fuzz)
+foreach(module core config io eval synth features fef2 imu estimation map tracking baseline pipeline fuzz)
   add_subdirectory(${module})
 endforeach()
 if(MMVO_ROS_BUILT)
@@ -68,3 +68,9 @@ endif()
 add_test(NAME package/find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package/find_package_consumer PROPERTIES LABELS "package" TIMEOUT 600)
+
+# The module graph from the #include lines has no cycle (scripts/check_modules.sh), and the check
+# fails on a tree that has one.
+add_test(NAME tools/check_modules
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_modules_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools/check_modules PROPERTIES LABELS "unit;tools" TIMEOUT 120)

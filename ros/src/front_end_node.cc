@@ -22,9 +22,11 @@
 #include "mmvo/core/error.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/imu/imu_options.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/io/trajectory_io.h"
 #include "mmvo/pipeline/live.h"
 #include "mmvo/pipeline/pipeline_config.h"
+#include "mmvo/tracking/tracker.h"
 #include "mmvo_ros/message_conversion.h"
 
 namespace mmvo_ros {
@@ -149,7 +151,6 @@ struct FrontEndNode::Impl {
   std::atomic<bool> shutting_down{false};
   std::thread worker;
   std::unique_ptr<mmvo::TumTrajectoryWriter> trajectory;
-  int trajectory_origin = -1;
 
   ros::Publisher odom_pub, keyframe_pub, state_pub, diag_pub;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf;
@@ -267,11 +268,7 @@ struct FrontEndNode::Impl {
         }
       }
       if (trajectory) {
-        if (r->origin_id != trajectory_origin) {
-          trajectory->WriteComment("origin " + std::to_string(r->origin_id));
-          trajectory_origin = r->origin_id;
-        }
-        trajectory->Write({StampSeconds(stamp), r->T_origin_cam});
+        trajectory->Write(r->origin_id, {StampSeconds(stamp), r->T_origin_cam});
       }
     }
     std_msgs::String s;

@@ -9,7 +9,7 @@
 #include <opencv2/rgbd.hpp>
 #include <vector>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/core/timing.h"

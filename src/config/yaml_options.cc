@@ -12,22 +12,6 @@
 
 namespace mmvo {
 
-std::string Range::Describe() const {
-  std::ostringstream os;
-  const bool has_min = std::isfinite(min);
-  const bool has_max = std::isfinite(max);
-  if (has_min && has_max) {
-    os << "in " << (min_exclusive ? "(" : "[") << min << ", " << max << "]";
-  } else if (has_min) {
-    os << (min_exclusive ? "> " : ">= ") << min;
-  } else if (has_max) {
-    os << "<= " << max;
-  } else {
-    os << "any number";
-  }
-  return os.str();
-}
-
 namespace {
 
 std::string Join(const std::vector<std::string>& items) {
@@ -155,44 +139,6 @@ class YamlReader final : public OptionVisitor {
   std::vector<std::string> known_;
 };
 
-// Checks values already in memory against their declared ranges and choices.
-class RangeChecker final : public OptionVisitor {
- public:
-  RangeChecker(std::string source, std::string prefix)
-      : source_(std::move(source)), prefix_(std::move(prefix)) {}
-  void Field(const char* key, int* value, const char*, Range range) override { Check(key, *value, range); }
-  void Field(const char* key, double* value, const char*, Range range) override {
-    if (!std::isfinite(*value)) Fail(key, "must be finite");
-    Check(key, *value, range);
-  }
-  void Field(const char*, bool*, const char*) override {}
-  void Field(const char* key, std::string* value, const char*,
-             const std::vector<std::string>& choices) override {
-    if (!choices.empty() && std::find(choices.begin(), choices.end(), *value) == choices.end()) {
-      Fail(key, "unknown value '" + *value + "'; valid values: " + Join(choices));
-    }
-  }
-  void Field(const char*, std::vector<std::string>*, const char*) override {}
-  void Section(const char* key, const std::function<void(OptionVisitor&)>& body) override {
-    RangeChecker sub(source_, KeyPath(prefix_, key));
-    body(sub);
-  }
-
- private:
-  [[noreturn]] void Fail(const char* key, const std::string& what) const {
-    throw ConfigError((source_.empty() ? "" : source_ + ": ") + KeyPath(prefix_, key) + ": " + what);
-  }
-  void Check(const char* key, double x, const Range& range) const {
-    if (!range.Contains(x)) {
-      std::ostringstream os;
-      os << "must be " << range.Describe() << ", got " << x;
-      Fail(key, os.str());
-    }
-  }
-  std::string source_;
-  std::string prefix_;
-};
-
 class YamlDumper final : public OptionVisitor {
  public:
   explicit YamlDumper(YAML::Emitter* out) : out_(out) {}
@@ -252,11 +198,6 @@ void ApplyYamlFile(const std::string& path, const VisitFn& visit, const std::str
   std::stringstream ss;
   ss << in.rdbuf();
   ApplyYamlText(ss.str(), path, visit, root_key);
-}
-
-void CheckRanges(const VisitFn& visit, const std::string& key_prefix) {
-  RangeChecker checker("", key_prefix);
-  visit(checker);
 }
 
 std::string DumpYaml(const VisitFn& visit) {

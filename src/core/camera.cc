@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {
@@ -119,19 +118,14 @@ cv::Matx33d PinholeCamera::K() const {
   return {options_.fx, options_.skew, options_.cx, 0.0, options_.fy, options_.cy, 0.0, 0.0, 1.0};
 }
 
-cv::Mat PinholeCamera::DistCoeffs() const {
-  return (cv::Mat_<double>(1, 5) << options_.k1, options_.k2, options_.p1, options_.p2, options_.k3);
+Vec2 PinholeCamera::Normalise(const Vec2& px_distorted) const {
+  const Vec2 u = Undistort(px_distorted);
+  const double yn = (u.y() - options_.cy) / options_.fy;
+  return Vec2((u.x() - options_.cx - options_.skew * yn) / options_.fx, yn);
 }
 
-PinholeCamera LoadCamera(const std::string& path) {
-  CameraOptions options;
-  ApplyYamlFile(path, VisitOf(&options), "camera");
-  try {
-    options.Validate();
-  } catch (const ConfigError& e) {
-    throw ConfigError(path + ": " + e.what());
-  }
-  return PinholeCamera(options);
+cv::Mat PinholeCamera::DistCoeffs() const {
+  return (cv::Mat_<double>(1, 5) << options_.k1, options_.k2, options_.p1, options_.p2, options_.k3);
 }
 
 }  // namespace mmvo

@@ -3,5 +3,6 @@ list(APPEND MMVO_SOURCES
   src/core/frame.cc
   src/core/text_output.cc
   src/core/logging.cc
+  src/core/options.cc
   src/core/pose.cc
   src/core/timing.cc)

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/eval/association.h"

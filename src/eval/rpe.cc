@@ -11,7 +11,6 @@
 namespace mmvo {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Rotation angle from the quaternion, accurate also for tiny angles (acos of the trace is not).
 double AngleRad(const Isometry3& T) {
@@ -135,7 +134,7 @@ RpeResult ComputeRpe(const Trajectory& est, const Trajectory& gt, const RpeDelta
   for (const auto& [i, j] : RpePairIndices(stamps, delta, tolerance_s)) {
     const Isometry3 E = RelativePoseError(est[i].T_world_cam, est[j].T_world_cam, gt[i].T_world_cam,
                                           gt[j].T_world_cam, convention);
-    result.pairs.push_back({i, j, E.translation().norm(), AngleRad(E) * kRadToDeg});
+    result.pairs.push_back({i, j, E.translation().norm(), RadToDeg(AngleRad(E))});
   }
   UpdateRpeStats(&result);
   return result;

@@ -20,7 +20,7 @@
 
 #include "features/censure_filters.h"
 #include "features/factories.h"
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {

@@ -13,7 +13,7 @@
 #include "features/job_schedule.h"
 #include "features/orientation.h"
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/timing.h"
 
@@ -94,7 +94,7 @@ void FeatureOptions::Visit(OptionVisitor& v) {
   v.Nested("grid", &grid);
   v.Nested("lsd", &lsd);
   v.Nested("lbd", &lbd);
-  v.Field("parallel", &parallel, "run the point detectors concurrently (OpenCV thread pool)");
+  v.Field("parallel", &parallel, "run the detector chains concurrently (the extractor's own threads)");
 }
 
 void FeatureOptions::Validate() const {

@@ -11,7 +11,7 @@
 
 #include "features/corner_response.h"
 #include "features/factories.h"
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

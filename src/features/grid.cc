@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

@@ -1,6 +1,6 @@
 #include "mmvo/features/line_matcher.h"
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

@@ -8,6 +8,7 @@
 #include "features/line_geometry.h"
 #include "features/lsd_grow.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/pose.h"
 
 namespace mmvo::internal {
 namespace {
@@ -32,7 +33,7 @@ class LsdDetector final : public LineDetector {
       cv_lsd_ = cv::createLineSegmentDetector(refine, faithful ? o.scale : 0.5, kSigmaScale, o.gradient_quant,
                                               tau_deg, o.log_eps, o.density_threshold, kBins);
     }
-    grow_.gradient_threshold = o.gradient_quant / std::sin(tau_deg * CV_PI / 180.0);
+    grow_.gradient_threshold = o.gradient_quant / std::sin(DegToRad(tau_deg));
     grow_.angle_tolerance_deg = tau_deg;
     grow_.density_threshold = o.density_threshold;
     grow_.log_eps = o.log_eps;

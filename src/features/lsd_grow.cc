@@ -1,5 +1,6 @@
 #include "features/lsd_grow.h"
 
+#include "mmvo/core/pose.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -339,7 +340,7 @@ void GrowSegments(const cv::Mat& gray, const GrowParams& params, GrowScratch* s,
   OrderPixels(s);
   const int rows = gray.rows, cols = gray.cols;
   const Neighbourhood nb(cols);
-  const float cos_tau = static_cast<float>(std::cos(params.angle_tolerance_deg * CV_PI / 180.0));
+  const float cos_tau = static_cast<float>(std::cos(DegToRad(params.angle_tolerance_deg)));
   const double p_aligned = params.angle_tolerance_deg / 180.0;
   // Number of tests of the a-contrario model: rectangles of N^5/2 positions, widths and angles
   // times the 11 precisions LSD tries.

@@ -1,4 +1,4 @@
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/features/matcher.h"
 
 namespace mmvo {

@@ -2,14 +2,12 @@
 
 #include <string>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {
 
 void Fef2Options::Visit(OptionVisitor& v) {
-  v.Field("image_width_px", &image_width_px, "image width [px]", Range::Closed(1, 100000));
-  v.Field("image_height_px", &image_height_px, "image height [px]", Range::Closed(1, 100000));
   v.Field("grid_cols", &grid_cols, "IACC scoring grid columns", Range::Closed(1, 1000));
   v.Field("grid_rows", &grid_rows, "IACC scoring grid rows", Range::Closed(1, 1000));
   v.Field("weight_orb", &weight_orb, "detector weight of oFAST", Range::NonNegative());
@@ -40,14 +38,18 @@ void Fef2Options::Visit(OptionVisitor& v) {
 void Fef2Options::Validate() const {
   Fef2Options copy = *this;
   CheckRanges(VisitOf(&copy), "tracker.scoring.fef2");
+}
+
+void Fef2Options::ValidateFor(int image_width_px, int image_height_px) const {
+  Validate();
   // A cell narrower than a pixel would leave cells that can never hold a feature.
   if (grid_cols > image_width_px) {
     throw ConfigError("tracker.scoring.fef2.grid_cols: " + std::to_string(grid_cols) +
-                      " columns exceed image_width_px " + std::to_string(image_width_px));
+                      " columns exceed the image width " + std::to_string(image_width_px) + " px");
   }
   if (grid_rows > image_height_px) {
     throw ConfigError("tracker.scoring.fef2.grid_rows: " + std::to_string(grid_rows) +
-                      " rows exceed image_height_px " + std::to_string(image_height_px));
+                      " rows exceed the image height " + std::to_string(image_height_px) + " px");
   }
 }
 

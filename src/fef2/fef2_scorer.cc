@@ -21,12 +21,15 @@ std::vector<ScoredMatch> SelectBest(std::vector<ScoredMatch> scored, const Fef2O
   return scored;
 }
 
-Fef2Scorer::Fef2Scorer(const Fef2Options& options) : options_(options) { options_.Validate(); }
+Fef2Scorer::Fef2Scorer(const Fef2Options& options, int image_width_px, int image_height_px)
+    : options_(options), width_px_(image_width_px), height_px_(image_height_px) {
+  options_.ValidateFor(width_px_, height_px_);
+}
 
 std::vector<ScoredMatch> Fef2Scorer::Score(const FrameFeatures& source, const FrameFeatures& target,
                                            const FrameMatches& matches, ScoringReport* report) {
   details_ = Fef2Details{};
-  const int w = options_.image_width_px, h = options_.image_height_px;
+  const int w = width_px_, h = height_px_;
   const bool by_target = options_.rank_by == "target";
   const std::vector<std::vector<double>> iacc =
       ComputeIaccScores(by_target ? target : source, w, h, options_);

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <tuple>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/io/indoormcd_dataset.h"
 #include "mmvo/io/tum_dataset.h"

@@ -10,14 +10,13 @@
 #include <map>
 
 #include "io/text_lines.h"
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 
 namespace mmvo {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kStandardGravity = 9.80665;
 
 // Column positions of one file: index per name, and the number of fields a line needs.
@@ -101,7 +100,7 @@ Vec3 ParseVec(const DataLine& line, const Layout& l, const char* x, const char* 
                       ParseNumber(line, l.at.at(z)));
 }
 
-double GyroScale(const ImuFileFormat& f) { return f.gyro_unit == "deg_s" ? kPi / 180.0 : 1.0; }
+double GyroScale(const ImuFileFormat& f) { return f.gyro_unit == "deg_s" ? DegToRad(1.0) : 1.0; }
 double AccelScale(const ImuFileFormat& f) { return f.accel_unit == "g" ? kStandardGravity : 1.0; }
 
 // Reads one file with the given columns; `gyro` / `accel` say which readings it has.

@@ -1,4 +1,5 @@
 list(APPEND MMVO_SOURCES
+  src/io/camera_file.cc
   src/io/text_lines.cc
   src/io/trajectory_io.cc
   src/io/dataset.cc

@@ -49,6 +49,14 @@ void TumTrajectoryWriter::Write(const StampedPose& pose) {
   if (!out_) throw IoError(path_, 0, "write failed (disk full?)");
 }
 
+void TumTrajectoryWriter::Write(int origin_id, const StampedPose& pose) {
+  if (origin_id != origin_id_) {
+    WriteComment("origin " + std::to_string(origin_id));
+    origin_id_ = origin_id;
+  }
+  Write(pose);
+}
+
 void TumTrajectoryWriter::WriteComment(const std::string& text) {
   std::string line = text;
   for (char& c : line) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "mmvo/estimation/observation.h"
 #include "mmvo/map/window_ba.h"
 
 namespace mmvo {
@@ -33,15 +34,15 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera) {
       b.keyframe_id = o.keyframe_id;
       b.landmark_id = lm->id;
       b.normalised = kf.normalised[o.feature.set][o.feature.feature];
-      b.inv_sigma = 1.0 / std::pow(map.pyramid().scale_factor, k.octave);
+      b.inv_sigma = 1.0 / OctaveSigmaPx(map.pyramid().scale_factor, k.octave);
       b.depth_m = kf.points_kf[o.feature.set][o.feature.feature].z();
       p.observations.push_back(b);
     }
   }
   for (const int id : window) {
-    const GyroRotation& g = keyframes.at(id).gyro;
-    if (g.previous_id < 0 || !p.T_origin_kf.count(id) || !p.T_origin_kf.count(g.previous_id)) continue;
-    p.rotation_priors.push_back({g.previous_id, id, g.R_previous_kf, g.sqrt_information});
+    const MapKeyframe& kf = keyframes.at(id);
+    if (kf.gyro_from < 0 || !p.T_origin_kf.count(id) || !p.T_origin_kf.count(kf.gyro_from)) continue;
+    p.rotation_priors.push_back({kf.gyro_from, id, kf.gyro});
   }
   // The gauge: without an outside observer, the oldest window keyframe holds it.
   if (fixed.empty() && !p.T_origin_kf.empty()) fixed.insert(p.T_origin_kf.begin()->first);

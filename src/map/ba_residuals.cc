@@ -74,7 +74,7 @@ bool AnalyticReprojectionDepthCost::Evaluate(double const* const* parameters, do
   Mat3 dp_dX;
   if (!Transform(parameters, jacobians != nullptr, &p, &dp_dpose, &dp_dX)) return false;
   Reprojection<3>(p, m_, scale_, dp_dpose, dp_dX, residuals, jacobians);
-  residuals[2] = bf_scale_ * (inv_depth_ - 1.0 / p.z());
+  residuals[2] = DisparityResidual(bf_scale_, inv_depth_, p.z());
   if (jacobians == nullptr) return true;
   // d(-1/z)/dp = e3ᵀ / z²
   const double dz = bf_scale_ / (p.z() * p.z());

@@ -9,6 +9,7 @@
 #include <atomic>
 
 #include "mmvo/core/pose.h"
+#include "mmvo/estimation/observation.h"
 
 namespace mmvo {
 namespace ba_internal {
@@ -54,7 +55,7 @@ struct ReprojectionDepthResidual {
     T p[3];
     ceres::AngleAxisRotatePoint(pose, point, p);
     const T z = p[2] + pose[5];
-    r[2] = T(bf_scale) * (T(inv_depth) - T(1.0) / z);
+    r[2] = DisparityResidual(bf_scale, inv_depth, z);
     return true;
   }
 

@@ -73,7 +73,7 @@ std::vector<int> LocalMap::LocalKeyframes(int reference_id) const {
   if (options_.nearby_keyframes == 0) return out;
   const Vec3 center = ref->T_origin_kf.translation();
   const Vec3 axis = ref->T_origin_kf.linear().col(2);
-  const double min_cos = std::cos(options_.nearby_angle_deg * 3.14159265358979323846 / 180.0);
+  const double min_cos = std::cos(DegToRad(options_.nearby_angle_deg));
   std::vector<std::pair<double, int>> nearby;
   for (const auto& [id, kf] : keyframes_) {
     if (std::find(out.begin(), out.end(), id) != out.end()) continue;

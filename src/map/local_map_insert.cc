@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mmvo/estimation/observation.h"
 #include "mmvo/map/local_map.h"
-#include "tracking/cme_residuals.h"
 
 namespace mmvo {
 
@@ -16,11 +16,11 @@ bool Consistent(const MapKeyframe& kf, const FeatureRef& f, const Vec3& p_kf, co
   Vec2 px;
   if (!camera.Project(p_kf, &px)) return false;
   const cv::KeyPoint& k = kf.features.points[f.set].keypoints[f.feature];
-  const double sigma = std::pow(pyramid.scale_factor, k.octave);
+  const double sigma = OctaveSigmaPx(pyramid.scale_factor, k.octave);
   double e2 = ((px - Vec2(k.pt.x, k.pt.y)) / sigma).squaredNorm();
   const double z = kf.points_kf[f.set][f.feature].z();
   if (z <= 0.0) return e2 <= ba.chi2_reprojection;
-  const double ed = ba.depth_bf_px_m * (1.0 / z - 1.0 / p_kf.z()) / sigma;
+  const double ed = DisparityResidual(ba.depth_bf_px_m, 1.0 / z, p_kf.z()) / sigma;
   e2 += ed * ed;
   return e2 <= ba.chi2_reprojection_depth;
 }
@@ -36,6 +36,7 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
   kf.id = nk.id;
   kf.timestamp_s = nk.timestamp_s;
   kf.T_origin_kf = nk.T_origin_kf;
+  kf.gyro_from = nk.gyro_from;
   kf.gyro = nk.gyro;
   kf.features.points = nk.features->points;  // lines are not mapped
   kf.points_kf = *nk.points_kf;
@@ -46,7 +47,7 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
     kf.landmark_ids[s].assign(keypoints.size(), -1);
     // Undistorted once here rather than in every bundle adjustment that sees the keyframe.
     kf.normalised[s].reserve(keypoints.size());
-    for (const cv::KeyPoint& k : keypoints) kf.normalised[s].push_back(cme_internal::Normalise(camera_, Vec2(k.pt.x, k.pt.y)));
+    for (const cv::KeyPoint& k : keypoints) kf.normalised[s].push_back(camera_.Normalise(Vec2(k.pt.x, k.pt.y)));
   }
   grids_[nk.id] = FeatureGrid(kf.features, camera_.width(), camera_.height());
 

@@ -165,7 +165,7 @@ MapOptimisationUpdate LocalMapper::Apply(const BaResult& result) {
   const auto newest = u.corrections.find(result.newest_keyframe);
   if (newest != u.corrections.end()) {
     Logger("map")->debug("bundle adjustment moved keyframe {} by {:.2f} mm, {:.3f} deg", result.newest_keyframe,
-                         1000.0 * newest->second.translation().norm(), RotationAngle(newest->second) * 57.2957795);
+                         1000.0 * newest->second.translation().norm(), RadToDeg(RotationAngle(newest->second)));
   }
   return u;
 }

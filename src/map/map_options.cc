@@ -1,6 +1,6 @@
 #include "mmvo/map/map_options.h"
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {

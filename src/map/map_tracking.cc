@@ -1,41 +1,6 @@
 #include "mmvo/map/map_tracking.h"
 
-#include <cmath>
-
 namespace mmvo {
-
-namespace {
-
-// CME's refinement in the joint arrangement, started at the frame -> keyframe pose.
-bool Refine(const CmeOptions& cme, double gate_px, const CmeInput& all, const PinholeCamera& camera,
-            Isometry3* T_cam_origin, std::vector<int>* inlier_points, CmeReport* report) {
-  CmeOptions wide = cme;
-  wide.loss_scale_px = cme.loss_scale_px * cme.wide_scale_factor;
-  wide.inlier_threshold_px = gate_px;  // the gate: what passes it enters the final pass
-  Isometry3 T = *T_cam_origin;
-  CmeReport gate;
-  if (!RefinePoseCme(wide, all, camera, &T, &gate)) {
-    *report = gate;
-    return false;
-  }
-  CmeInput gated;
-  gated.rotation_prior = all.rotation_prior;
-  for (const int i : gate.inlier_points) {
-    gated.points_source.push_back(all.points_source[i]);
-    gated.pixels_target.push_back(all.pixels_target[i]);
-    if (!all.point_sigma_px.empty()) gated.point_sigma_px.push_back(all.point_sigma_px[i]);
-    if (!all.depth_target_m.empty()) gated.depth_target_m.push_back(all.depth_target_m[i]);
-  }
-  for (const int i : gate.inlier_lines) gated.lines.push_back(all.lines[i]);
-  if (!RefinePoseCme(cme, gated, camera, &T, report)) return false;
-  inlier_points->clear();
-  for (const int i : report->inlier_points) inlier_points->push_back(gate.inlier_points[i]);
-  report->iterations += gate.iterations;
-  *T_cam_origin = T;
-  return true;
-}
-
-}  // namespace
 
 bool TrackLocalMap(const LocalMap& map, const LocalWindow& window, const MapTrackingInput& in,
                    const PinholeCamera& camera, const CmeOptions& cme, MapTrackingReport* r) {
@@ -72,15 +37,15 @@ bool TrackLocalMap(const LocalMap& map, const LocalWindow& window, const MapTrac
     const cv::KeyPoint& k = in.features->points[m.feature.set].keypoints[m.feature.feature];
     input.points_source.push_back(map.FindLandmark(m.landmark_id)->p_origin);
     input.pixels_target.emplace_back(k.pt.x, k.pt.y);
-    input.point_sigma_px.push_back(cme.octave_sigmas ? std::pow(map.pyramid().scale_factor, k.octave) : 1.0);
+    input.point_sigma_px.push_back(PointSigmaPx(cme, map.pyramid().scale_factor, k.octave));
     if (cme.depth_bf_px_m > 0.0) input.depth_target_m.push_back((*in.points_cam)[m.feature.set][m.feature.feature].z());
   }
   Isometry3 T_cam_origin = search.T_cam_origin;
-  std::vector<int> inliers;
-  if (!Refine(cme, map.options().refine_gate_px, input, camera, &T_cam_origin, &inliers, &r->refinement)) {
+  if (!RefinePoseGated(cme, map.options().refine_gate_px, input, camera, &T_cam_origin, &r->refinement)) {
     r->failure = "refinement: " + r->refinement.failure;
     return false;
   }
+  const std::vector<int>& inliers = r->refinement.inlier_points;
   if (static_cast<int>(inliers.size()) < map.options().min_matches) {
     r->failure = "too few landmark inliers: " + std::to_string(inliers.size());
     return false;

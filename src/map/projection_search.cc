@@ -10,7 +10,6 @@ namespace mmvo {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // d(pixel)/d(xi) of a camera-frame point for the left perturbation p <- ExpSO3(phi) p + rho
 // (normalised coordinates times the focal length; distortion is a small correction here).
@@ -95,7 +94,7 @@ std::vector<LandmarkMatch> SearchByProjection(const std::vector<const Landmark*>
   std::vector<LandmarkMatch> matches;
   const Isometry3 T_origin_cam = in.T_cam_origin.inverse();
   const Vec3 center = T_origin_cam.translation();
-  const double min_view_cos = std::cos(o.max_view_angle_deg * kPi / 180.0);
+  const double min_view_cos = std::cos(DegToRad(o.max_view_angle_deg));
   const double focal_px = 0.5 * (camera.options().fx + camera.options().fy);
   // The undistorted projection must fall near the image before distortion is applied: far outside
   // it the polynomial model folds back into the image.

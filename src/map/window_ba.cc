@@ -96,7 +96,7 @@ bool IsOutlier(const BaProblem& p, const MapBaOptions& o, const BaObservation& o
   return chi2 > (obs.depth_m > 0.0 ? o.chi2_reprojection_depth : o.chi2_reprojection);
 }
 
-// The gyro's relative rotation between two keyframes (BaRotationPrior), automatic derivatives.
+// The gyro's relative rotation between two keyframes (BaRotationTerm), automatic derivatives.
 struct RelativeRotationCost {
   RelativeRotationCost(const Mat3& R_from_to, const Mat3& sqrt_information)
       : R_to_from_measured(R_from_to.transpose()), L(sqrt_information) {}
@@ -147,9 +147,9 @@ void BuildProblem(const BaProblem& p, const MapBaOptions& o, const std::vector<c
       (*blocks)[i] = problem->AddResidualBlock(&costs->reprojection.back(), &costs->reprojection_loss, pose, point);
     }
   }
-  for (const BaRotationPrior& g : p.rotation_priors) {
+  for (const BaRotationTerm& g : p.rotation_priors) {
     costs->rotation.push_back(std::make_unique<ceres::AutoDiffCostFunction<RelativeRotationCost, 3, 6, 6>>(
-        new RelativeRotationCost(g.R_from_to, g.sqrt_information)));
+        new RelativeRotationCost(g.prior.R_target_source, g.prior.sqrt_information)));
     problem->AddResidualBlock(costs->rotation.back().get(), nullptr, x->poses.at(g.from).data(),
                               x->poses.at(g.to).data());
   }

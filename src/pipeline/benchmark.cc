@@ -7,6 +7,7 @@
 
 #include "mmvo/core/error.h"
 #include "core/json.h"
+#include "mmvo/pipeline/imu_feed.h"
 #include "mmvo/pipeline/progress.h"
 #include "pipeline/stage_json.h"
 

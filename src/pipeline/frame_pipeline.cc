@@ -7,6 +7,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <functional>
 #include <thread>
 #include <utility>
 
@@ -137,6 +138,27 @@ bool ReadPosition(SequenceReader& reader, int position, ReplayItem* item) {
 void PrepareItem(FrameProcessor& processor, ReplayItem* item) {
   const RgbdFrame frame = std::move(item->prepared.frame);
   item->prepared = processor.Prepare(frame);
+}
+
+// The extraction thread of the real-time and live sources. It takes a frame from the mailbox only
+// when the Track thread has taken the previous one from the handoff: the frame taken is then the
+// newest, and a frame that cannot be processed in time is dropped in the mailbox. On an error,
+// nobody downstream takes frames any more: `stop_upstream`, the mailbox stopped, the handoff
+// finished with the exception.
+void ExtractNewest(FrameProcessor& processor, Channel* mailbox, Channel* handoff,
+                   const std::function<void()>& stop_upstream) {
+  try {
+    ReplayItem item;
+    while (handoff->WaitForRoom(1) && mailbox->Pop(&item)) {
+      if (item.kind == ReplayItem::Kind::kFrame) PrepareItem(processor, &item);
+      handoff->Push(std::move(item));
+    }
+    handoff->Finish();
+  } catch (...) {
+    stop_upstream();
+    mailbox->Stop();
+    handoff->Finish(std::current_exception());
+  }
 }
 
 class SequentialSource : public FrameSource {
@@ -303,20 +325,7 @@ class RealtimeSource : public FrameSource {
   }
 
   void RunExtraction() {
-    try {
-      ReplayItem item;
-      // Take a frame only when the Track thread has taken the previous one: the frame taken is
-      // then the newest, and a frame that cannot be processed in time is dropped in the mailbox.
-      while (handoff_.WaitForRoom(1) && mailbox_.Pop(&item)) {
-        if (item.kind == ReplayItem::Kind::kFrame) PrepareItem(processor_, &item);
-        handoff_.Push(std::move(item));
-      }
-      handoff_.Finish();
-    } catch (...) {
-      decoded_.Stop();  // nobody downstream any more: the camera stops
-      mailbox_.Stop();
-      handoff_.Finish(std::current_exception());
-    }
+    ExtractNewest(processor_, &mailbox_, &handoff_, [this] { decoded_.Stop(); });  // the camera stops
   }
 
   SequenceReader& reader_;
@@ -378,17 +387,7 @@ class PushedSource : public PushedFrameSource {
 
  private:
   void RunExtraction() {
-    try {
-      ReplayItem item;
-      while (handoff_.WaitForRoom(1) && mailbox_.Pop(&item)) {
-        if (item.kind == ReplayItem::Kind::kFrame) PrepareItem(processor_, &item);
-        handoff_.Push(std::move(item));
-      }
-      handoff_.Finish();
-    } catch (...) {
-      mailbox_.Stop();  // nobody takes frames any more: pushes fail from now on
-      handoff_.Finish(std::current_exception());
-    }
+    ExtractNewest(processor_, &mailbox_, &handoff_, [] {});  // pushes fail from now on (mailbox stopped)
   }
 
   FrameProcessor& processor_;

@@ -12,7 +12,7 @@
 #include "mmvo/core/timing.h"
 #include "mmvo/io/sequence.h"
 #include "mmvo/pipeline/replay.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/frame_processor.h"
 
 namespace mmvo {
 

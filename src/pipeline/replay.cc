@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "core/json.h"
 #include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/pipeline/imu_feed.h"
 #include "mmvo/pipeline/progress.h"
 #include "pipeline/frame_loop.h"
 #include "pipeline/frame_pipeline.h"
@@ -25,14 +27,12 @@ namespace mmvo {
 namespace {
 
 void WriteKeyframes(TumTrajectoryWriter& out, const std::vector<KeyframePose>& keyframes) {
-  int origin = -1;
-  for (const KeyframePose& k : keyframes) {
-    if (k.origin_id != origin) {
-      out.WriteComment("origin " + std::to_string(k.origin_id));
-      origin = k.origin_id;
-    }
-    out.Write({k.timestamp_s, k.T_origin_kf});
-  }
+  for (const KeyframePose& k : keyframes) out.Write(k.origin_id, {k.timestamp_s, k.T_origin_kf});
+}
+
+double MapMatchesMean(const ReplaySummary& s) {
+  if (s.map_matches.empty()) return 0.0;
+  return std::accumulate(s.map_matches.begin(), s.map_matches.end(), 0.0) / s.map_matches.size();
 }
 
 void WriteJsonIfWanted(std::optional<TextFileOutput>& json, const ReplaySummary& summary) {
@@ -68,64 +68,6 @@ void ReplayOptions::Validate() const {
   if (realtime_read_ahead < 1) {
     throw ConfigError("replay.realtime_read_ahead: must be >= 1, got " + std::to_string(realtime_read_ahead));
   }
-}
-
-void CountFrame(const FrameResult& r, ReplaySummary* s, bool keep_samples) {
-  ++s->frames;
-  switch (r.state) {
-    case TrackingState::kTracking: ++s->tracked_frames; break;
-    case TrackingState::kPredicted: ++s->predicted_frames; break;
-    case TrackingState::kLost: ++s->lost_frames; break;
-  }
-  if (r.loss_event) ++s->lost_events;
-  if (r.new_origin) ++s->origins;
-  if (r.new_keyframe_index >= 0) ++s->keyframes;
-  if (r.imu_prior) ++s->imu_prior_frames;
-  for (const std::string& stage : r.stages_run) ++s->stage_runs[stage];
-  if (r.budget_ms > 0.0) {
-    ++s->budget_frames;
-    s->budget_ms_sum += r.budget_ms;
-    s->feature_scale_sum += r.feature_scale;
-  }
-  if (!keep_samples) return;
-  for (const auto& kv : r.stage_ms) s->timings.Add(kv.first, kv.second);
-  if (r.stage_ms.count("map") && r.HasPose() && !r.new_origin) s->map.Add("map_matches", r.num_map_matches);
-  if (r.ba_applied) s->map.Add("ba_solve", r.ba_solve_ms);
-}
-
-LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_on_corrupt,
-                     const std::atomic<bool>* stop, const FrameLoopHooks& hooks, ReplaySummary* summary,
-                     std::string* error) {
-  auto log = Logger("replay");
-  ReplayItem item;
-  while (source.Next(&item)) {
-    if (stop != nullptr && stop->load()) {
-      summary->interrupted = true;  // at a frame boundary: this frame is neither tracked nor written
-      log->warn("interrupted: stopping after {} frames", summary->frames);
-      return LoopEnd::kInterrupted;
-    }
-    if (item.kind == ReplayItem::Kind::kCorrupt) {
-      ++summary->corrupt_frames;
-      if (hooks.on_item) hooks.on_item(item, nullptr, *summary);
-      if (stop_on_corrupt) {
-        if (error) *error = item.error;
-        return LoopEnd::kCorruptStop;
-      }
-      log->warn("skipping corrupt frame: {}", item.error);
-    } else if (item.kind == ReplayItem::Kind::kDropped) {
-      ++summary->dropped_frames;
-      if (hooks.on_item) hooks.on_item(item, nullptr, *summary);
-    } else {
-      if (hooks.imu) hooks.imu(item.prepared.frame.timestamp_s, processor);
-      const FrameResult r = processor.Process(std::move(item.prepared));
-      const double latency_ms = source.NowMs() - item.arrival_ms;
-      processor.ObserveLatency(latency_ms);
-      if (hooks.keep_samples) summary->latency.Add("latency", latency_ms);
-      CountFrame(r, summary, hooks.keep_samples);
-      if (hooks.on_item) hooks.on_item(item, &r, *summary);
-    }
-  }
-  return LoopEnd::kEnd;
 }
 
 ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const ReplayOptions& options) {
@@ -227,11 +169,10 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   // Arrival to pose; arrival is the scheduled one in realtime mode, the end of reading otherwise.
   const TimingSummary latency = s.latency.Summary("latency");
   j["latency"] = Json{{"mean_ms", latency.mean_ms}, {"p95_ms", latency.p95_ms}, {"max_ms", latency.max_ms}};
-  if (!s.map.Empty()) {
-    const TimingSummary m = s.map.Summary("map_matches");
-    const TimingSummary ba = s.map.Summary("ba_solve");
-    j["map"] = Json{{"matches_mean", m.mean_ms},
-                    {"matches_min", m.count > 0 ? s.map.Min("map_matches") : 0.0},
+  if (s.HasMap()) {
+    const TimingSummary ba = s.ba.Summary("ba_solve");
+    j["map"] = Json{{"matches_mean", MapMatchesMean(s)},
+                    {"matches_min", s.map_matches.empty() ? 0.0 : *std::min_element(s.map_matches.begin(), s.map_matches.end())},
                     {"ba_runs", ba.count},
                     {"ba_mean_ms", ba.mean_ms},
                     {"ba_p95_ms", ba.p95_ms},
@@ -280,11 +221,10 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   std::snprintf(buf, sizeof(buf), "latency (arrival to pose): mean %.1f ms, p95 %.1f ms, max %.1f ms\n", l.mean_ms,
                 l.p95_ms, l.max_ms);
   os << buf;
-  if (!s.map.Empty()) {
-    const TimingSummary m = s.map.Summary("map_matches");
-    const TimingSummary ba = s.map.Summary("ba_solve");
+  if (s.HasMap()) {
+    const TimingSummary ba = s.ba.Summary("ba_solve");
     std::snprintf(buf, sizeof(buf), "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
-                  m.mean_ms, ba.count, ba.mean_ms, ba.p95_ms);
+                  MapMatchesMean(s), ba.count, ba.mean_ms, ba.p95_ms);
     os << buf;
   }
   if (s.budget_frames > 0) {

@@ -31,11 +31,7 @@ ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::stri
 
 void ReplayOutputs::Write(const FrameResult& r) {
   if (r.HasPose()) {
-    if (r.origin_id != current_origin_) {
-      trajectory_.WriteComment("origin " + std::to_string(r.origin_id));
-      current_origin_ = r.origin_id;
-    }
-    trajectory_.Write({r.timestamp_s, r.T_origin_cam});
+    trajectory_.Write(r.origin_id, {r.timestamp_s, r.T_origin_cam});
   } else {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "lost %.6f", r.timestamp_s);

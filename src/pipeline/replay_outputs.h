@@ -6,7 +6,7 @@
 #include <string>
 
 #include "mmvo/io/trajectory_io.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/frame_processor.h"
 
 namespace mmvo {
 
@@ -26,7 +26,6 @@ class ReplayOutputs {
   TumTrajectoryWriter trajectory_;
   std::string frames_path_;
   std::ofstream frames_;
-  int current_origin_ = -1;
 };
 
 }  // namespace mmvo

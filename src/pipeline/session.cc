@@ -5,6 +5,7 @@
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/imu/imu_options.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/io/dataset.h"
 #include "mmvo/pipeline/camera_selection.h"
 

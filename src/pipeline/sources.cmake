@@ -1,7 +1,9 @@
 list(APPEND MMVO_SOURCES
   src/pipeline/benchmark.cc
   src/pipeline/camera_selection.cc
+  src/pipeline/frame_loop.cc
   src/pipeline/frame_pipeline.cc
+  src/pipeline/imu_feed.cc
   src/pipeline/live.cc
   src/pipeline/pipeline_config.cc
   src/pipeline/progress.cc

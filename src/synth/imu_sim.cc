@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {

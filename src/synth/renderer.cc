@@ -6,7 +6,7 @@
 #include <opencv2/core/utility.hpp>
 #include <sstream>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {

@@ -5,7 +5,7 @@
 #include <opencv2/core/utility.hpp>
 #include <random>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "synth/texture.h"
 

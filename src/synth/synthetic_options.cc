@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {

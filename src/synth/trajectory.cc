@@ -4,13 +4,12 @@
 #include <initializer_list>
 #include <vector>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // A value and its first two derivatives with respect to path time.
 struct Jet {
@@ -61,7 +60,7 @@ Jet BurstYaw(const RotationBurstOptions& o, double t) {
   if (o.period_s <= 0.0 || t < o.first_s) return j;
   const double since = t - o.first_s;
   const auto n = static_cast<long>(std::floor(since / o.period_s));
-  const double amplitude = o.peak_deg_s * kPi / 180.0 * o.duration_s / 2.0;
+  const double amplitude = DegToRad(o.peak_deg_s) * o.duration_s / 2.0;
   // Completed bursts alternate +A, -A: after an odd number the view is turned by +A.
   const double sign = (n % 2 == 0) ? 1.0 : -1.0;
   j.f = (n % 2 == 0) ? 0.0 : amplitude;

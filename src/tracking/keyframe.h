@@ -10,7 +10,7 @@
 #include "mmvo/features/matcher.h"
 #include "mmvo/features/types.h"
 #include "mmvo/map/landmark.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/tracker_options.h"
 
 namespace mmvo {
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <map>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {

@@ -15,7 +15,7 @@
 #include "mmvo/core/frame.h"
 #include "mmvo/core/pose.h"
 #include "mmvo/features/types.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/tracker_options.h"
 
 namespace mmvo {
 

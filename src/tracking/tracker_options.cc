@@ -2,10 +2,9 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
-#include "mmvo/tracking/match_scorer.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/tracker_options.h"
 
 namespace mmvo {
 
@@ -33,7 +32,7 @@ void DepthOptions::Validate() const {
   if (min_depth_m >= max_depth_m) throw ConfigError("tracker.depth: min_depth_m must be < max_depth_m");
 }
 
-void LossOptions::Visit(OptionVisitor& v) {
+void TrackingLossOptions::Visit(OptionVisitor& v) {
   v.Field("max_predicted_s", &max_predicted_s, "predicted-only time before loss of tracking [s]",
           Range::NonNegative());
   v.Field("min_keyframe_points", &min_keyframe_points, "depth-valid features to anchor a keyframe",
@@ -41,8 +40,8 @@ void LossOptions::Visit(OptionVisitor& v) {
   v.Field("retry_last_tracked", &retry_last_tracked, "retry a failed pose against the newest tracked frame");
 }
 
-void LossOptions::Validate() const {
-  LossOptions copy = *this;
+void TrackingLossOptions::Validate() const {
+  TrackingLossOptions copy = *this;
   CheckRanges(VisitOf(&copy), "tracker.loss");
 }
 
@@ -87,15 +86,6 @@ void TrackerOptions::Validate() const {
       throw ConfigError("tracker.map.detectors: '" + d + "' is not one of tracker.features.detectors");
     }
   }
-}
-
-const char* ToString(TrackingState state) {
-  switch (state) {
-    case TrackingState::kTracking: return "tracking";
-    case TrackingState::kPredicted: return "predicted";
-    case TrackingState::kLost: return "lost";
-  }
-  return "unknown";
 }
 
 }  // namespace mmvo

@@ -14,6 +14,7 @@
 #include "mmvo/core/error.h"
 #include "mmvo/eval/evaluate.h"
 #include "mmvo/io/trajectory_io.h"
+#include "mmvo/pipeline/replay.h"
 #include "mmvo/synth/synthetic_sequence.h"
 
 namespace mmvo {

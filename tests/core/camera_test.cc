@@ -1,4 +1,5 @@
 #include "mmvo/core/camera.h"
+#include "mmvo/io/camera_file.h"
 
 #include <gtest/gtest.h>
 

@@ -11,6 +11,7 @@
 #include "mmvo/core/error.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/fef2/iacc.h"
+#include "mmvo/tracking/scoring.h"
 
 namespace mmvo {
 namespace {
@@ -56,7 +57,7 @@ int SelectedOf(int n) {
   for (int i = 0; i < n; ++i) m.points[0].push_back({i, i, 0.f});
   ScoringOptions so;
   so.method = "fef2";
-  auto scorer = CreateScorer(so);
+  auto scorer = CreateScorer(so, 640, 480);
   ScoringReport r;
   const auto out = scorer->Score(f, f, m, &r);
   EXPECT_EQ(r.input_matches, n);
@@ -113,7 +114,7 @@ TEST(Fef2Scorer, EndToEndThroughTheRegistry) {
             RegisteredScorers().end());
   ScoringOptions so;
   so.method = "fef2";
-  auto scorer = CreateScorer(so);
+  auto scorer = CreateScorer(so, 640, 480);
   ASSERT_EQ(scorer->Name(), "fef2");
   const Pair p = HandPair();
   ScoringReport r;
@@ -160,7 +161,7 @@ TEST(Fef2Scorer, WithoutLineClustersNothingIsRejected) {
   ScoringOptions so;
   so.method = "fef2";
   so.fef2.use_line_clusters = false;
-  auto scorer = CreateScorer(so);
+  auto scorer = CreateScorer(so, 640, 480);
   const Pair p = HandPair();
   ScoringReport r;
   const auto out = scorer->Score(p.source, p.target, p.matches, &r);
@@ -200,8 +201,8 @@ TEST(Fef2Scorer, SamplingKeepsEveryMatchAndAnnouncesTheBestShare) {
   subset.selection = "subset";
   sampling.selection = "sampling";
   ScoringReport rs, rp;
-  const auto best = Fef2Scorer(subset).Score(f, f, m, &rs);
-  const auto all = Fef2Scorer(sampling).Score(f, f, m, &rp);
+  const auto best = Fef2Scorer(subset, 640, 480).Score(f, f, m, &rs);
+  const auto all = Fef2Scorer(sampling, 640, 480).Score(f, f, m, &rp);
   EXPECT_EQ(rs.selected, KeepCount(n, subset));
   EXPECT_EQ(rs.sample_first, 0);  // subset: RANSAC samples from everything it gets
   ASSERT_EQ(static_cast<int>(best.size()), (n + 1) / 2);
@@ -221,7 +222,7 @@ TEST(Fef2Scorer, SamplingKeepsEveryMatchAndAnnouncesTheBestShare) {
   // With a cluster rejection (HandPair's outlier), sampling returns the survivors, not the input.
   const Pair p = HandPair();
   ScoringReport r;
-  const auto kept = Fef2Scorer(sampling).Score(p.source, p.target, p.matches, &r);
+  const auto kept = Fef2Scorer(sampling, 640, 480).Score(p.source, p.target, p.matches, &r);
   EXPECT_EQ(r.rejected, 1);
   EXPECT_EQ(kept.size(), 11u);
   EXPECT_EQ(r.sample_first, 11);  // fewer than keep_min: the whole survivor set is the pool
@@ -239,15 +240,15 @@ TEST(Fef2Scorer, RankByChoosesWhoseIaccScoreCounts) {
   m.points = {{{0, 0, 0.f}}, {}};
   Fef2Options o;
   ScoringReport r;
-  EXPECT_NEAR(Fef2Scorer(o).Score(source, target, m, &r).at(0).score, 6.0, 1e-9);
+  EXPECT_NEAR(Fef2Scorer(o, 640, 480).Score(source, target, m, &r).at(0).score, 6.0, 1e-9);
   o.rank_by = "source";
-  EXPECT_NEAR(Fef2Scorer(o).Score(source, target, m, &r).at(0).score, 4.0, 1e-9);
+  EXPECT_NEAR(Fef2Scorer(o, 640, 480).Score(source, target, m, &r).at(0).score, 4.0, 1e-9);
 }
 
 TEST(Fef2Options, ValidationNamesTheKey) {
   auto message = [](const Fef2Options& o) {
     try {
-      o.Validate();
+      o.ValidateFor(640, 480);
     } catch (const ConfigError& e) {
       return std::string(e.what());
     }
@@ -257,7 +258,7 @@ TEST(Fef2Options, ValidationNamesTheKey) {
   o.grid_cols = 0;
   EXPECT_NE(message(o).find("tracker.scoring.fef2.grid_cols"), std::string::npos) << message(o);
   o = Fef2Options{};
-  o.grid_rows = 600;  // more rows than image_height_px 480
+  o.grid_rows = 600;  // more rows than the image height 480
   EXPECT_NE(message(o).find("tracker.scoring.fef2.grid_rows"), std::string::npos) << message(o);
   EXPECT_NE(message(o).find("480"), std::string::npos) << message(o);
   o = Fef2Options{};
@@ -275,7 +276,7 @@ TEST(Fef2Options, ValidationNamesTheKey) {
   ScoringOptions so;
   so.method = "fef2";
   so.fef2.size_min_orb = 0;
-  EXPECT_THROW(CreateScorer(so), ConfigError);
+  EXPECT_THROW(CreateScorer(so, 640, 480), ConfigError);
 }
 
 TEST(Fef2Options, YamlErrorsNameFileAndKey) {
@@ -335,7 +336,7 @@ TEST(Fef2Scorer, TimingFor1500PointsAnd150Lines) {
   p.matches.lines.resize(1);
   for (int i = 0; i < 150; ++i) p.matches.lines[0].push_back({i, i, 0.f});
 
-  Fef2Scorer scorer{Fef2Options{}};
+  Fef2Scorer scorer{Fef2Options{}, 640, 480};
   ScoringReport r;
   std::vector<double> ms;
   for (int rep = 0; rep < 30; ++rep) {

@@ -29,10 +29,7 @@ cv::Mat Texture(int w, int h) {
 }
 
 Fef2Options Options640() {
-  Fef2Options o;
-  o.image_width_px = 640;
-  o.image_height_px = 480;  // 32 x 24 cells of 20 px
-  return o;
+  return Fef2Options{};  // 32 x 24 cells of 20 px on 640 x 480
 }
 
 TEST(GfttSizer, CellSizeBecomesThePyramidLevelAndFallbacksAreFlagged) {

@@ -19,7 +19,7 @@
 #include "mmvo/fef2/ircc.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/synthetic_sequence.h"
-#include "mmvo/tracking/match_scorer.h"
+#include "mmvo/tracking/scoring.h"
 
 namespace mmvo {
 namespace {
@@ -129,10 +129,7 @@ Scene MakeScene(const PipelineConfig& config) {
 
 // How many planted and how many true matches the scorer dropped.
 std::pair<int, int> Rejected(const Scene& s, const ScoringOptions& scoring) {
-  ScoringOptions o = scoring;
-  o.fef2.image_width_px = 640;
-  o.fef2.image_height_px = 480;
-  auto scorer = CreateScorer(o);
+  auto scorer = CreateScorer(scoring, 640, 480);
   ScoringReport report;
   std::set<std::tuple<int, int, int>> kept;  // (set, source, target) of the survivors
   for (const ScoredMatch& m : scorer->Score(s.source, s.target, s.matches, &report)) {

@@ -12,6 +12,7 @@
 
 #include "io/image_file.h"
 #include "mmvo/core/camera.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/io/imu_io.h"

@@ -119,7 +119,7 @@ TEST(InertialEstimator, GyroRotationBetweenFramesMatchesTheTruth) {
   }
   const double t_now = last * kFrameDt, t_a = 60 * kFrameDt, t_b = 75 * kFrameDt;
   Mat3 R, cov;
-  ASSERT_TRUE(est.GyroRotationSince(t_a, &R, &cov));
+  ASSERT_TRUE(est.GyroRotationBetween(t_a, t_now, &R, &cov));  // t_now: BeginFrame's
   const Mat3 truth = scene.TruePose(t_a).linear().transpose() * scene.TruePose(t_now).linear();
   EXPECT_GT(LogSO3(truth).norm() * 180 / M_PI, 3.0);
   EXPECT_LT(LogSO3(R.transpose() * truth).norm() * 180 / M_PI, 0.05);

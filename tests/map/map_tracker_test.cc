@@ -3,6 +3,8 @@
 // frame boundaries while frames go on; a new origin starts an empty map; keyframe poses at the end.
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include <map>
 
 #include "common/test_support.h"
@@ -79,8 +81,12 @@ TEST(MapTracker, SequentialReplayIsByteIdenticalRunToRun) {
   const MapRun b = Replay(FullMap(), 90, ReplayMode::kSequential, "map-det-b");
   EXPECT_EQ(a.summary.tracked_frames, 90);
   EXPECT_GE(a.summary.keyframes, 3);
-  EXPECT_GE(a.summary.map.Summary("ba_solve").count, 2) << "bundle adjustment ran";
-  EXPECT_GT(a.summary.map.Summary("map_matches").mean_ms, 100.0) << "frames were tracked against the map";
+  EXPECT_GE(a.summary.ba.Summary("ba_solve").count, 2) << "bundle adjustment ran";
+  ASSERT_FALSE(a.summary.map_matches.empty());
+  EXPECT_GT(std::accumulate(a.summary.map_matches.begin(), a.summary.map_matches.end(), 0.0) /
+                a.summary.map_matches.size(),
+            100.0)
+      << "frames were tracked against the map";
   EXPECT_FALSE(a.trajectory.empty());
   EXPECT_EQ(a.trajectory, b.trajectory);
   EXPECT_EQ(a.keyframes, b.keyframes);

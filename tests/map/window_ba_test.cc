@@ -57,8 +57,9 @@ struct Fixture {
       }
       NewKeyframe nk = AsKeyframe(views[k], k, matches);
       if (gyro_sigma_rad > 0.0 && k > 0) {
-        nk.gyro.previous_id = k - 1;
-        nk.gyro.R_previous_kf = truth[k - 1].linear().transpose() * truth[k].linear();
+        nk.gyro_from = k - 1;
+        nk.gyro.enabled = true;
+        nk.gyro.R_target_source = truth[k - 1].linear().transpose() * truth[k].linear();
         nk.gyro.sqrt_information = Mat3::Identity() / gyro_sigma_rad;
       }
       map.AddKeyframe(nk);
@@ -115,13 +116,13 @@ TEST(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
   }
   // Keyframe 1's rotation from the gyro 3 mrad off, sigma 1e-7 rad.
   const Mat3 off = ExpSO3(Vec3(0.0, 0.0, 3e-3));
-  p.rotation_priors[0].R_from_to = p.rotation_priors[0].R_from_to * off;
-  p.rotation_priors[0].sqrt_information = Mat3::Identity() / 1e-7;
+  p.rotation_priors[0].prior.R_target_source = p.rotation_priors[0].prior.R_target_source * off;
+  p.rotation_priors[0].prior.sqrt_information = Mat3::Identity() / 1e-7;
   r = SolveWindowBa(MapOptions{}.ba, p);
   ASSERT_TRUE(r.success) << r.failure;
   const Mat3 R_01 = r.T_origin_kf.count(0) ? r.T_origin_kf.at(0).linear() : f.truth[0].linear();
   const Mat3 solved = R_01.transpose() * r.T_origin_kf.at(1).linear();
-  EXPECT_LT(LogSO3(solved.transpose() * p.rotation_priors[0].R_from_to).norm(), 1e-5);
+  EXPECT_LT(LogSO3(solved.transpose() * p.rotation_priors[0].prior.R_target_source).norm(), 1e-5);
 }
 
 // While frames are being extracted the solve waits at its iteration boundaries (up to

@@ -14,6 +14,7 @@
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
 namespace {

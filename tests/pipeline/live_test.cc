@@ -15,6 +15,7 @@
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
 namespace {

@@ -6,10 +6,12 @@
 
 #include "common/test_support.h"
 #include "mmvo/eval/evaluate.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/io/dataset.h"
 #include "mmvo/pipeline/camera_selection.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/replay.h"
+#include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
 namespace {

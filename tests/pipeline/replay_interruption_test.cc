@@ -26,6 +26,7 @@
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
 namespace {

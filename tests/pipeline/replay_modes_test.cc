@@ -19,6 +19,7 @@
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 #include "pipeline/frame_pipeline.h"
 
 namespace mmvo {

@@ -10,6 +10,7 @@
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
 #include "mmvo/eval/evaluate.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/io/dataset.h"
 #include "mmvo/io/trajectory_io.h"
 #include "mmvo/pipeline/camera_selection.h"
@@ -17,6 +18,7 @@
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
 namespace {

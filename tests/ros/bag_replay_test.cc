@@ -13,6 +13,7 @@
 #include "mmvo/pipeline/session.h"
 #include "mmvo/synth/sequence_writer.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "mmvo/tracking/tracker.h"
 #include "mmvo_ros/bag_sequence.h"
 #include "mmvo_ros/bag_writer.h"
 

@@ -11,6 +11,7 @@
 
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/synth/sensor_model.h"
 #include "mmvo/synth/synthetic_sequence.h"

@@ -11,6 +11,7 @@
 #include "io/text_lines.h"
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/io/trajectory_io.h"
 
 namespace mmvo {

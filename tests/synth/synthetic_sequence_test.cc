@@ -6,6 +6,7 @@
 
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
+#include "mmvo/io/camera_file.h"
 
 namespace mmvo {
 namespace {

@@ -1,10 +1,6 @@
 # Tests of src/tracking (one binary per file).
-mmvo_add_test(tracking pnp_ransac_test.cc)
-mmvo_add_test(tracking p3p_test.cc)
 mmvo_add_test(tracking keyframe_selector_test.cc)
 mmvo_add_test(tracking motion_model_test.cc)
-mmvo_add_test(tracking cme_residuals_test.cc)
-mmvo_add_test(tracking cme_test.cc)
 mmvo_add_test(tracking tracker_test.cc LABELS synth COST 160)
 mmvo_add_test(tracking keyframe_test.cc)
 mmvo_add_test(tracking budget_controller_test.cc)

@@ -28,13 +28,11 @@
 #include <memory>
 #include <string>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"
 #include "mmvo/core/pose.h"
-#include "mmvo/io/sequence.h"
-#include "mmvo/pipeline/replay.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/frame_processor.h"
 
 namespace mmvo {
 

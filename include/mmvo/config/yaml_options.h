@@ -1,14 +1,12 @@
-// Loading, checking and dumping options structs that have a `Visit(OptionVisitor&)` member.
+// Loading and dumping options structs that have a `Visit(OptionVisitor&)` member.
 #pragma once
 
 #include <functional>
 #include <string>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
-
-using VisitFn = std::function<void(OptionVisitor&)>;
 
 // Applies the YAML document in `yaml_text` (from `source`, used in messages) to the fields visited by
 // `visit`. Keys absent from the document keep their current (default) values. Unknown keys, wrong
@@ -20,25 +18,7 @@ void ApplyYamlText(const std::string& yaml_text, const std::string& source, cons
 // Same, reading the file at `path` (IoError when it is missing or not YAML).
 void ApplyYamlFile(const std::string& path, const VisitFn& visit, const std::string& root_key = "");
 
-// Checks every visited field against its range and choices; throws ConfigError naming the key as
-// "<key_prefix>.<key>" (the prefix is the section's YAML path, e.g. "tracker.pnp").
-void CheckRanges(const VisitFn& visit, const std::string& key_prefix = "");
-
 // The effective values as a YAML document (every field, nested sections as maps).
 std::string DumpYaml(const VisitFn& visit);
-
-// Helpers for options structs.
-template <class Options>
-VisitFn VisitOf(Options* options) {
-  return [options](OptionVisitor& v) { options->Visit(v); };
-}
-
-template <class Options>
-Options LoadOptionsFile(const std::string& path, const std::string& root_key = "") {
-  Options options;
-  ApplyYamlFile(path, VisitOf(&options), root_key);
-  options.Validate();
-  return options;
-}
 
 }  // namespace mmvo

@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/pose.h"
 
 namespace mmvo {
@@ -62,6 +62,9 @@ class PinholeCamera {
   Vec2 Undistort(const Vec2& px_distorted) const;
   // Undistorted pixel -> distorted pixel.
   Vec2 Distort(const Vec2& px_undistorted) const;
+  // Distorted pixel -> undistorted normalised image coordinates (x/z, y/z of the viewing ray): what
+  // the estimators' residuals are written in.
+  Vec2 Normalise(const Vec2& px_distorted) const;
   bool InImage(const Vec2& px, double border_px = 0.0) const;
 
   // OpenCV forms, for cv::solvePnP and friends.
@@ -75,8 +78,5 @@ class PinholeCamera {
   CameraOptions options_;
   bool has_distortion_ = false;
 };
-
-// Loads a camera file (YAML with a top-level `camera:` map). Throws IoError / ConfigError.
-PinholeCamera LoadCamera(const std::string& path);
 
 }  // namespace mmvo

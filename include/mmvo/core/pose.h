@@ -16,6 +16,14 @@ using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;
+// Covariance of a pose perturbation xi = (rho [m], phi [rad]) (the estimators say which one).
+using PoseCovariance = Eigen::Matrix<double, 6, 6>;
+
+// The angle constants' one home. DegToRad(x) is (x * pi) / 180, evaluated in that order, and
+// RadToDeg(x) is x * (180 / pi).
+constexpr double kPi = 3.14159265358979323846;
+constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
+constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 
 // A pose with its timestamp (seconds). `T_world_cam` is camera-to-world.
 struct StampedPose {

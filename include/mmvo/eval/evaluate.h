@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/pose.h"
 #include "mmvo/eval/ate.h"
 #include "mmvo/eval/completeness.h"

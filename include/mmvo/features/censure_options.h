@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/features/descriptor.h"
 #include "mmvo/features/detector.h"
 #include "mmvo/features/censure_options.h"

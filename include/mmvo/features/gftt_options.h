@@ -4,7 +4,7 @@
 // approximation (SPEC §5) replaces it. Orientation comes from the extractor (intensity centroid).
 #pragma once
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

@@ -27,7 +27,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/features/types.h"
 
 namespace mmvo {

@@ -4,16 +4,11 @@
 
 #include <string>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
 struct Fef2Options {
-  // The image the features come from. FrameFeatures carries no image size, so the scorer needs it
-  // here; the tracker should copy the camera's width/height into these.
-  int image_width_px = 640;   // image width [px]
-  int image_height_px = 480;  // image height [px]
-
   // Intra-class collaboration (IACC): S_c = sum_d r~_d * w_d * n_d over a grid of cells.
   int grid_cols = 32;           // scoring grid columns
   int grid_rows = 24;           // scoring grid rows
@@ -51,6 +46,8 @@ struct Fef2Options {
 
   void Visit(OptionVisitor& v);
   void Validate() const;
+  // Validate, and the grid against the image it scores (no cell narrower than a pixel).
+  void ValidateFor(int image_width_px, int image_height_px) const;
 };
 
 }  // namespace mmvo

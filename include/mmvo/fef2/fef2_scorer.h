@@ -7,7 +7,7 @@
 
 #include "mmvo/features/types.h"
 #include "mmvo/fef2/fef2_options.h"
-#include "mmvo/tracking/match_scorer.h"
+#include "mmvo/features/match_scorer.h"
 
 namespace mmvo {
 
@@ -36,7 +36,8 @@ struct Fef2Details {
 // MatchScorer: one instance per tracker; last_details() is overwritten by every Score().
 class Fef2Scorer final : public MatchScorer {
  public:
-  explicit Fef2Scorer(const Fef2Options& options);  // validates
+  // Scores features of images of image_width_px x image_height_px; validates.
+  Fef2Scorer(const Fef2Options& options, int image_width_px, int image_height_px);
   std::string Name() const override { return "fef2"; }
   std::vector<ScoredMatch> Score(const FrameFeatures& source, const FrameFeatures& target,
                                  const FrameMatches& matches, ScoringReport* report) override;
@@ -44,6 +45,7 @@ class Fef2Scorer final : public MatchScorer {
 
  private:
   Fef2Options options_;
+  int width_px_ = 0, height_px_ = 0;
   Fef2Details details_;
 };
 

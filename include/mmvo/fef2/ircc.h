@@ -9,7 +9,7 @@
 
 #include "mmvo/features/types.h"
 #include "mmvo/fef2/fef2_options.h"
-#include "mmvo/tracking/match_scorer.h"
+#include "mmvo/features/match_scorer.h"
 
 namespace mmvo {
 

@@ -8,20 +8,10 @@
 
 #include "mmvo/core/frame.h"
 #include "mmvo/imu/imu_options.h"
+#include "mmvo/imu/imu_status.h"
 #include "mmvo/imu/preintegration.h"
 
 namespace mmvo {
-
-struct ImuStreamCounts {
-  int accepted = 0;
-  int rejected_order = 0;      // stamp not after the previous sample's
-  int rejected_nonfinite = 0;  // NaN or inf in a stamp or reading
-  int rejected_range = 0;      // beyond max_gyro_rad_s / max_accel_m_s2 (saturation, spikes)
-  int accel_only = 0;          // without gyro (e.g. TUM accelerometer.txt): kept for gravity only
-  int gaps = 0;                // intervals the IMU could not bridge (gap, or not yet / no longer there)
-
-  int Rejected() const { return rejected_order + rejected_nonfinite + rejected_range; }
-};
 
 class ImuStream {
  public:

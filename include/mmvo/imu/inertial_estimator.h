@@ -23,23 +23,11 @@
 
 #include "mmvo/core/frame.h"
 #include "mmvo/imu/imu_options.h"
+#include "mmvo/imu/imu_status.h"
 #include "mmvo/imu/imu_stream.h"
 #include "mmvo/imu/preintegration.h"
 
 namespace mmvo {
-
-struct ImuStatus {
-  bool used = false;               // at least one frame got an IMU prior or prediction
-  ImuStreamCounts samples;
-  int frames_with_imu = 0;         // frames whose interval the IMU covered
-  int predicted_frames = 0;        // frames whose pose came from the IMU alone (vision failed)
-  Vec3 gyro_bias = Vec3::Zero();   // [rad/s], IMU frame
-  Vec3 accel_bias = Vec3::Zero();  // [m/s^2], IMU frame (once gravity is known)
-  bool gyro_bias_estimated = false;
-  bool gravity_known = false;
-  Vec3 gravity_in_origin = Vec3::Zero();  // unit vector, current origin (camera frame of its anchor)
-  double init_time_s = -1.0;       // camera time at which gravity became known (-1: never)
-};
 
 class InertialEstimator {
  public:
@@ -51,14 +39,10 @@ class InertialEstimator {
   // The pose at BeginFrame's time from the last frame's: false when BeginFrame failed or no frame
   // has been recorded in this origin. `full`: the translation is the IMU's too.
   bool Predict(const Isometry3& T_origin_cam_cv, Isometry3* T_origin_cam, bool* full) const;
-  // The camera's rotation at BeginFrame's time relative to the camera of the recorded frame at
-  // t_ref_cam (a keyframe), from the gyro alone, and its covariance [rad^2] (left perturbation in
-  // the current camera frame: gyro white noise and the bias's uncertainty over the interval).
-  // False when that frame is not recorded or the gyro missed an interval since.
-  bool GyroRotationSince(double t_ref_cam, Mat3* R_ref_cam, Mat3* covariance) const {
-    return GyroRotationBetween(t_ref_cam, t_frame_ - options_.time_offset_s, R_ref_cam, covariance);
-  }
-  // The same between two frames: recorded ones, or BeginFrame's for t_to_cam.
+  // The camera's rotation at t_to_cam relative to the camera at t_from_cam, from the gyro alone,
+  // and its covariance [rad^2] (left perturbation in the `to` camera frame: gyro white noise and
+  // the bias's uncertainty over the interval). Both are recorded frames, or t_to_cam is
+  // BeginFrame's. False when a frame is not recorded or the gyro missed an interval between.
   bool GyroRotationBetween(double t_from_cam, double t_to_cam, Mat3* R_from_to, Mat3* covariance) const;
   void EndFrame(double t_cam, const Isometry3& T_origin_cam, bool visual);
   // A new origin: forgets poses, velocity and gravity (the bias stays: it belongs to the sensor).

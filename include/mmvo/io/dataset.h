@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/io/imu_io.h"
 #include "mmvo/io/sequence.h"
 

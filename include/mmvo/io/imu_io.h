@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/frame.h"
 
 namespace mmvo {

@@ -24,6 +24,9 @@ class TumTrajectoryWriter {
  public:
   explicit TumTrajectoryWriter(const std::string& path, const std::string& header_comment = "");
   void Write(const StampedPose& pose);
+  // Writes the pose of a frame of coordinate origin `origin_id` (>= 0), preceded by `# origin N`
+  // when the previous pose written this way had another origin: the form of MMVO's trajectories.
+  void Write(int origin_id, const StampedPose& pose);
   // Writes `# <text>` (one line; newlines in `text` are replaced by spaces).
   void WriteComment(const std::string& text);
   const std::string& path() const { return path_; }
@@ -31,6 +34,7 @@ class TumTrajectoryWriter {
  private:
   std::string path_;
   std::ofstream out_;
+  int origin_id_ = -1;  // of the last pose written with its origin
 };
 
 // Writes a whole trajectory at once (same format).

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mmvo/core/pose.h"
+#include "mmvo/estimation/rotation_prior.h"
 #include "mmvo/features/types.h"
 
 namespace mmvo {
@@ -49,14 +50,6 @@ struct Landmark {
   bool ObservedBy(int keyframe_id) const;
 };
 
-// The gyro's rotation from an earlier keyframe to this one (R_previous_kf: this keyframe's camera
-// in the earlier one's), with L^T L the inverse of its covariance [rad^2]; previous_id -1: none.
-struct GyroRotation {
-  int previous_id = -1;
-  Mat3 R_previous_kf = Mat3::Identity();
-  Mat3 sqrt_information = Mat3::Zero();
-};
-
 struct MapKeyframe {
   int id = -1;                           // frame index
   double timestamp_s = 0.0;
@@ -65,7 +58,10 @@ struct MapKeyframe {
   std::vector<std::vector<Vec3>> points_kf;    // depth back-projection per feature (z = 0: none)
   std::vector<std::vector<Vec2>> normalised;   // per feature: undistorted normalised image coordinates
   std::vector<std::vector<int>> landmark_ids;  // per feature: the landmark it observes (-1: none)
-  GyroRotation gyro;                           // from the IMU, for the window BA (may be none)
+  // The gyro's rotation from keyframe gyro_from (an earlier one; -1: none) to this one, for the
+  // window BA: a prior on R_from_kf (this keyframe's camera in the earlier one's).
+  int gyro_from = -1;
+  RotationPrior gyro;
 
   int LandmarkAt(const FeatureRef& f) const { return landmark_ids[f.set][f.feature]; }
   int NumLandmarks() const;

@@ -31,7 +31,8 @@ struct NewKeyframe {
   const FrameFeatures* features = nullptr;
   const std::vector<std::vector<Vec3>>* points_kf = nullptr;  // depth back-projection (z = 0: none)
   std::vector<LandmarkMatch> matches;                // its inlier landmark matches from tracking
-  GyroRotation gyro;                                 // the IMU's rotation from the previous keyframe
+  int gyro_from = -1;                                // the IMU's rotation from keyframe gyro_from (-1: none)
+  RotationPrior gyro;                                // ... to this one (MapKeyframe::gyro)
 };
 
 struct KeyframeInsertionReport {

@@ -22,7 +22,7 @@
 #include "mmvo/map/map_options.h"
 #include "mmvo/map/map_tracking.h"
 #include "mmvo/map/window_ba.h"
-#include "mmvo/tracking/cme.h"
+#include "mmvo/estimation/cme.h"
 
 namespace mmvo {
 
@@ -49,7 +49,6 @@ class LocalMapper {
 
   // With `thread: auto`: whether BA runs in the background (live or pipelined feed) or inline.
   void SetBackground(bool background);
-  bool Background() const { return background_; }
 
   void Reset();  // a new origin: an empty map
   MapOptimisationUpdate TakeOptimisation();

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

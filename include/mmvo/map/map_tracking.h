@@ -3,8 +3,8 @@
 // ones) are projected with that estimate and matched by descriptor within a radius that grows
 // with the predicted pyramid level and the estimate's uncertainty; then a motion-only refinement
 // of T_cam_origin over all landmark matches with CME's residuals (points per octave, the frame's
-// lines against the keyframe's 3D segments, the frame's depth) — CME's own refinement
-// (RefinePoseCme), in its joint arrangement: a pass at the wide robust scale, gating, a final pass.
+// lines against the keyframe's 3D segments, the frame's depth) — CME's gated refinement
+// (RefinePoseGated, as in its joint arrangement): a pass at the wide robust scale, gating, a final pass.
 #pragma once
 
 #include <string>
@@ -13,7 +13,7 @@
 #include "mmvo/core/camera.h"
 #include "mmvo/map/local_map.h"
 #include "mmvo/map/projection_search.h"
-#include "mmvo/tracking/cme.h"
+#include "mmvo/estimation/cme.h"
 
 namespace mmvo {
 

@@ -31,8 +31,6 @@ class FeatureGrid {
   std::vector<std::vector<std::vector<int>>> cells_;  // [set][row * cols + col] -> feature indices
 };
 
-using PoseCovariance = Eigen::Matrix<double, 6, 6>;
-
 struct ProjectionSearchInput {
   const FrameFeatures* features = nullptr;
   const FeatureGrid* grid = nullptr;

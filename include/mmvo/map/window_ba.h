@@ -18,6 +18,7 @@
 
 #include "mmvo/core/camera.h"
 #include "mmvo/core/pose.h"
+#include "mmvo/estimation/rotation_prior.h"
 #include "mmvo/map/local_map.h"
 #include "mmvo/map/map_options.h"
 
@@ -31,12 +32,12 @@ struct BaObservation {
   double depth_m = 0.0;            // keyframe depth at the keypoint (0: none)
 };
 
-// A relative-rotation term between two keyframes of the problem: residual
-// L Log(R_from_to^T R_from R_to^T) (R_k = R_kf_origin), plain least squares.
-struct BaRotationPrior {
+// A relative-rotation term between two keyframes of the problem: `prior` on R_from_to (its
+// R_target_source), residual L Log(R_from_to^T R_from R_to^T) (R_k = R_kf_origin), plain least
+// squares.
+struct BaRotationTerm {
   int from = -1, to = -1;
-  Mat3 R_from_to = Mat3::Identity();
-  Mat3 sqrt_information = Mat3::Zero();
+  RotationPrior prior;
 };
 
 struct BaProblem {
@@ -44,7 +45,7 @@ struct BaProblem {
   std::vector<int> fixed;                // keyframes held constant (sorted)
   std::map<int, Vec3> landmarks;         // p_origin
   std::vector<BaObservation> observations;
-  std::vector<BaRotationPrior> rotation_priors;  // the gyro's, between consecutive keyframes
+  std::vector<BaRotationTerm> rotation_priors;  // the gyro's, between consecutive keyframes
   double focal_px = 1.0;                 // normalised residuals to pixels
   int newest_keyframe = -1;
 
@@ -70,7 +71,7 @@ struct BaResult {
 // The window ending at the map's newest keyframe: its ba.window_keyframes newest keyframes, the
 // landmarks they observe that at least two keyframes observe (a landmark seen once constrains no
 // pose), all observations of those landmarks, and the gyro's rotation between keyframes of the
-// problem where they carry one (GyroRotation). Without a keyframe outside the window among the
+// problem where they carry one (MapKeyframe::gyro). Without a keyframe outside the window among the
 // observers, the oldest window keyframe is fixed.
 BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera);
 

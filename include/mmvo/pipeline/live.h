@@ -22,7 +22,7 @@
 
 #include "mmvo/core/frame.h"
 #include "mmvo/pipeline/replay.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/frame_processor.h"
 
 namespace mmvo {
 

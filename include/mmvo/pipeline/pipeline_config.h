@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/io/dataset.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/tracker_options.h"
 
 namespace mmvo {
 

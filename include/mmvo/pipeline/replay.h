@@ -29,7 +29,7 @@
 
 #include "mmvo/core/timing.h"
 #include "mmvo/io/sequence.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/frame_processor.h"
 
 namespace mmvo {
 
@@ -84,9 +84,11 @@ struct ReplaySummary {
   double wall_s = 0.0;
   StageTimings timings;            // per stage, milliseconds per frame
   StageTimings latency;            // stage "latency": arrival to pose, milliseconds per tracked frame
-  // Local map: landmark inliers per frame with a pose (stage "map_matches") and the solve time
-  // of each bundle adjustment taken into the map (stage "ba_solve", milliseconds, any thread).
-  StageTimings map;
+  // Local map: the landmark inliers of each frame with a pose (not an origin's first), and the
+  // solve time of each bundle adjustment taken into the map (stage "ba_solve", ms, any thread).
+  std::vector<double> map_matches;
+  StageTimings ba;
+  bool HasMap() const { return !map_matches.empty() || !ba.Empty(); }
   ImuStatus imu;                   // the tracker's IMU at the end of the run
   int imu_prior_frames = 0;        // frames whose motion prior (or predicted pose) came from the IMU
   // Feature composition: frames each point / line detector ran on (all of them without a time

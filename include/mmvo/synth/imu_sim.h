@@ -10,7 +10,7 @@
 
 #include <cstdint>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/frame.h"
 #include "mmvo/synth/trajectory.h"
 

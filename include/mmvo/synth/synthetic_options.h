@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/synth/imu_sim.h"
 #include "mmvo/synth/renderer.h"
 #include "mmvo/synth/sensor_model.h"

@@ -18,7 +18,7 @@
 
 #include <string>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/pose.h"
 
 namespace mmvo {

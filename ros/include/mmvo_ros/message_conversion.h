@@ -22,7 +22,7 @@
 
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"
-#include "mmvo/tracking/tracker.h"
+#include "mmvo/tracking/frame_processor.h"
 
 namespace mmvo_ros {
 

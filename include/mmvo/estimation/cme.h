@@ -33,10 +33,11 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/camera.h"
 #include "mmvo/core/pose.h"
-#include "mmvo/tracking/pnp_ransac.h"
+#include "mmvo/estimation/pnp_ransac.h"
+#include "mmvo/estimation/rotation_prior.h"
 
 namespace mmvo {
 
@@ -81,17 +82,6 @@ struct LineCorrespondence {
   Vec2 end_px = Vec2::Zero();        // [px], distorted
 };
 
-// A prior on the rotation of T_target_source (the IMU's, for example): residual L Log(R R_prior^T),
-// with L^T L the inverse of the prior's covariance [rad^2] (left perturbation, target frame). Its
-// three rows are residual blocks in the units of the point blocks (1 = one standard deviation),
-// plain least squares: the robust loss would reject the prior exactly where the points are wrong
-// together (blur, rotation / translation ambiguity), which is where it matters.
-struct RotationPrior {
-  bool enabled = false;
-  Mat3 R_target_source = Mat3::Identity();
-  Mat3 sqrt_information = Mat3::Zero();  // L [1/rad]
-};
-
 struct CmeInput {
   std::vector<Vec3> points_source;   // keyframe points, keyframe camera frame [m]
   std::vector<Vec2> pixels_target;   // their observations in the current image, distorted [px]
@@ -102,7 +92,10 @@ struct CmeInput {
   // Per point, the current frame's depth at its observation [m] (0: none), for the depth term
   // (CmeOptions::depth_bf_px_m). Empty: no depth term.
   std::vector<double> depth_target_m;
-  RotationPrior rotation_prior;      // not enabled: no prior
+  RotationPrior rotation_prior;      // on R_target_source; not enabled: no prior
+
+  // The points at `indices` (with their sigmas and depths), every line and the prior.
+  CmeInput WithPoints(const std::vector<int>& indices) const;
 };
 
 struct CmeReport {
@@ -133,6 +126,19 @@ struct CmeReport {
 // Returns report->success; on failure *T_target_source is left unchanged.
 bool RefinePoseCme(const CmeOptions& options, const CmeInput& input, const PinholeCamera& camera,
                    Isometry3* T_target_source, CmeReport* report);
+
+// The joint arrangement's refinement, started at `*T_target_source`: a pass at the wide robust
+// scale (loss_scale_px x wide_scale_factor) over every block, then every block whose residual
+// exceeds `gate_px` is dropped and a final pass at loss_scale_px runs over the rest. Returns
+// report->success (report->inlier_points index `input`); on failure *T_target_source is left
+// unchanged. EstimatePoseCme's joint mode (gate_px = options.gate_px) and tracking against the
+// local map (its own gate) both refine this way.
+bool RefinePoseGated(const CmeOptions& options, double gate_px, const CmeInput& input, const PinholeCamera& camera,
+                     Isometry3* T_target_source, CmeReport* report);
+
+// The standard deviation of a point observation of pyramid level `octave` [px]: OctaveSigmaPx
+// with options.octave_sigmas, else 1.
+double PointSigmaPx(const CmeOptions& options, double scale_factor, int octave);
 
 // The whole motion estimate in the configured arrangement: PnP-RANSAC on the points, then CME
 // (`options.mode`). Returns true when *T_target_source holds a visual estimate (from CME, or from

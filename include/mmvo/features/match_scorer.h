@@ -1,14 +1,13 @@
-// Scoring and filtering of keyframe -> frame matches before motion estimation. This is where FEF²
-// (SPEC §5) plugs in; the `none` scorer passes every match through with score 0.
+// The match-scoring stage interface: scoring and filtering of keyframe -> frame matches before
+// motion estimation. FEF² (SPEC §5, fef2/) implements it; the tracker chooses a scorer by name
+// (tracking/scoring.h: `none` passes every match through with score 0, `fef2`).
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
 #include "mmvo/features/types.h"
-#include "mmvo/fef2/fef2_options.h"
 
 namespace mmvo {
 
@@ -16,8 +15,15 @@ namespace mmvo {
 struct FrameMatches {
   std::vector<std::vector<FeatureMatch>> points;  // [s]: matches of FrameFeatures::points[s]
   std::vector<std::vector<FeatureMatch>> lines;   // [l]: matches of FrameFeatures::lines[l]
-  int NumPoints() const;
-  int NumLines() const;
+  int NumPoints() const { return Count(points); }
+  int NumLines() const { return Count(lines); }
+
+ private:
+  static int Count(const std::vector<std::vector<FeatureMatch>>& sets) {
+    int n = 0;
+    for (const auto& m : sets) n += static_cast<int>(m.size());
+    return n;
+  }
 };
 
 // A point match of set `set` (index into FrameFeatures::points) with its score.
@@ -34,15 +40,6 @@ struct ScoringReport {
   int sample_first = 0;    // hypotheses should be drawn from the first this many (0: from all)
 };
 
-// The `tracker.scoring` section.
-struct ScoringOptions {
-  std::string method = "none";  // scorer registry name: none | fef2 (when registered)
-  Fef2Options fef2;             // section `fef2:`
-
-  void Visit(OptionVisitor& v);
-  void Validate() const;        // unknown method -> ConfigError listing the registered names
-};
-
 // Thread-safety: one instance per tracker; not re-entrant.
 class MatchScorer {
  public:
@@ -52,9 +49,5 @@ class MatchScorer {
   virtual std::vector<ScoredMatch> Score(const FrameFeatures& source, const FrameFeatures& target,
                                          const FrameMatches& matches, ScoringReport* report) = 0;
 };
-
-std::vector<std::string> RegisteredScorers();
-// Throws ConfigError listing the registered names for an unknown method.
-std::unique_ptr<MatchScorer> CreateScorer(const ScoringOptions& options);
 
 }  // namespace mmvo

@@ -13,7 +13,8 @@
 //
 // That one list drives YAML loading (unknown keys are errors), range validation (the error names
 // the key path), dumping the effective configuration and printing it. Cross-field rules go into
-// an optional `Validate()` called after loading. See config/yaml_options.h for the loaders.
+// an optional `Validate()` called after loading. The range check is here (every module's Validate
+// uses it); the YAML loaders and the dump are in mmvo/config/yaml_options.h.
 #pragma once
 
 #include <functional>
@@ -62,5 +63,16 @@ class OptionVisitor {
     Section(key, [options](OptionVisitor& v) { options->Visit(v); });
   }
 };
+
+using VisitFn = std::function<void(OptionVisitor&)>;
+
+template <class Options>
+VisitFn VisitOf(Options* options) {
+  return [options](OptionVisitor& v) { options->Visit(v); };
+}
+
+// Checks every visited field against its range and choices; throws ConfigError naming the key as
+// "<key_prefix>.<key>" (the prefix is the section's YAML path, e.g. "tracker.pnp").
+void CheckRanges(const VisitFn& visit, const std::string& key_prefix = "");
 
 }  // namespace mmvo

@@ -1,12 +1,12 @@
 // Internal to CME: prepared correspondences and the residual blocks with their analytic Jacobians
-// with respect to the left perturbation xi = (rho, phi) described in mmvo/tracking/cme.h.
+// with respect to the left perturbation xi = (rho, phi) described in mmvo/estimation/cme.h.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "mmvo/core/camera.h"
 #include "mmvo/core/pose.h"
-#include "mmvo/tracking/cme.h"
+#include "mmvo/estimation/cme.h"
 
 namespace mmvo {
 namespace cme_internal {
@@ -38,9 +38,6 @@ struct Block {
   Vec2 r = Vec2::Zero();
   Mat26 J = Mat26::Zero();
 };
-
-// Distorted pixel -> undistorted normalised coordinates.
-Vec2 Normalise(const PinholeCamera& camera, const Vec2& px_distorted);
 
 PreparedPoint PreparePoint(const PinholeCamera& camera, const Vec3& X, const Vec2& px);
 // Returns false when the current segment is too short to define a line.

@@ -1,4 +1,4 @@
-#include "mmvo/tracking/cme.h"
+#include "mmvo/estimation/cme.h"
 
 #include <spdlog/spdlog.h>
 
@@ -9,7 +9,8 @@
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
-#include "tracking/cme_residuals.h"
+#include "estimation/cme_residuals.h"
+#include "mmvo/estimation/observation.h"
 
 namespace mmvo {
 
@@ -359,31 +360,23 @@ bool RefinePoseCme(const CmeOptions& options, const CmeInput& input, const Pinho
 
 namespace {
 
-// The thesis's §6 suggestion: points and lines decide the inlier set together.
-bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCamera& camera,
-                   const Isometry3& prior, const Isometry3* pnp_pose, Isometry3* out, CmeReport* r) {
+// The gated refinement of RefinePoseGated on a prepared problem, from *T (the pose the wide pass
+// starts at); r->initial_cost is the final loss's cost at that start over the gated blocks.
+bool GatedRefinement(Problem& p, const CmeOptions& o, double gate_px, Isometry3* T, Isometry3* out, CmeReport* r) {
   const Loss loss = ParseLoss(o.loss);
   const double k = o.loss_scale_px;
   // With no robust loss the wide pass is still a plain LS pass; gating does the outlier work.
   const double k_wide = k * o.wide_scale_factor;
-  Problem p = Prepare(o, input, camera);
-  if (!EnoughData(p, o, r)) return false;
-  Isometry3 T = prior;
-  r->started_from_prior = true;
-  if (pnp_pose != nullptr && Cost(p, *pnp_pose, loss, k_wide) <= Cost(p, prior, loss, k_wide)) {
-    T = *pnp_pose;
-    r->started_from_prior = false;
-  }
-  const Isometry3 T_start = T;
+  const Isometry3 T_start = *T;
   Evaluation at_T;
-  const PassResult wide = RunPass(p, o, loss, k_wide, &T, &at_T);
+  const PassResult wide = RunPass(p, o, loss, k_wide, T, &at_T);
   for (size_t i = 0; i < p.points.size(); ++i) {
-    const Block b = PointBlockAt(p, i, T, false);
-    p.point_active[i] = b.valid && b.r.norm() <= o.gate_px;
+    const Block b = PointBlockAt(p, i, *T, false);
+    p.point_active[i] = b.valid && b.r.norm() <= gate_px;
   }
   for (size_t i = 0; i < p.lines.size(); ++i) {
-    const Block b = LineBlock(p, i, T, false);
-    p.line_active[i] = b.valid && b.r.head(b.dim).norm() <= o.gate_px;
+    const Block b = LineBlock(p, i, *T, false);
+    p.line_active[i] = b.valid && b.r.head(b.dim).norm() <= gate_px;
   }
   CmeReport gated;
   if (!EnoughData(p, o, &gated)) {
@@ -392,16 +385,60 @@ bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCame
   }
   // Over the gated set and the final loss, so that it compares with final_cost.
   r->initial_cost = Cost(p, T_start, loss, k);
-  const PassResult fine = RunPass(p, o, loss, k, &T, &at_T);
+  const PassResult fine = RunPass(p, o, loss, k, T, &at_T);
   r->iterations = wide.iterations + fine.iterations;
   r->converged = fine.converged;
   r->final_cost = fine.final_cost;
   r->num_points = gated.num_points;
   r->num_lines = gated.num_lines;
-  return Finish(p, o, T, at_T, out, r);
+  return Finish(p, o, *T, at_T, out, r);
+}
+
+// The thesis's §6 suggestion: points and lines decide the inlier set together, started from the
+// better of the motion prior and the PnP pose at the wide scale.
+bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCamera& camera,
+                   const Isometry3& prior, const Isometry3* pnp_pose, Isometry3* out, CmeReport* r) {
+  const Loss loss = ParseLoss(o.loss);
+  const double k_wide = o.loss_scale_px * o.wide_scale_factor;
+  Problem p = Prepare(o, input, camera);
+  if (!EnoughData(p, o, r)) return false;
+  Isometry3 T = prior;
+  r->started_from_prior = true;
+  if (pnp_pose != nullptr && Cost(p, *pnp_pose, loss, k_wide) <= Cost(p, prior, loss, k_wide)) {
+    T = *pnp_pose;
+    r->started_from_prior = false;
+  }
+  return GatedRefinement(p, o, o.gate_px, &T, out, r);
 }
 
 }  // namespace
+
+bool RefinePoseGated(const CmeOptions& options, double gate_px, const CmeInput& input, const PinholeCamera& camera,
+                     Isometry3* T_target_source, CmeReport* report) {
+  *report = CmeReport{};
+  report->mode = "gated";
+  Problem p = Prepare(options, input, camera);
+  if (!EnoughData(p, options, report)) return false;
+  Isometry3 T = *T_target_source;
+  return GatedRefinement(p, options, gate_px, &T, T_target_source, report);
+}
+
+double PointSigmaPx(const CmeOptions& options, double scale_factor, int octave) {
+  return options.octave_sigmas ? OctaveSigmaPx(scale_factor, octave) : 1.0;
+}
+
+CmeInput CmeInput::WithPoints(const std::vector<int>& indices) const {
+  CmeInput subset;
+  subset.lines = lines;
+  subset.rotation_prior = rotation_prior;
+  for (const int i : indices) {
+    subset.points_source.push_back(points_source[i]);
+    subset.pixels_target.push_back(pixels_target[i]);
+    if (!point_sigma_px.empty()) subset.point_sigma_px.push_back(point_sigma_px[i]);
+    if (!depth_target_m.empty()) subset.depth_target_m.push_back(depth_target_m[i]);
+  }
+  return subset;
+}
 
 bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_options,
                      const CmeInput& input, const PinholeCamera& camera,
@@ -426,15 +463,7 @@ bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_opti
       report->failure = "PnP-RANSAC failed: " + pnp_report->failure;
       return false;
     }
-    CmeInput subset;
-    subset.lines = input.lines;
-    subset.rotation_prior = input.rotation_prior;
-    for (int i : pnp_report->inliers) {
-      subset.points_source.push_back(input.points_source[i]);
-      subset.pixels_target.push_back(input.pixels_target[i]);
-      if (!input.point_sigma_px.empty()) subset.point_sigma_px.push_back(input.point_sigma_px[i]);
-      if (!input.depth_target_m.empty()) subset.depth_target_m.push_back(input.depth_target_m[i]);
-    }
+    const CmeInput subset = input.WithPoints(pnp_report->inliers);
     Isometry3 T = T_pnp;
     ok = RefinePoseCme(options, subset, camera, &T, report);
     report->mode = options.mode;

@@ -1,4 +1,4 @@
-#include "mmvo/tracking/pnp_ransac.h"
+#include "mmvo/estimation/pnp_ransac.h"
 
 #include <Eigen/Cholesky>
 
@@ -7,10 +7,9 @@
 #include <limits>
 #include <random>
 
-#include "mmvo/config/yaml_options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
-#include "tracking/cme_residuals.h"
-#include "tracking/p3p.h"
+#include "estimation/p3p.h"
 
 namespace mmvo {
 
@@ -159,7 +158,7 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
 
   NormalisedProblem prob{points_source, {}, 0.5 * (camera.options().fx + camera.options().fy)};
   prob.normalised.reserve(n);
-  for (const Vec2& px : pixels_target) prob.normalised.push_back(cme_internal::Normalise(camera, px));
+  for (const Vec2& px : pixels_target) prob.normalised.push_back(camera.Normalise(px));
 
   Isometry3 best = T_target_source_prior;
   std::vector<int> best_inliers;

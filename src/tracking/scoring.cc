@@ -1,4 +1,4 @@
-#include "mmvo/tracking/match_scorer.h"
+#include "mmvo/tracking/scoring.h"
 
 #include <functional>
 #include <map>
@@ -7,18 +7,6 @@
 #include "mmvo/fef2/fef2_scorer.h"
 
 namespace mmvo {
-
-int FrameMatches::NumPoints() const {
-  int n = 0;
-  for (const auto& m : points) n += static_cast<int>(m.size());
-  return n;
-}
-
-int FrameMatches::NumLines() const {
-  int n = 0;
-  for (const auto& m : lines) n += static_cast<int>(m.size());
-  return n;
-}
 
 namespace {
 
@@ -37,13 +25,13 @@ class NoScorer final : public MatchScorer {
   }
 };
 
-using Factory = std::function<std::unique_ptr<MatchScorer>(const ScoringOptions&)>;
+using Factory = std::function<std::unique_ptr<MatchScorer>(const ScoringOptions&, int width_px, int height_px)>;
 
-// Registered scorers. FEF² adds its entry here.
+// The registered scorers.
 const std::map<std::string, Factory>& Registry() {
   static const std::map<std::string, Factory> registry{
-      {"none", [](const ScoringOptions&) { return std::make_unique<NoScorer>(); }},
-      {"fef2", [](const ScoringOptions& o) { return std::make_unique<Fef2Scorer>(o.fef2); }},
+      {"none", [](const ScoringOptions&, int, int) { return std::make_unique<NoScorer>(); }},
+      {"fef2", [](const ScoringOptions& o, int w, int h) { return std::make_unique<Fef2Scorer>(o.fef2, w, h); }},
   };
   return registry;
 }
@@ -74,9 +62,9 @@ std::vector<std::string> RegisteredScorers() {
   return out;
 }
 
-std::unique_ptr<MatchScorer> CreateScorer(const ScoringOptions& options) {
+std::unique_ptr<MatchScorer> CreateScorer(const ScoringOptions& options, int image_width_px, int image_height_px) {
   options.Validate();
-  return Registry().at(options.method)(options);
+  return Registry().at(options.method)(options, image_width_px, image_height_px);
 }
 
 }  // namespace mmvo

@@ -1,4 +1,4 @@
-#include "mmvo/tracking/pnp_ransac.h"
+#include "mmvo/estimation/pnp_ransac.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>

@@ -1,4 +1,4 @@
-#include "tracking/p3p.h"
+#include "estimation/p3p.h"
 
 #include <Eigen/Eigenvalues>
 

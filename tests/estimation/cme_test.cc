@@ -1,5 +1,5 @@
 // CME refinement and arrangements on synthetic correspondences (TUM fr1 camera with distortion).
-#include "mmvo/tracking/cme.h"
+#include "mmvo/estimation/cme.h"
 
 #include <gtest/gtest.h>
 

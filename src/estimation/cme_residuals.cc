@@ -1,5 +1,6 @@
-#include "tracking/cme_residuals.h"
+#include "estimation/cme_residuals.h"
 
+#include "mmvo/estimation/observation.h"
 #include <cmath>
 
 namespace mmvo {
@@ -26,23 +27,16 @@ Eigen::Matrix<double, 3, 6> PerturbationJacobian(const Vec3& p) {
 
 }  // namespace
 
-Vec2 Normalise(const PinholeCamera& camera, const Vec2& px_distorted) {
-  const CameraOptions& o = camera.options();
-  const Vec2 u = camera.Undistort(px_distorted);
-  const double yn = (u.y() - o.cy) / o.fy;
-  return Vec2((u.x() - o.cx - o.skew * yn) / o.fx, yn);
-}
-
 PreparedPoint PreparePoint(const PinholeCamera& camera, const Vec3& X, const Vec2& px) {
   PreparedPoint p;
   p.X = X;
-  p.m = Normalise(camera, px);
+  p.m = camera.Normalise(px);
   return p;
 }
 
 bool PrepareLine(const PinholeCamera& camera, const LineCorrespondence& c, PreparedLine* out) {
-  const Vec2 a = Normalise(camera, c.start_px);
-  const Vec2 b = Normalise(camera, c.end_px);
+  const Vec2 a = camera.Normalise(c.start_px);
+  const Vec2 b = camera.Normalise(c.end_px);
   const Vec3 l = Vec3(a.x(), a.y(), 1.0).cross(Vec3(b.x(), b.y(), 1.0));
   const double n = l.head<2>().norm();
   // About 0.1 px at fr1's focal length: shorter segments have no usable direction.
@@ -81,7 +75,7 @@ Block DepthBlock(const PreparedPoint& pt, double z_meas_m, const Isometry3& T, d
   const Vec3 p = T * pt.X;
   if (p.z() <= kMinDepth || z_meas_m <= 0.0) return b;
   b.valid = true;
-  b.r(0) = bf_px_m * (1.0 / z_meas_m - 1.0 / p.z());
+  b.r(0) = DisparityResidual(bf_px_m, 1.0 / z_meas_m, p.z());
   if (with_jacobian) {
     // d(-1/z)/dp = e3ᵀ / z²
     const Eigen::RowVector3d dz(0.0, 0.0, bf_px_m / (p.z() * p.z()));

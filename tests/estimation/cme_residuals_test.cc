@@ -1,5 +1,5 @@
 // Analytic vs numeric Jacobians of every CME residual block, and the residuals' basic geometry.
-#include "tracking/cme_residuals.h"
+#include "estimation/cme_residuals.h"
 
 #include <gtest/gtest.h>
 

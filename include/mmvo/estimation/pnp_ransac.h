@@ -1,13 +1,13 @@
 // Absolute pose from 3D–2D correspondences: PnP inside RANSAC, then Levenberg–Marquardt on the
 // inliers (SPEC §6). Free function: options in, pose and report out. Each hypothesis is a minimal
-// P3P solve (Persson and Nordberg's Lambda Twist, tracking/p3p.h) on three sampled correspondences,
+// P3P solve (Persson and Nordberg's Lambda Twist, estimation/p3p.h) on three sampled correspondences,
 // the fourth choosing among its solutions.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "mmvo/config/options.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/camera.h"
 #include "mmvo/core/pose.h"
 

@@ -1,0 +1,93 @@
+#include "tracking/tracker_state.h"
+
+#include <spdlog/spdlog.h>
+
+#include "mmvo/core/logging.h"
+#include "mmvo/tracking/scoring.h"
+
+namespace mmvo {
+
+namespace {
+
+std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCamera& camera,
+                                        const std::atomic<int>* extracting) {
+  if (!o.map.enabled) return nullptr;
+  return std::make_unique<LocalMapper>(o.map, o.cme, PyramidScale{o.features.orb.scale_factor, o.features.orb.levels},
+                                       camera, extracting);
+}
+
+}  // namespace
+
+MapInsertion& operator+=(MapInsertion& a, const MapInsertion& b) {
+  a.insert_ms += b.insert_ms;
+  a.ba_ms += b.ba_ms;
+  return a;
+}
+
+TrackerState::TrackerState(const TrackerOptions& o, const PinholeCamera& c, const std::atomic<int>* extracting)
+    : options(o), camera(c), scorer(CreateScorer(o.scoring, c.width(), c.height())), keyframes(o),
+      mapper(MakeMapper(o, c, extracting)),
+      inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr), log(Logger("tracker")) {}
+
+TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const FrameFeatures& features,
+                                                  bool imu_covered) const {
+  const Keyframe& kf = *keyframes.keyframe();
+  Attempt a;
+  a.T_origin_kf = CurrentKeyframePose();
+  a.prior = FramePrior(inertial.get(), imu_covered, options.imu, motion.Predict(frame.timestamp_s), kf.timestamp_s,
+                       a.T_origin_kf, frame.timestamp_s);
+  const KeyframeTrackingInput in{&kf, a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation,
+                                 mapper != nullptr};
+  a.estimate = TrackAgainstKeyframe(in, options, camera, scorer.get(), log.get());
+  return a;
+}
+
+Isometry3 TrackerState::CurrentKeyframePose() const {
+  Isometry3 T = keyframes.keyframe()->T_origin_kf;
+  if (mapper) mapper->KeyframePose(keyframes.keyframe()->frame_index, &T);
+  return T;
+}
+
+MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index) {
+  const std::shared_ptr<const Keyframe> previous =
+      keyframes.SetKeyframe(c, correspondences_to_previous, origin_id, T_output_origin);
+  if (!mapper) return {};
+  const RotationPrior gyro =
+      previous ? GyroRotationPrior(inertial.get(), options.imu, previous->timestamp_s, c.timestamp_s) : RotationPrior{};
+  return AddKeyframeToMap(mapper.get(), c, previous ? previous->frame_index : -1, gyro, frame_index, log.get());
+}
+
+void TrackerState::ApplyMapUpdate(const MapOptimisationUpdate& u) {
+  if (!u.applied) return;
+  const auto pose_of = [&](int id, Isometry3* T) { return mapper->KeyframePose(id, T); };
+  const std::optional<Isometry3> delta = keyframes.ApplyCorrections(u.corrections, pose_of, T_output_origin);
+  if (!delta) return;
+  motion.Transform(*delta);
+  if (inertial) inertial->Transform(*delta);
+}
+
+void TrackerState::ResetOrigin() {
+  keyframes.Clear();
+  motion.Reset();
+  if (mapper) mapper->Reset();      // a new origin starts an empty map
+  if (inertial) inertial->Reset();  // and forgets poses, velocity and gravity of the last one
+  origin_id = -1;
+}
+
+MapInsertion TrackerState::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
+  ResetOrigin();
+  origin_id = next_origin_id++;
+  T_output_origin = OutputAlignment(inertial.get(), options.imu, c.timestamp_s, c.frame_index, origin_id, log.get());
+  const MapInsertion times = SetKeyframe(c, -1, c.frame_index);
+  keyframes.SetLastTracked(c);
+  last_visual_s = c.timestamp_s;
+  r->new_origin = true;
+  r->is_keyframe = true;
+  r->new_keyframe_index = c.frame_index;
+  r->keyframe_index = c.frame_index;
+  log->info("frame {} (t={:.3f}): origin {} anchored with {} depth-valid features", c.frame_index, c.timestamp_s,
+            origin_id, c.num_valid_points);
+  return times;
+}
+
+}  // namespace mmvo

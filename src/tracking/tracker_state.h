@@ -1,0 +1,67 @@
+// Internal: the tracking half's state — the current origin with its keyframes, motion model, local
+// map and IMU estimator — and the few operations that keep it consistent: one reset of an origin,
+// the start of one, a keyframe change with its map insertion, a bundle adjustment's corrections.
+// The stages themselves (keyframe_tracking.h, imu_prior.h, map_stage.h, ...) are functions of
+// their inputs; Tracker::Track composes them over this state.
+#pragma once
+
+#include <atomic>
+#include <memory>
+
+#include <spdlog/logger.h>
+
+#include "mmvo/core/camera.h"
+#include "mmvo/features/match_scorer.h"
+#include "mmvo/imu/inertial_estimator.h"
+#include "mmvo/map/local_mapper.h"
+#include "mmvo/tracking/frame_processor.h"
+#include "mmvo/tracking/motion_model.h"
+#include "mmvo/tracking/tracker_options.h"
+#include "tracking/imu_prior.h"
+#include "tracking/keyframe_history.h"
+#include "tracking/keyframe_tracking.h"
+#include "tracking/map_stage.h"
+
+namespace mmvo {
+
+MapInsertion& operator+=(MapInsertion& a, const MapInsertion& b);
+
+struct TrackerState {
+  // `extracting`: the extraction half's count of frames being extracted (for the map's BA thread).
+  TrackerState(const TrackerOptions& o, const PinholeCamera& c, const std::atomic<int>* extracting);
+
+  // One frame -> keyframe attempt against the current keyframe, from its motion prior.
+  struct Attempt {
+    Isometry3 T_origin_kf = Isometry3::Identity();
+    ImuFramePrior prior;
+    KeyframeEstimate estimate;
+  };
+  Attempt TrackKeyframe(const RgbdFrame& frame, const FrameFeatures& features, bool imu_covered) const;
+  // The keyframe's pose: the map's (refined by bundle adjustment) when there is one.
+  Isometry3 CurrentKeyframePose() const;
+  // Makes the candidate the keyframe and hands it to the map (-1: it anchors a new origin).
+  MapInsertion SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index);
+  // A bundle adjustment result: the keyframe log takes the refined poses, and whatever was
+  // tracked against the keyframe moves with it.
+  void ApplyMapUpdate(const MapOptimisationUpdate& u);
+  // The one reset of an origin (a loss, a new origin, Tracker::Reset): no keyframe, motion
+  // history, map or IMU state of it remains; the origin counter keeps counting.
+  void ResetOrigin();
+  // Anchors a new origin at the candidate (its result's origin fields into `r`).
+  MapInsertion StartOrigin(const KeyframeCandidate& c, FrameResult* r);
+
+  TrackerOptions options;
+  PinholeCamera camera;
+  std::unique_ptr<MatchScorer> scorer;
+  KeyframeHistory keyframes;
+  std::unique_ptr<LocalMapper> mapper;          // null without tracker.map.enabled
+  std::unique_ptr<InertialEstimator> inertial;  // null without tracker.imu.enabled
+  std::shared_ptr<spdlog::logger> log;
+  ConstantVelocityModel motion;
+  int next_origin_id = 0;
+  int origin_id = -1;
+  double last_visual_s = 0.0;
+  Isometry3 T_output_origin = Isometry3::Identity();  // output origin <- this origin (gravity alignment)
+};
+
+}  // namespace mmvo

@@ -1,0 +1,5 @@
+# Tests of src/estimation (one binary per file).
+mmvo_add_test(estimation pnp_ransac_test.cc)
+mmvo_add_test(estimation p3p_test.cc)
+mmvo_add_test(estimation cme_residuals_test.cc)
+mmvo_add_test(estimation cme_test.cc)
