@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <random>
@@ -331,6 +332,83 @@ TEST(Cme, BothArrangementsRecoverPoseWithOutliers) {
     for (int i : r.inlier_points) wrong += s.point_outlier[i];
     EXPECT_LE(wrong, 5);
   }
+}
+
+// The gated refinement on its own: outliers beyond the gate leave before the final pass, the
+// inliers index the input, and EstimatePoseCme's joint mode is it (started from the better of the
+// prior and the PnP pose): from the same start both give the same pose, bit for bit.
+TEST(Cme, GatedRefinementDropsOutliersAndIsTheJointArrangement) {
+  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.2, 0.5, 9);
+  const PinholeCamera cam(Fr1());
+  CmeOptions o;
+  o.mode = "joint";
+  Isometry3 T = Perturbed(1.0, 0.02);
+  CmeReport r;
+  ASSERT_TRUE(RefinePoseGated(o, o.gate_px, s.input, cam, &T, &r)) << r.failure;
+  EXPECT_TRUE(r.success);
+  EXPECT_LT(RotErrDeg(T), 0.2);
+  EXPECT_LT(TransErrM(T), 0.005);
+  int wrong = 0;
+  for (int i : r.inlier_points) {
+    ASSERT_LT(i, 300);
+    wrong += s.point_outlier[i];
+  }
+  EXPECT_LE(wrong, 5);
+  const int true_points = static_cast<int>(std::count(s.point_outlier.begin(), s.point_outlier.end(), false));
+  EXPECT_LE(r.num_points, true_points + 5) << "the gate let outliers into the final pass";
+
+  // Joint mode with PnP failing (a prior far better than anything PnP finds is not needed: with
+  // PnP disabled by min_inliers above the point count, the prior is the start).
+  PnpRansacOptions no_pnp;
+  no_pnp.min_inliers = 1000;
+  Isometry3 T_joint = Isometry3::Identity();
+  CmeReport joint;
+  PnpReport pnp;
+  ASSERT_TRUE(EstimatePoseCme(o, no_pnp, s.input, cam, Perturbed(1.0, 0.02), &T_joint, &joint, &pnp));
+  EXPECT_TRUE(joint.started_from_prior);
+  EXPECT_TRUE(T_joint.matrix() == T.matrix()) << "joint mode is the gated refinement from its start";
+  EXPECT_EQ(joint.inlier_points, r.inlier_points);
+
+  // A gate nothing passes: a named failure, the pose untouched.
+  Isometry3 T_tight = Perturbed(1.0, 0.02);
+  const Isometry3 before = T_tight;
+  CmeReport tight;
+  EXPECT_FALSE(RefinePoseGated(o, 1e-6, s.input, cam, &T_tight, &tight));
+  EXPECT_NE(tight.failure.find("after gating"), std::string::npos) << tight.failure;
+  EXPECT_TRUE(T_tight.matrix() == before.matrix());
+}
+
+TEST(Cme, WithPointsKeepsSigmasDepthsLinesAndThePrior) {
+  CmeInput in;
+  for (int i = 0; i < 4; ++i) {
+    in.points_source.push_back(Vec3(i, 0, 1));
+    in.pixels_target.push_back(Vec2(i, i));
+    in.point_sigma_px.push_back(1.0 + i);
+    in.depth_target_m.push_back(2.0 + i);
+  }
+  in.lines.resize(3);
+  in.rotation_prior.enabled = true;
+  const CmeInput sub = in.WithPoints({3, 1});
+  ASSERT_EQ(sub.points_source.size(), 2u);
+  EXPECT_EQ(sub.points_source[0], Vec3(3, 0, 1));
+  EXPECT_EQ(sub.pixels_target[1], Vec2(1, 1));
+  EXPECT_EQ(sub.point_sigma_px, (std::vector<double>{4.0, 2.0}));
+  EXPECT_EQ(sub.depth_target_m, (std::vector<double>{5.0, 3.0}));
+  EXPECT_EQ(sub.lines.size(), 3u);
+  EXPECT_TRUE(sub.rotation_prior.enabled);
+  CmeInput plain = in;
+  plain.point_sigma_px.clear();
+  plain.depth_target_m.clear();
+  EXPECT_TRUE(plain.WithPoints({0}).point_sigma_px.empty());
+  EXPECT_TRUE(plain.WithPoints({0}).depth_target_m.empty());
+}
+
+TEST(Cme, PointSigmaFollowsTheOctaveWhenAsked) {
+  CmeOptions o;
+  EXPECT_DOUBLE_EQ(PointSigmaPx(o, 1.2, 0), 1.0);
+  EXPECT_DOUBLE_EQ(PointSigmaPx(o, 1.2, 3), 1.2 * 1.2 * 1.2);
+  o.octave_sigmas = false;
+  EXPECT_DOUBLE_EQ(PointSigmaPx(o, 1.2, 3), 1.0);
 }
 
 // Too few points for PnP-RANSAC: sequential cannot run, joint carries the frame on its lines.
