@@ -123,7 +123,8 @@ FramePose TrackKeyframeStep(TrackerState* s, const RgbdFrame& frame, const Frame
     s->log->warn("frame {} (t={:.3f}): loss of tracking after {:.2f} s without a visual pose", frame.index,
                  frame.timestamp_s, frame.timestamp_s - s->last_visual_s);
     s->ResetOrigin();
-    pose.state = TrackingState::kLost;
+    // No pose: should this frame anchor the next origin, it does so at that origin's identity.
+    pose = FramePose{TrackingState::kLost};
     r->loss_event = true;
   }
   return pose;

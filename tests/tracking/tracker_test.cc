@@ -3,6 +3,7 @@
 // against the renderer's exact ground truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
@@ -90,6 +91,58 @@ TEST(TrackerLossOfTracking, TrackingPredictedLostThenNewOrigin) {
     EXPECT_EQ(r[i].state, TrackingState::kTracking) << i;
     EXPECT_EQ(r[i].origin_id, 1) << i;
   }
+}
+
+// A loss where the frame that is lost can anchor at once: after frame 30 the camera sees another
+// room (another seed's textures), nothing matches, and 0.5 s on the frame that declares the loss —
+// which has depth enough — anchors the new origin. Its keyframe must sit at the new origin's
+// identity, like its output pose, so that the frames after it move from there.
+TEST(TrackerLossOfTracking, AnOriginAnchoredAtTheLossFrameStartsAtItsIdentity) {
+  SyntheticOptions first, second;
+  first.frames = 30;
+  second.frames = 80;
+  second.seed = 7;
+  SyntheticSequence a(first), b(second);
+  std::vector<RgbdFrame> frames;
+  RgbdFrame frame;
+  // Deep copies: a reader may reuse its images' buffers.
+  const auto keep = [&](const RgbdFrame& f) {
+    RgbdFrame c = f;
+    c.color = f.color.clone();
+    c.depth_raw = f.depth_raw.clone();
+    frames.push_back(c);
+  };
+  while (a.Next(&frame).status == ReadStatus::kOk) keep(frame);
+  while (b.Next(&frame).status == ReadStatus::kOk) keep(frame);
+  ASSERT_EQ(frames.size(), 110u);
+  Tracker tracker(LoadPipelineConfig("orb").tracker, a.camera());  // PnP alone: no line carries a frame across
+  std::vector<FrameResult> r;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    frames[i].index = static_cast<int>(i);
+    frames[i].timestamp_s = frames[0].timestamp_s + i / 30.0;
+    r.push_back(tracker.Track(frames[i]));
+  }
+  int anchor = -1;
+  for (size_t i = 30; i < r.size() && anchor < 0; ++i) {
+    if (r[i].new_origin) anchor = static_cast<int>(i);
+  }
+  ASSERT_GE(anchor, 0) << "no new origin after the change of room";
+  EXPECT_TRUE(r[anchor].loss_event) << "anchored at the frame that lost tracking";
+  EXPECT_TRUE(r[anchor].T_origin_cam.isApprox(Isometry3::Identity()));
+  const Trajectory& truth = b.GroundTruth();  // frame i >= 30 is b's frame i - 30
+  // The orb configuration drifts a few cm over the 2 s after the anchor (measured 0.043 m); a keyframe
+  // left at the old origin's predicted pose put every later frame ~0.67 m off.
+  int checked = 0;
+  double worst_m = 0.0;
+  for (int i = anchor + 1; i < static_cast<int>(r.size()); ++i) {
+    if (r[i].state != TrackingState::kTracking || r[i].origin_id != r[anchor].origin_id) continue;
+    const Isometry3 T_true = truth[anchor - 30].T_world_cam.inverse() * truth[i - 30].T_world_cam;
+    worst_m = std::max(worst_m, (r[i].T_origin_cam.translation() - T_true.translation()).norm());
+    ++checked;
+  }
+  std::printf("after the anchor: %d tracked frames, worst position error %.4f m\n", checked, worst_m);
+  EXPECT_GE(checked, 50);
+  EXPECT_LT(worst_m, 0.1);
 }
 
 struct FullCase {
