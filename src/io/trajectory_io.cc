@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/text_output.h"
 #include "io/text_lines.h"
 
 namespace mmvo {
@@ -15,6 +16,7 @@ Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOption
   Trajectory out;
   ForEachDataLine(path, options.skip_header_lines, [&](const DataLine& line) {
     const std::vector<double> v = ParseNumbers(line, 8);
+    CheckTimestamp(line, 0, v[0]);
     const Quat q(v[7], v[4], v[5], v[6]);
     if (q.norm() < 1e-9) throw IoError(path, line.number, "quaternion is zero");
     if (options.require_increasing && !out.empty() && !(v[0] > out.back().timestamp_s)) {
@@ -28,36 +30,33 @@ Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOption
 std::string FormatTumLine(const StampedPose& pose) {
   const Quat q(pose.T_world_cam.linear());
   const Vec3 t = pose.T_world_cam.translation();
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "%.6f %.7f %.7f %.7f %.7f %.7f %.7f %.7f", pose.timestamp_s, t.x(),
-                t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-  return buf;
+  return StrPrintf("%.6f %.7f %.7f %.7f %.7f %.7f %.7f %.7f", pose.timestamp_s, t.x(), t.y(), t.z(), q.x(), q.y(),
+                   q.z(), q.w());
 }
 
-TumTrajectoryWriter::TumTrajectoryWriter(const std::string& path, const std::string& header_comment)
-    : path_(path), out_(path) {
-  if (!out_) throw IoError(path, 0, std::string("cannot open trajectory file for writing: ") + std::strerror(errno));
-  if (!header_comment.empty()) out_ << "# " << header_comment << "\n";
-  out_ << "# timestamp tx ty tz qx qy qz qw\n";
-  out_.flush();
-  if (!out_) throw IoError(path, 0, "write failed (disk full?)");
-}
+namespace {
 
-void TumTrajectoryWriter::Write(const StampedPose& pose) {
-  out_ << FormatTumLine(pose) << "\n";
-  out_.flush();
-  if (!out_) throw IoError(path_, 0, "write failed (disk full?)");
-}
-
-void TumTrajectoryWriter::WriteComment(const std::string& text) {
-  std::string line = text;
+// One comment line: a newline in `text` (a folder name may hold one) would end the comment and
+// make the rest a malformed pose line.
+std::string CommentLine(const std::string& text) {
+  std::string line = "# " + text;
   for (char& c : line) {
     if (c == '\n' || c == '\r') c = ' ';
   }
-  out_ << "# " << line << "\n";
-  out_.flush();
-  if (!out_) throw IoError(path_, 0, "write failed (disk full?)");
+  return line;
 }
+
+}  // namespace
+
+TumTrajectoryWriter::TumTrajectoryWriter(const std::string& path, const std::string& header_comment)
+    : out_(path, "trajectory file") {
+  if (!header_comment.empty()) out_.WriteLine(CommentLine(header_comment));
+  out_.WriteLine("# timestamp tx ty tz qx qy qz qw");
+}
+
+void TumTrajectoryWriter::Write(const StampedPose& pose) { out_.WriteLine(FormatTumLine(pose)); }
+
+void TumTrajectoryWriter::WriteComment(const std::string& text) { out_.WriteLine(CommentLine(text)); }
 
 void WriteTumTrajectory(const std::string& path, const Trajectory& trajectory) {
   TumTrajectoryWriter writer(path);

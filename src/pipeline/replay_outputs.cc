@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/text_output.h"
 
 namespace mmvo {
 
@@ -16,17 +17,14 @@ constexpr size_t kMeasuredColumns = 17;  // the columns after index,timestamp,st
 
 ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path,
                              const std::string& header)
-    : trajectory_(trajectory_path, header), frames_path_(frames_path) {
+    : trajectory_(trajectory_path, header) {
   if (frames_path.empty()) return;
-  frames_.open(frames_path);
-  if (!frames_) {
-    throw IoError(frames_path, 0, std::string("cannot open per-frame report for writing: ") + std::strerror(errno));
-  }
-  frames_ << "index,timestamp,state,origin,keyframe,is_keyframe,new_keyframe,new_origin,loss_event,features,matches,"
-             "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches,imu_prior,composition,feature_scale";
-  for (const char* s : kStages) frames_ << "," << s << "_ms";
-  frames_ << "\n";
-  Flush();
+  frames_.emplace(frames_path, "per-frame report");
+  std::string columns =
+      "index,timestamp,state,origin,keyframe,is_keyframe,new_keyframe,new_origin,loss_event,features,matches,"
+      "correspondences,inliers,inlier_rmse_px,lines,line_matches,map_matches,imu_prior,composition,feature_scale";
+  for (const char* s : kStages) columns += std::string(",") + s + "_ms";
+  frames_->WriteLine(columns);
 }
 
 void ReplayOutputs::Write(const FrameResult& r) {
@@ -37,39 +35,25 @@ void ReplayOutputs::Write(const FrameResult& r) {
     }
     trajectory_.Write({r.timestamp_s, r.T_origin_cam});
   } else {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "lost %.6f", r.timestamp_s);
-    trajectory_.WriteComment(buf);
+    trajectory_.WriteComment(StrPrintf("lost %.6f", r.timestamp_s));
   }
-  if (!frames_.is_open()) return;
-  char head[240];
+  if (!frames_) return;
   // imu_prior: what the IMU gave this frame's motion prior (or predicted pose): none, the rotation
   // (translation from constant velocity) or the full motion.
   const char* imu = r.imu_prior ? (r.imu_full ? "full" : "rotation") : "none";
-  std::snprintf(head, sizeof(head), "%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d,%s", r.frame_index, r.timestamp_s,
+  std::string line = StrPrintf("%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d,%s,", r.frame_index, r.timestamp_s,
                 ToString(r.state), r.origin_id, r.keyframe_index, r.is_keyframe ? 1 : 0, r.new_keyframe_index,
                 r.new_origin ? 1 : 0,
                 r.loss_event ? 1 : 0, r.num_features, r.num_matches, r.num_correspondences, r.num_inliers,
                 r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches, imu);
-  frames_ << head << ",";
   // composition: the detectors that ran, '+'-separated (the time budget's choice, budget.h).
-  for (size_t i = 0; i < r.stages_run.size(); ++i) frames_ << (i ? "+" : "") << r.stages_run[i];
-  char scale[16];
-  std::snprintf(scale, sizeof(scale), ",%.3f", r.feature_scale);
-  frames_ << scale;
+  for (size_t i = 0; i < r.stages_run.size(); ++i) line += (i ? "+" : "") + r.stages_run[i];
+  line += StrPrintf(",%.3f", r.feature_scale);
   for (const char* s : kStages) {
     const auto it = r.stage_ms.find(s);
-    char v[32];
-    std::snprintf(v, sizeof(v), ",%.3f", it == r.stage_ms.end() ? 0.0 : it->second);
-    frames_ << v;
+    line += StrPrintf(",%.3f", it == r.stage_ms.end() ? 0.0 : it->second);
   }
-  frames_ << "\n";
-  Flush();
-}
-
-void ReplayOutputs::Flush() {
-  frames_.flush();
-  if (!frames_) throw IoError(frames_path_, 0, "write failed (disk full?)");
+  frames_->WriteLine(line);
 }
 
 void ReplayOutputs::NoteCorrupt(int index, double timestamp_s, const std::string& error) {
@@ -80,12 +64,10 @@ void ReplayOutputs::NoteCorrupt(int index, double timestamp_s, const std::string
 void ReplayOutputs::NoteDropped(int index, double timestamp_s) { WriteUntrackedLine(index, timestamp_s, "dropped"); }
 
 void ReplayOutputs::WriteUntrackedLine(int index, double timestamp_s, const char* state) {
-  if (!frames_.is_open()) return;
+  if (!frames_) return;
   // Empty, not zero: nothing was measured on this frame, and averages over a column skip it.
-  char head[64];
-  std::snprintf(head, sizeof(head), "%d,%.6f,%s", index, timestamp_s, state);
-  frames_ << head << std::string(kMeasuredColumns + sizeof(kStages) / sizeof(kStages[0]), ',') << "\n";
-  Flush();
+  frames_->WriteLine(StrPrintf("%d,%.6f,%s", index, timestamp_s, state) +
+                     std::string(kMeasuredColumns + sizeof(kStages) / sizeof(kStages[0]), ','));
 }
 
 }  // namespace mmvo

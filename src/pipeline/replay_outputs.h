@@ -1,10 +1,11 @@
 // Internal: the per-frame outputs of a replay (trajectory with origin markers, CSV report).
 #pragma once
 
-#include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "mmvo/core/text_output.h"
 #include "mmvo/io/trajectory_io.h"
 #include "mmvo/tracking/tracker.h"
 
@@ -21,11 +22,9 @@ class ReplayOutputs {
 
  private:
   void WriteUntrackedLine(int index, double timestamp_s, const char* state);
-  void Flush();  // throws IoError when the report could not be written
 
   TumTrajectoryWriter trajectory_;
-  std::string frames_path_;
-  std::ofstream frames_;
+  std::optional<LineFileOutput> frames_;  // none without a report path
   int current_origin_ = -1;
 };
 

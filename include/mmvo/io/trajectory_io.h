@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mmvo/core/pose.h"
+#include "mmvo/core/text_output.h"
 
 namespace mmvo {
 
@@ -19,18 +20,19 @@ struct TrajectoryReadOptions {
 // not increase.
 Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOptions& options = {});
 
-// Writes poses line by line, flushing each so that an interrupted run keeps what it has.
+// Writes poses line by line, flushing each so that an interrupted run keeps what it has; a failed
+// write (a full disk) cuts the file back to its last complete line (LineFileOutput).
 class TumTrajectoryWriter {
  public:
+  // `header_comment`: one comment line (newlines in it are replaced by spaces).
   explicit TumTrajectoryWriter(const std::string& path, const std::string& header_comment = "");
   void Write(const StampedPose& pose);
   // Writes `# <text>` (one line; newlines in `text` are replaced by spaces).
   void WriteComment(const std::string& text);
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return out_.path(); }
 
  private:
-  std::string path_;
-  std::ofstream out_;
+  LineFileOutput out_;
 };
 
 // Writes a whole trajectory at once (same format).
