@@ -1,6 +1,9 @@
 #include "mmvo/core/camera.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <utility>
 
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
@@ -28,12 +31,84 @@ void CameraOptions::Visit(OptionVisitor& v) {
           Range::Closed(0.0, 1.0));
 }
 
+namespace {
+
+// Plausibility bounds: a calibration outside them is a mistake (a unit, a swapped or missing
+// digit), not a camera. Every file in config/cameras and the synthetic scenes lie well inside.
+constexpr double kMinFocalPerWidth = 0.1;  // fx / width: a field of view below ~157 degrees
+constexpr double kMaxFocalPerWidth = 20.0;  // ... and above ~3 degrees
+constexpr double kMaxAspect = 2.0;          // fy / fx within [1/2, 2]
+constexpr double kMaxSkewPerFocal = 0.1;
+constexpr double kMinDistortionFactor = 0.5;  // distorted / ideal radius over the image
+constexpr double kMaxDistortionFactor = 1.5;
+constexpr double kMaxTangential = 0.1;
+constexpr double kMinDepthScale = 100.0;     // raw units per metre: centimetres ...
+constexpr double kMaxDepthScale = 100000.0;  // ... to 10 micrometres
+constexpr double kMaxReadoutMs = 200.0;      // below the frame period of a 5 Hz camera
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
+}  // namespace
+
 void CameraOptions::Validate() const {
   CameraOptions copy = *this;
   CheckRanges(VisitOf(&copy), "camera");
   if (cx < 0 || cx > width || cy < 0 || cy > height) {
-    throw ConfigError("camera: principal point (cx, cy) lies outside the image");
+    throw ConfigError("camera: principal point (cx, cy) = (" + Num(cx) + ", " + Num(cy) + ") lies outside the " +
+                      std::to_string(width) + "x" + std::to_string(height) + " image");
   }
+  const auto Implausible = [&](const std::string& what) {
+    throw ConfigError("camera: " + what + " (an implausible calibration: check its units and digits)");
+  };
+  for (const auto& [key, f] : {std::pair<const char*, double>{"fx", fx}, {"fy", fy}}) {
+    if (f < kMinFocalPerWidth * width || f > kMaxFocalPerWidth * width) {
+      Implausible(std::string(key) + " = " + Num(f) + " px is not within [" + Num(kMinFocalPerWidth) + ", " +
+                  Num(kMaxFocalPerWidth) + "] x the image width " + std::to_string(width) + " px");
+    }
+  }
+  if (fy > kMaxAspect * fx || fx > kMaxAspect * fy) {
+    Implausible("fx = " + Num(fx) + " and fy = " + Num(fy) + " px differ by more than a factor " + Num(kMaxAspect));
+  }
+  if (std::abs(skew) > kMaxSkewPerFocal * fx) {
+    Implausible("skew = " + Num(skew) + " px exceeds " + Num(kMaxSkewPerFocal) + " x fx");
+  }
+  if (std::abs(p1) > kMaxTangential || std::abs(p2) > kMaxTangential) {
+    Implausible("tangential distortion (p1, p2) = (" + Num(p1) + ", " + Num(p2) + ") beyond +-" + Num(kMaxTangential));
+  }
+  // Radial distortion over the image (normalised radius up to the farthest corner, with a margin):
+  // a real lens keeps the distorted radius growing with the ideal one and within a factor of it.
+  const double xr = std::max(cx, width - cx) / fx, yr = std::max(cy, height - cy) / fy;
+  const double r_max = 1.2 * std::sqrt(xr * xr + yr * yr);
+  double previous = 0.0;
+  for (int i = 1; i <= 64; ++i) {
+    const double r = r_max * i / 64.0, r2 = r * r;
+    const double factor = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    if (factor < kMinDistortionFactor || factor > kMaxDistortionFactor || !(r * factor > previous)) {
+      Implausible("the radial distortion (k1, k2, k3) = (" + Num(k1) + ", " + Num(k2) + ", " + Num(k3) +
+                  ") scales a radius by " + Num(factor) + " inside the image (normalised radius " + Num(r) +
+                  "); a real lens stays within [" + Num(kMinDistortionFactor) + ", " + Num(kMaxDistortionFactor) +
+                  "] and keeps the image order");
+    }
+    previous = r * factor;
+  }
+  if (depth_scale < kMinDepthScale || depth_scale > kMaxDepthScale) {
+    Implausible("depth_scale = " + Num(depth_scale) + " raw units per metre is not within [" + Num(kMinDepthScale) +
+                ", " + Num(kMaxDepthScale) + "] (TUM 5000, RealSense 1000)");
+  }
+  if (readout_ms > kMaxReadoutMs) {
+    Implausible("readout_ms = " + Num(readout_ms) + " exceeds " + Num(kMaxReadoutMs) +
+                " ms: a rolling shutter's readout is shorter than the frame period");
+  }
+}
+
+bool CameraOptions::operator==(const CameraOptions& o) const {
+  return name == o.name && width == o.width && height == o.height && fx == o.fx && fy == o.fy && cx == o.cx &&
+         cy == o.cy && skew == o.skew && k1 == o.k1 && k2 == o.k2 && p1 == o.p1 && p2 == o.p2 && k3 == o.k3 &&
+         depth_scale == o.depth_scale && readout_ms == o.readout_ms && timestamp_row == o.timestamp_row;
 }
 
 PinholeCamera::PinholeCamera(const CameraOptions& options) : options_(options) {

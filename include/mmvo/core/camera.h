@@ -32,7 +32,13 @@ struct CameraOptions {
   double timestamp_row = 0.5;    // row the timestamp refers to, as a fraction of the height
 
   void Visit(OptionVisitor& v);
-  void Validate() const;  // throws ConfigError
+  // Throws ConfigError: the declared ranges, then plausibility against the image size (focal
+  // lengths, principal point, a distortion a real lens gives, readout shorter than a frame period).
+  void Validate() const;
+
+  // Every field (a calibration that changes in any of them is another camera).
+  bool operator==(const CameraOptions& o) const;
+  bool operator!=(const CameraOptions& o) const { return !(*this == o); }
 };
 
 class PinholeCamera {
