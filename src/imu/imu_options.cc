@@ -82,19 +82,16 @@ void CameraImuOptions::Visit(OptionVisitor& v) {
 }
 
 bool LoadCameraImu(const std::string& path, CameraImuOptions* out) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path, 0, "cannot open camera file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadYamlFile(path);
   YAML::Node root;
   try {
-    root = YAML::Load(text.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap() || !root["imu"]) return false;
   CameraImuOptions o;
-  ApplyYamlText(text.str(), path, VisitOf(&o), "imu");
+  ApplyYamlText(text, path, VisitOf(&o), "imu");
   ImuOptions check;
   check.T_cam_imu = o.T_cam_imu;
   check.time_offset_s = o.time_offset_s;

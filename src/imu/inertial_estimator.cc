@@ -32,16 +32,48 @@ InertialEstimator::InertialEstimator(const ImuOptions& options)
       stream_(options) {}
 
 void InertialEstimator::AddSample(const ImuSample& sample) {
+  if (dropped_) return;
   std::string why;
-  if (!stream_.Add(sample, &why) && warned_ < kMaxWarnings) {
-    ++warned_;
-    Logger("imu")->warn("{}{}", why, warned_ == kMaxWarnings ? " (further rejections are only counted)" : "");
+  if (!stream_.Add(sample, &why)) {
+    if (warned_ < kMaxWarnings) {
+      ++warned_;
+      Logger("imu")->warn("{}{}", why, warned_ == kMaxWarnings ? " (further rejections are only counted)" : "");
+    }
+    return;
+  }
+  if (sample.has_accel) {
+    consistency_.AddAccelMagnitude(sample.timestamp_s, sample.accel_m_s2.norm());
+    if (!consistency_.Verdict().empty()) Drop(consistency_.Verdict());
+  }
+}
+
+void InertialEstimator::Drop(const std::string& why) {
+  if (dropped_) return;
+  dropped_ = true;
+  dropped_reason_ = why;
+  Logger("imu")->warn("{}; the IMU is not used from here on (vision only)", why);
+  Reset();
+}
+
+void InertialEstimator::CheckAgainstVision() {
+  // The newest visual record against the newest visual one kPairSpacing_s before it, unless that
+  // one lies before the last checked pair's end: pairs that do not overlap are independent.
+  const size_t j = history_.size() - 1;
+  const int i = VisualBefore(j, ImuConsistency::kPairSpacing_s);
+  if (i < 0 || history_[static_cast<size_t>(i)].t < last_check_t_) return;
+  ImuPreintegration pre(bg_, Vec3::Zero());
+  if (!Between(static_cast<size_t>(i), j, &pre)) return;
+  const Mat3 R_visual = history_[static_cast<size_t>(i)].state.R.transpose() * history_[j].state.R;
+  last_check_t_ = history_[j].t;
+  if (consistency_.AddRotationPair(R_visual, pre.dR()) && !consistency_.Verdict().empty()) {
+    Drop(consistency_.Verdict());
   }
 }
 
 bool InertialEstimator::BeginFrame(double t_cam) {
   t_frame_ = t_cam + options_.time_offset_s;
   frame_ok_ = false;
+  if (dropped_) return false;
   if (history_.empty()) {
     // No origin (before the first frame, or lost): keep only what an alignment could need.
     stream_.DropBefore(t_frame_ - std::max(options_.align_window_s, options_.max_gap_s) - 1.0);
@@ -73,7 +105,7 @@ bool InertialEstimator::Predict(const Isometry3& T_origin_cam_cv, Isometry3* T_o
 
 bool InertialEstimator::GyroRotationBetween(double t_from_cam, double t_to_cam, Mat3* R_from_to,
                                             Mat3* covariance) const {
-  if (history_.empty()) return false;
+  if (dropped_ || history_.empty()) return false;
   const double t_from = t_from_cam + options_.time_offset_s, t_to = t_to_cam + options_.time_offset_s;
   // The IMU attitude at t_to: the current frame's (BeginFrame) or a record's, and its chain.
   Mat3 R_to;
@@ -107,6 +139,7 @@ bool InertialEstimator::GyroRotationBetween(double t_from_cam, double t_to_cam, 
 }
 
 void InertialEstimator::EndFrame(double t_cam, const Isometry3& T_origin_cam, bool visual) {
+  if (dropped_) return;
   const double t = t_cam + options_.time_offset_s;
   Record rec;
   rec.t = t;
@@ -142,12 +175,15 @@ void InertialEstimator::EndFrame(double t_cam, const Isometry3& T_origin_cam, bo
   stream_.DropBefore(history_.front().t - options_.max_gap_s);
   frame_ok_ = false;
   if (visual) {
+    CheckAgainstVision();
+    if (dropped_) return;
     UpdateGyroBias();
     UpdateGravityAndVelocity(&history_.back());
   }
 }
 
 bool InertialEstimator::GravityAlignment(double t_cam, double window_s, Mat3* R_aligned_cam) const {
+  if (dropped_) return false;
   const double t = t_cam + options_.time_offset_s;
   Vec3 mean_imu;
   if (!stream_.MeanAccel(t - window_s, t, &mean_imu, bg_) || mean_imu.norm() < 0.5 * kGravity_m_s2) return false;
@@ -333,6 +369,8 @@ ImuStatus InertialEstimator::Status() const {
   s.gravity_known = gravity_.has_value();
   if (gravity_) s.gravity_in_origin = gravity_->normalized();
   s.init_time_s = init_time_;
+  s.dropped = dropped_;
+  s.dropped_reason = dropped_reason_;
   return s;
 }
 

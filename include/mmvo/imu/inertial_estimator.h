@@ -22,6 +22,7 @@
 #include <string>
 
 #include "mmvo/core/frame.h"
+#include "mmvo/imu/imu_consistency.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/imu/imu_stream.h"
 #include "mmvo/imu/preintegration.h"
@@ -39,6 +40,10 @@ struct ImuStatus {
   bool gravity_known = false;
   Vec3 gravity_in_origin = Vec3::Zero();  // unit vector, current origin (camera frame of its anchor)
   double init_time_s = -1.0;       // camera time at which gravity became known (-1: never)
+  // The cross-checks against vision (imu/imu_consistency.h) found the IMU inconsistent with the
+  // camera and the run went on without it; `dropped_reason` names the likely cause.
+  bool dropped = false;
+  std::string dropped_reason;
 };
 
 class InertialEstimator {
@@ -90,6 +95,9 @@ class InertialEstimator {
   // The newest visual record at least `spacing` before record `b` with linked intervals (or -1).
   int VisualBefore(size_t b, double spacing) const;
   void UpdateGyroBias();
+  // The consistency checks on the newest visual record; a verdict drops the IMU (Drop).
+  void CheckAgainstVision();
+  void Drop(const std::string& why);
   void UpdateGravityAndVelocity(Record* current);
   void SolveGravity();
 
@@ -126,6 +134,10 @@ class InertialEstimator {
   bool used_ = false;
   int warned_ = 0;
   int next_chain_ = 1;
+  ImuConsistency consistency_;
+  double last_check_t_ = -1e300;  // the newest record a consistency pair ended at
+  bool dropped_ = false;          // after a verdict every call answers as without an IMU
+  std::string dropped_reason_;
 };
 
 }  // namespace mmvo
