@@ -5,10 +5,12 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 
 namespace mmvo {
 
@@ -220,6 +222,28 @@ class YamlDumper final : public OptionVisitor {
   YAML::Emitter* out_;
 };
 
+// yaml-cpp keeps both entries of a repeated key and node[key] finds the first: a second `tracker:`
+// section would be ignored in silence. Every map of the document is checked, at any depth.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, const std::string& prefix) {
+  if (node.IsSequence()) {
+    for (const auto& item : node) RejectDuplicateKeys(item, source, prefix);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) continue;  // RejectUnknown names that
+    const std::string key = kv.first.Scalar();
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, inserted] = first_line.emplace(key, line);
+    if (!inserted) {
+      throw ConfigError(source + ":" + std::to_string(line) + ": duplicate key '" + KeyPath(prefix, key.c_str()) +
+                        "' (first at line " + std::to_string(it->second) + ")");
+    }
+    RejectDuplicateKeys(kv.second, source, KeyPath(prefix, key.c_str()));
+  }
+}
+
 }  // namespace
 
 void ApplyYamlText(const std::string& yaml_text, const std::string& source, const VisitFn& visit,
@@ -232,6 +256,7 @@ void ApplyYamlText(const std::string& yaml_text, const std::string& source, cons
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source + ": the document must be a YAML map of options");
+  RejectDuplicateKeys(root, source, "");
   if (!root_key.empty()) {
     const YAML::Node sub = root[root_key];
     if (!sub) throw ConfigError(source + ": missing top-level key '" + root_key + "'");
@@ -247,11 +272,17 @@ void ApplyYamlText(const std::string& yaml_text, const std::string& source, cons
 }
 
 void ApplyYamlFile(const std::string& path, const VisitFn& visit, const std::string& root_key) {
+  ApplyYamlText(ReadYamlFile(path), path, visit, root_key);
+}
+
+std::string ReadYamlFile(const std::string& path) {
+  const std::string kind = NotARegularFile(path);
+  if (!kind.empty()) throw IoError(path, 0, "configuration file " + kind);
   std::ifstream in(path);
   if (!in) throw IoError(path, 0, "cannot open configuration file");
   std::stringstream ss;
   ss << in.rdbuf();
-  ApplyYamlText(ss.str(), path, visit, root_key);
+  return ss.str();
 }
 
 void CheckRanges(const VisitFn& visit, const std::string& key_prefix) {

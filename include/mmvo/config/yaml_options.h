@@ -20,6 +20,10 @@ void ApplyYamlText(const std::string& yaml_text, const std::string& source, cons
 // Same, reading the file at `path` (IoError when it is missing or not YAML).
 void ApplyYamlFile(const std::string& path, const VisitFn& visit, const std::string& root_key = "");
 
+// The text of the YAML file at `path`; IoError naming it when it is missing, unreadable or not a
+// regular file ("configuration file is a directory").
+std::string ReadYamlFile(const std::string& path);
+
 // Checks every visited field against its range and choices; throws ConfigError naming the key as
 // "<key_prefix>.<key>" (the prefix is the section's YAML path, e.g. "tracker.pnp").
 void CheckRanges(const VisitFn& visit, const std::string& key_prefix = "");
