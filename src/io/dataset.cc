@@ -54,6 +54,9 @@ void DatasetOptions::Visit(OptionVisitor& v) {
   v.Field("indoormcd_gt_header_lines", &indoormcd_gt_header_lines, "header lines of the ground truth",
           Range::Closed(0, 1000));
   v.Nested("imu", &imu);
+  v.Field("max_image_pixels", &max_image_pixels,
+          "largest width x height an image header may declare; larger ones are corrupt frames",
+          Range::Closed(1, 1000000000));
 }
 
 void DatasetOptions::Validate() const {

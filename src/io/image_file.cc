@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "mmvo/core/file_paths.h"
+
 namespace mmvo {
 namespace {
 
@@ -60,10 +62,40 @@ bool JpegHasEnd(const std::vector<unsigned char>& buf) {
   return false;
 }
 
+// The frame size of a JPEG: its first start-of-frame segment (SOF0..SOF15 but DHT, JPG, DAC).
+bool JpegSize(const std::vector<unsigned char>& buf, long* width, long* height) {
+  size_t pos = 2;
+  while (pos + 9 < buf.size()) {
+    if (buf[pos] != 0xFF) return false;
+    const unsigned char marker = buf[pos + 1];
+    if (marker == 0xFF) {
+      ++pos;  // fill byte
+      continue;
+    }
+    const size_t length = (size_t{buf[pos + 2]} << 8) | buf[pos + 3];
+    if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+      *height = (long{buf[pos + 5]} << 8) | buf[pos + 6];
+      *width = (long{buf[pos + 7]} << 8) | buf[pos + 8];
+      return true;
+    }
+    if (marker == 0xDA || length < 2) return false;  // scan data: no frame header before it
+    pos += 2 + length;
+  }
+  return false;
+}
+
+std::string TooLarge(long width, long height, long max_pixels) {
+  if (width <= 0 || height <= 0 || static_cast<double>(width) * height <= static_cast<double>(max_pixels)) return "";
+  return "declares " + std::to_string(width) + "x" + std::to_string(height) +
+         " pixels, more than dataset.max_image_pixels (" + std::to_string(max_pixels) +
+         "): refused before decoding";
+}
+
 std::string ReadWholeFile(const std::string& path, std::vector<unsigned char>* buf) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return "is missing";
-  if (!fs::is_regular_file(path, ec)) return "is not a regular file";
+  const std::string kind = NotARegularFile(path);
+  if (!kind.empty()) return kind;
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot be opened (unreadable)";
   in.seekg(0, std::ios::end);
@@ -84,7 +116,7 @@ std::string TypeName(const cv::Mat& m) {
 
 }  // namespace
 
-std::string DecodeImageFile(const std::string& path, cv::Mat* image) {
+std::string DecodeImageFile(const std::string& path, cv::Mat* image, long max_pixels) {
   *image = cv::Mat();
   std::vector<unsigned char> buf;
   std::string error = ReadWholeFile(path, &buf);
@@ -105,8 +137,17 @@ std::string DecodeImageFile(const std::string& path, cv::Mat* image) {
   if (is_png) {
     error = CheckPngStructure(buf, &header);
     if (!error.empty()) return "image " + path + " " + error;
+    // IHDR's fields are 31-bit unsigned: read as int, a larger one is negative and libpng refuses it.
+    error = TooLarge(header.width, header.height, max_pixels);
+    if (!error.empty()) return "image " + path + " " + error;
   } else if (is_jpeg && !JpegHasEnd(buf)) {
     return "image " + path + " is truncated (JPEG without end-of-image marker)";
+  } else {
+    long width = 0, height = 0;
+    if (JpegSize(buf, &width, &height)) {
+      error = TooLarge(width, height, max_pixels);
+      if (!error.empty()) return "image " + path + " " + error;
+    }
   }
 
   try {
@@ -125,10 +166,10 @@ std::string DecodeImageFile(const std::string& path, cv::Mat* image) {
   return "";
 }
 
-std::string LoadColorImage(const std::string& path, cv::Mat* image, bool* converted_gray) {
+std::string LoadColorImage(const std::string& path, cv::Mat* image, bool* converted_gray, long max_pixels) {
   *converted_gray = false;
   cv::Mat raw;
-  std::string error = DecodeImageFile(path, &raw);
+  std::string error = DecodeImageFile(path, &raw, max_pixels);
   if (!error.empty()) return "colour " + error;
   if (raw.depth() != CV_8U) {
     return "colour image " + path + " is not 8-bit (found " + TypeName(raw) + ")";
@@ -149,8 +190,8 @@ std::string LoadColorImage(const std::string& path, cv::Mat* image, bool* conver
   }
 }
 
-std::string LoadDepthImage(const std::string& path, cv::Mat* image) {
-  std::string error = DecodeImageFile(path, image);
+std::string LoadDepthImage(const std::string& path, cv::Mat* image, long max_pixels) {
+  std::string error = DecodeImageFile(path, image, max_pixels);
   if (!error.empty()) return "depth " + error;
   if (image->type() != CV_16UC1) {
     const std::string found = TypeName(*image);

@@ -63,9 +63,7 @@ double TimestampScale(const std::string& unit) {
   return 1.0;
 }
 
-// A timestamp field in seconds. Integer stamps in ns/us/ms are split into whole seconds and the
-// rest so that no digit is lost to double rounding before the division.
-double ParseStamp(const DataLine& line, size_t index, const std::string& unit) {
+double ParseStampValue(const DataLine& line, size_t index, const std::string& unit) {
   const std::string& s = line.fields.at(index);
   if (unit != "s" && !s.empty() && s.find_first_not_of("0123456789") == std::string::npos) {
     errno = 0;
@@ -78,6 +76,15 @@ double ParseStamp(const DataLine& line, size_t index, const std::string& unit) {
     }
   }
   return ParseNumber(line, index) * TimestampScale(unit);
+}
+
+// A timestamp field in seconds, in the plausible range (CheckTimestamp). Integer stamps in ns/us/ms
+// are split into whole seconds and the rest so that no digit is lost to double rounding before the
+// division (ParseStampValue).
+double ParseStamp(const DataLine& line, size_t index, const std::string& unit) {
+  const double t = ParseStampValue(line, index, unit);
+  CheckTimestamp(line, index, t);
+  return t;
 }
 
 void RequireFields(const DataLine& line, size_t count) {
@@ -198,25 +205,36 @@ ImuSamples MergeImuStreams(const ImuSamples& gyro, const ImuSamples& accel, doub
   return out;
 }
 
-ImuSamples LoadSequenceImu(const std::string& root, const std::string& combined,
-                           const ImuFileFormat& format, const std::string& name) {
+ImuSamples LoadSequenceImu(const std::string& root, const std::string& combined, const ImuFileFormat& format,
+                           const std::string& name, std::vector<std::string>* files) {
   namespace fs = std::filesystem;
+  const auto WarnIfEmpty = [&](const ImuSamples& samples, const std::string& what) {
+    if (samples.empty()) {
+      Logger("io")->warn("{}: {} gives no IMU sample (only comments or blank lines): the run is vision only", name,
+                         what);
+    }
+  };
   if (!format.gyro_file.empty()) {
     const auto resolve = [&](const std::string& p) {
       return fs::path(p).is_absolute() ? p : (fs::path(root) / p).string();
     };
     int dropped = 0;
-    ImuSamples out = ReadSeparateImuFiles(resolve(format.gyro_file), resolve(format.accel_file),
-                                          format, 0.1, &dropped);
+    const std::string gyro = resolve(format.gyro_file), accel = resolve(format.accel_file);
+    if (files) *files = {gyro, accel};
+    ImuSamples out = ReadSeparateImuFiles(gyro, accel, format, 0.1, &dropped);
     if (dropped > 0) {
       Logger("io")->warn("{}: {} gyro sample(s) without accelerometer samples around them (outside "
                          "{} or across a gap > 0.1 s) left out",
                          name, dropped, format.accel_file);
     }
+    WarnIfEmpty(out, gyro + " with " + accel);
     return out;
   }
   if (combined.empty()) return {};
-  return ReadImuFile(combined, format);
+  if (files) *files = {combined};
+  ImuSamples out = ReadImuFile(combined, format);
+  WarnIfEmpty(out, combined);
+  return out;
 }
 
 }  // namespace mmvo

@@ -8,6 +8,7 @@
 
 #include "io/image_file.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/logging.h"
 
 namespace mmvo {
@@ -29,6 +30,15 @@ class IndexedSequenceReader : public SequenceReader {
   const Trajectory& GroundTruth() const override { return index_.ground_truth; }
   const ImuSamples& Imu() const override { return index_.imu; }
   std::string CalibrationFile() const override { return index_.calibration_file; }
+  std::vector<std::string> InputFiles() const override {
+    std::vector<std::string> out = index_.index_files;
+    if (!index_.calibration_file.empty()) out.push_back(index_.calibration_file);
+    for (const IndexedFrame& f : index_.frames) {
+      out.push_back(f.color.path);
+      if (!f.depth.path.empty()) out.push_back(f.depth.path);
+    }
+    return out;
+  }
 
   std::vector<double> FrameTimestamps() const override {
     std::vector<double> out;
@@ -50,8 +60,10 @@ class IndexedSequenceReader : public SequenceReader {
     frame->color_path = f.color.path;
 
     bool converted_gray = false;
-    std::string error = LoadColorImage(f.color.path, &frame->color, &converted_gray);
-    if (error.empty() && !f.depth.path.empty()) error = LoadDepthImage(f.depth.path, &frame->depth_raw);
+    std::string error = LoadColorImage(f.color.path, &frame->color, &converted_gray, index_.max_image_pixels);
+    if (error.empty() && !f.depth.path.empty()) {
+      error = LoadDepthImage(f.depth.path, &frame->depth_raw, index_.max_image_pixels);
+    }
     if (error.empty() && !frame->depth_raw.empty() && frame->color.size() != frame->depth_raw.size()) {
       error = "colour image " + f.color.path + " is " + SizeOf(frame->color) + " but depth image " +
               f.depth.path + " is " + SizeOf(frame->depth_raw);
@@ -131,6 +143,13 @@ void RequireDirectory(const std::string& path, const std::string& what) {
   if (std::filesystem::is_directory(path, ec)) return;
   if (std::filesystem::exists(path, ec)) throw IoError(path, 0, what + " is not a directory");
   throw IoError(path, 0, what + " not found");
+}
+
+bool OptionalSequenceFile(const std::string& path, const std::string& what) {
+  const std::string kind = NotARegularFile(path);
+  if (!kind.empty()) throw IoError(path, 0, what + " " + kind);
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
 }
 
 std::unique_ptr<SequenceReader> MakeIndexedSequenceReader(SequenceIndex index) {

@@ -25,7 +25,9 @@ struct SequenceIndex {
   Trajectory ground_truth;
   ImuSamples imu;
   std::string calibration_file;  // "" when the sequence has none
+  std::vector<std::string> index_files;  // lists, ground truth, IMU files read (InputFiles, with the images)
   double depth_scale = 5000.0;   // raw units per metre
+  long max_image_pixels = 40000000;  // DatasetOptions::max_image_pixels
 };
 
 // Pairs colour and depth images by AssociateTimestamps; colour images without a partner are kept
@@ -42,6 +44,11 @@ std::string SequenceNameOf(const std::string& dir);
 
 // Throws IoError "<path>: <what> not found" unless `path` is an existing directory.
 void RequireDirectory(const std::string& path, const std::string& what);
+
+// An optional file of a sequence: true when `path` is a regular file, false when nothing is there;
+// anything else (a directory, a device, a FIFO) is an IoError "<path>: <what> is a directory", never
+// silently taken for "absent".
+bool OptionalSequenceFile(const std::string& path, const std::string& what);
 
 // Streams the frames of `index`. Throws InvalidInput for a non-positive depth scale.
 std::unique_ptr<SequenceReader> MakeIndexedSequenceReader(SequenceIndex index);

@@ -18,11 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool IsFile(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec);
-}
-
 // Strict decimal parse of a nanosecond stamp: digits only, no sign, no overflow.
 bool ParseNanoseconds(const std::string& s, uint64_t* ns) {
   if (s.empty()) return false;
@@ -47,9 +42,11 @@ struct NsFile {
 // the sequence), which must exist.
 std::string OptionalFile(const fs::path& root, const std::string& configured, const fs::path& fallback,
                          const std::string& key, const std::string& what) {
-  if (configured.empty()) return IsFile(fallback) ? fallback.string() : std::string();
+  if (configured.empty()) return OptionalSequenceFile(fallback.string(), what) ? fallback.string() : std::string();
   const fs::path p = fs::path(configured).is_absolute() ? fs::path(configured) : root / configured;
-  if (!IsFile(p)) throw IoError(p.string(), 0, what + " (dataset." + key + ") not found");
+  if (!OptionalSequenceFile(p.string(), what + " (dataset." + key + ")")) {
+    throw IoError(p.string(), 0, what + " (dataset." + key + ") not found");
+  }
   return p.string();
 }
 
@@ -108,6 +105,7 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
   SequenceIndex index;
   index.name = SequenceNameOf(dir);
   index.depth_scale = depth_scale;
+  index.max_image_pixels = options.max_image_pixels;
   index.frames = AssociateColorDepth(ListNanosecondImages(color_dir.string()),
                                      ListNanosecondImages(depth_dir.string()), options.max_association_diff_s,
                                      options.unpaired_color == "keep", index.name, color_dir.string(),
@@ -116,10 +114,11 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
   if (!options.indoormcd_gt_file.empty()) {
     const fs::path gt = fs::path(options.indoormcd_gt_file).is_absolute() ? fs::path(options.indoormcd_gt_file)
                                                                           : root / options.indoormcd_gt_file;
-    if (IsFile(gt)) {
+    if (OptionalSequenceFile(gt.string(), "ground truth (dataset.indoormcd_gt_file)")) {
       TrajectoryReadOptions read;
       read.skip_header_lines = options.indoormcd_gt_header_lines;
       index.ground_truth = ReadTumTrajectory(gt.string(), read);
+      index.index_files.push_back(gt.string());
     } else {
       Logger("io")->warn("{}: ground truth {} not found (dataset.indoormcd_gt_file); continuing without",
                          index.name, gt.string());
@@ -128,7 +127,9 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
 
   const std::string imu =
       OptionalFile(root, options.indoormcd_imu_file, root / "imu.txt", "indoormcd_imu_file", "IMU file");
-  index.imu = LoadSequenceImu(root.string(), imu, options.imu, index.name);
+  std::vector<std::string> imu_files;
+  index.imu = LoadSequenceImu(root.string(), imu, options.imu, index.name, &imu_files);
+  index.index_files.insert(index.index_files.end(), imu_files.begin(), imu_files.end());
   index.calibration_file = OptionalFile(root, options.indoormcd_calibration, camera_dir / "camera.yaml",
                                         "indoormcd_calibration", "calibration file");
 

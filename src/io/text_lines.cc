@@ -6,10 +6,14 @@
 #include <sstream>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 
 namespace mmvo {
 
 void ForEachDataLine(const std::string& path, int skip_lines, const std::function<void(const DataLine&)>& fn) {
+  // A directory opens and reads as empty, /dev/zero never ends: refused before reading.
+  const std::string kind = NotARegularFile(path);
+  if (!kind.empty()) throw IoError(path, 0, kind);
   std::ifstream in(path);
   if (!in) throw IoError(path, 0, "cannot open file (missing or unreadable)");
   std::string text;
@@ -50,6 +54,17 @@ std::vector<double> ParseNumbers(const DataLine& line, size_t count, bool allow_
   std::vector<double> out(count);
   for (size_t i = 0; i < count; ++i) out[i] = ParseNumber(line, i);
   return out;
+}
+
+}  // namespace mmvo
+
+namespace mmvo {
+
+void CheckTimestamp(const DataLine& line, size_t index, double t) {
+  if (t >= kMinTimestamp_s && t <= kMaxTimestamp_s) return;
+  throw IoError(*line.path, line.number,
+                "timestamp '" + line.fields.at(index) + "' is outside the plausible range [0, 1e10] s (a corrupt "
+                "field, or a unit declared wrong)");
 }
 
 }  // namespace mmvo

@@ -24,4 +24,13 @@ std::vector<double> ParseNumbers(const DataLine& line, size_t count, bool allow_
 // Parses one field as a finite number; throws IoError naming file and line.
 double ParseNumber(const DataLine& line, size_t index);
 
+// The range a timestamp [s] of a recording may take: Unix time up to the year 2286 (or time since
+// a device's start). Beyond it a stamp is a corrupt field or a unit declared wrong (ns read as s).
+constexpr double kMinTimestamp_s = 0.0;
+constexpr double kMaxTimestamp_s = 1e10;
+
+// Throws IoError naming file and line when the timestamp `t` of field `index` is outside
+// [kMinTimestamp_s, kMaxTimestamp_s].
+void CheckTimestamp(const DataLine& line, size_t index, double t);
+
 }  // namespace mmvo

@@ -16,15 +16,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool IsFile(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec);
-}
-
 }  // namespace
 
 std::vector<StampedFile> ReadTumImageList(const std::string& list_path, const std::string& dir) {
-  if (!IsFile(list_path)) throw IoError(list_path, 0, "TUM image list not found");
+  if (!OptionalSequenceFile(list_path, "TUM image list")) throw IoError(list_path, 0, "TUM image list not found");
   std::vector<StampedFile> out;
   ForEachDataLine(list_path, 0, [&](const DataLine& line) {
     if (line.fields.size() != 2) {
@@ -32,6 +27,7 @@ std::vector<StampedFile> ReadTumImageList(const std::string& list_path, const st
                     "expected 2 fields (timestamp filename), found " + std::to_string(line.fields.size()));
     }
     const double t = ParseNumber(line, 0);
+    CheckTimestamp(line, 0, t);
     if (!out.empty() && !(t > out.back().timestamp_s)) {
       throw IoError(list_path, line.number, "timestamp " + line.fields[0] + " does not increase");
     }
@@ -48,6 +44,7 @@ std::unique_ptr<SequenceReader> OpenTumSequence(const std::string& dir, const Da
   SequenceIndex index;
   index.name = SequenceNameOf(dir);
   index.depth_scale = depth_scale;
+  index.max_image_pixels = options.max_image_pixels;
 
   const std::string rgb_list = (root / "rgb.txt").string();
   const std::string depth_list = (root / "depth.txt").string();
@@ -57,20 +54,27 @@ std::unique_ptr<SequenceReader> OpenTumSequence(const std::string& dir, const Da
                                      options.unpaired_color == "keep", index.name, rgb_list,
                                      depth_list);
 
+  index.index_files = {rgb_list, depth_list};
   const fs::path gt = root / "groundtruth.txt";
-  if (IsFile(gt)) index.ground_truth = ReadTumTrajectory(gt.string());
+  if (OptionalSequenceFile(gt.string(), "ground truth")) {
+    index.ground_truth = ReadTumTrajectory(gt.string());
+    index.index_files.push_back(gt.string());
+  }
 
   const fs::path imu = root / "imu.txt";
   const fs::path accel = root / "accelerometer.txt";
-  if (!options.imu.gyro_file.empty() || IsFile(imu)) {
-    index.imu = LoadSequenceImu(root.string(), IsFile(imu) ? imu.string() : "", options.imu,
-                                index.name);
-  } else if (IsFile(accel)) {
+  const bool has_imu = OptionalSequenceFile(imu.string(), "IMU file");
+  if (!options.imu.gyro_file.empty() || has_imu) {
+    std::vector<std::string> files;
+    index.imu = LoadSequenceImu(root.string(), has_imu ? imu.string() : "", options.imu, index.name, &files);
+    index.index_files.insert(index.index_files.end(), files.begin(), files.end());
+  } else if (OptionalSequenceFile(accel.string(), "accelerometer file")) {
     index.imu = ReadAccelerometerFile(accel.string());
+    index.index_files.push_back(accel.string());
   }
 
   const fs::path calibration = root / "camera.yaml";
-  if (IsFile(calibration)) index.calibration_file = calibration.string();
+  if (OptionalSequenceFile(calibration.string(), "calibration file")) index.calibration_file = calibration.string();
 
   Logger("io")->info("{}: TUM RGB-D, {} frames, {} ground-truth poses, {} IMU samples{}", index.name,
                      index.frames.size(), index.ground_truth.size(), index.imu.size(),

@@ -42,6 +42,9 @@ struct DatasetOptions {
   std::string indoormcd_gt_file = "gt.txt";  // ground truth relative to <seq>; "" = none
   int indoormcd_gt_header_lines = 2;  // header lines skipped at the top of the ground truth
   ImuFileFormat imu;  // section `imu:`: columns, units, separate gyro / accelerometer files
+  // An image whose header declares more pixels is a corrupt frame, refused before its decoder
+  // allocates (a 20000x20000 "image bomb" of a few KB would take 1.2 GB).
+  int max_image_pixels = 40000000;
 
   void Visit(OptionVisitor& v);
   void Validate() const;  // throws ConfigError naming the key

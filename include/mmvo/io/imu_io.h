@@ -55,8 +55,9 @@ ImuSamples MergeImuStreams(const ImuSamples& gyro, const ImuSamples& accel, doub
                            int* dropped = nullptr);
 
 // The IMU of a sequence folder: the separate streams of `format` (paths relative to `root`) when
-// given, else `combined` ("" = none) in `format`'s columns. Logs what it read under `name`.
-ImuSamples LoadSequenceImu(const std::string& root, const std::string& combined,
-                           const ImuFileFormat& format, const std::string& name);
+// given, else `combined` ("" = none) in `format`'s columns. Logs what it read under `name`, and warns
+// when a file gives no sample. `files` (optional) gets the paths read.
+ImuSamples LoadSequenceImu(const std::string& root, const std::string& combined, const ImuFileFormat& format,
+                           const std::string& name, std::vector<std::string>* files = nullptr);
 
 }  // namespace mmvo

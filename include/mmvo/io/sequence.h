@@ -46,6 +46,9 @@ class SequenceReader {
   // A calibration carried inside the recording itself (a rosbag's camera_info): true and *camera
   // set when there is one. A calibration file (CalibrationFile, --camera) takes precedence.
   virtual bool EmbeddedCamera(CameraOptions* camera) const { return false; }
+  // Every file the reader reads (index lists, images, ground truth, IMU files, calibration, the
+  // recording itself), so that a tool can refuse an output path that would overwrite one.
+  virtual std::vector<std::string> InputFiles() const { return {}; }
 };
 
 }  // namespace mmvo
