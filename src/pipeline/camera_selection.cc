@@ -4,6 +4,7 @@
 #include <regex>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/io/sequence.h"
 #include "mmvo/pipeline/pipeline_config.h"
 
@@ -24,6 +25,9 @@ std::string ResolveCameraFile(const std::string& sequence_dir, const std::string
                               const SequenceReader* reader) {
   if (!camera_flag.empty()) {
     if (fs::is_regular_file(camera_flag)) return camera_flag;
+    // A path to something that is not a file (a directory, /dev/zero) is refused as what it is.
+    const std::string kind = NotARegularFile(camera_flag);
+    if (!kind.empty()) throw IoError(camera_flag, 0, "--camera " + kind);
     const std::string named = FindCameraFile(camera_flag);
     if (!named.empty()) return named;
     throw ConfigError("--camera '" + camera_flag + "': neither a file nor a camera in config/cameras/");

@@ -280,9 +280,12 @@ class RealtimeSource : public FrameSource {
           start = Clock::now();
           start_ms = NowMs();
         }
-        const double due_ms = start_ms + (item.timestamp_s - t0_s) * 1000.0 / speed_;
+        // Clamped: a duration_cast of a double beyond the clock's range is undefined behaviour, and
+        // stamps far apart or a tiny speed give such waits (a year is as good as forever here).
+        const double wait_ms = std::clamp((item.timestamp_s - t0_s) * 1000.0 / speed_, 0.0, kMaxWaitMs);
+        const double due_ms = start_ms + wait_ms;
         const Clock::time_point due = start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double, std::milli>(due_ms - start_ms));
+                                                  std::chrono::duration<double, std::milli>(wait_ms));
         const double late_ms = NowMs() - due_ms;
         if (late_ms > kLateToleranceMs) {
           // The decoder fell behind (the replay machine, not the pipeline): the frame arrives now.
@@ -325,6 +328,7 @@ class RealtimeSource : public FrameSource {
   bool stop_on_corrupt_;
   double speed_;
   static constexpr double kLateToleranceMs = 1.0;  // scheduling slack, and the first frame's "due = now"
+  static constexpr double kMaxWaitMs = 365.0 * 24 * 3600 * 1000;  // a year: beyond, a wait is a clamp
   int read_ahead_;
   std::atomic<int> late_arrivals_{0};      // written by the clock thread only
   std::atomic<double> max_late_ms_{0.0};

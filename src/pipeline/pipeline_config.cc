@@ -6,6 +6,7 @@
 
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 
 namespace fs = std::filesystem;
 
@@ -50,7 +51,7 @@ std::vector<std::string> AvailableConfigs() {
 
 std::string FindConfigFile(const std::string& name_or_path) {
   if (name_or_path.find('/') != std::string::npos || fs::path(name_or_path).extension() == ".yaml") {
-    if (!fs::is_regular_file(name_or_path)) throw IoError(name_or_path, 0, "configuration file not found");
+    RequireRegularFile(name_or_path, "configuration file");
     return name_or_path;
   }
   for (const auto& dir : ConfigSearchDirs()) {

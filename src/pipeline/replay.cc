@@ -15,6 +15,7 @@
 #include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/progress.h"
+#include "pipeline/depth_check.h"
 #include "pipeline/frame_loop.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/replay_outputs.h"
@@ -24,15 +25,22 @@ namespace mmvo {
 
 namespace {
 
-void WriteKeyframes(TumTrajectoryWriter& out, const std::vector<KeyframePose>& keyframes) {
+constexpr const char* kKeyframesHeader =
+    "# keyframe poses at the end of the run (T_origin_kf; '# origin N' starts an origin)\n"
+    "# timestamp tx ty tz qx qy qz qw\n";
+
+// The keyframes file whole: it is written once, at the end, through a temporary (TextFileOutput).
+std::string KeyframesText(const std::vector<KeyframePose>& keyframes) {
+  std::string text = kKeyframesHeader;
   int origin = -1;
   for (const KeyframePose& k : keyframes) {
     if (k.origin_id != origin) {
-      out.WriteComment("origin " + std::to_string(k.origin_id));
+      text += "# origin " + std::to_string(k.origin_id) + "\n";
       origin = k.origin_id;
     }
-    out.Write({k.timestamp_s, k.T_origin_kf});
+    text += FormatTumLine({k.timestamp_s, k.T_origin_kf}) + "\n";
   }
+  return text;
 }
 
 void WriteJsonIfWanted(std::optional<TextFileOutput>& json, const ReplaySummary& summary) {
@@ -57,12 +65,18 @@ ReplayMode ParseReplayMode(const std::string& name) {
   throw ConfigError("replay.mode: unknown mode '" + name + "' (sequential, pipelined, realtime)");
 }
 
+std::vector<RolePath> ReplayOptions::Outputs() const {
+  return {{trajectory_path, "--out"}, {frames_path, "--frames-report"}, {json_path, "--json"},
+          {keyframes_path, "--keyframes-out"}};
+}
+
 void ReplayOptions::Validate() const {
   if (trajectory_path.empty()) throw ConfigError("replay: a trajectory output path is required");
   if (max_frames < 0) throw ConfigError("replay.max_frames: must be >= 0, got " + std::to_string(max_frames));
-  if (!(realtime_speed > 0.0) || !std::isfinite(realtime_speed)) {
+  if (!(realtime_speed >= kMinRealtimeSpeed && realtime_speed <= kMaxRealtimeSpeed)) {
     std::ostringstream os;
-    os << "replay.realtime_speed: must be a finite number > 0, got " << realtime_speed;
+    os << "replay.realtime_speed: must be in [" << kMinRealtimeSpeed << ", " << kMaxRealtimeSpeed << "], got "
+       << realtime_speed;
     throw ConfigError(os.str());
   }
   if (realtime_read_ahead < 1) {
@@ -98,6 +112,17 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
                      std::string* error) {
   auto log = Logger("replay");
   ReplayItem item;
+  DepthCheck depth;
+  // Whatever ends the loop, the summary says what the depth images held.
+  struct DepthInto {
+    const DepthCheck& check;
+    ReplaySummary* summary;
+    ~DepthInto() {
+      summary->depth_frames = check.frames();
+      summary->depth_valid_frames = check.valid_frames();
+      summary->depth_problem = check.Problem();
+    }
+  } depth_into{depth, summary};
   while (source.Next(&item)) {
     if (stop != nullptr && stop->load()) {
       summary->interrupted = true;  // at a frame boundary: this frame is neither tracked nor written
@@ -117,6 +142,7 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
       if (hooks.on_item) hooks.on_item(item, nullptr, *summary);
     } else {
       if (hooks.imu) hooks.imu(item.prepared.frame.timestamp_s, processor);
+      depth.Add(item.prepared.frame);
       const FrameResult r = processor.Process(std::move(item.prepared));
       const double latency_ms = source.NowMs() - item.arrival_ms;
       processor.ObserveLatency(latency_ms);
@@ -139,14 +165,15 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const R
   summary.sequence_frames = reader.NumFrames();
   const int total = options.max_frames > 0 ? std::min(options.max_frames, reader.NumFrames()) : reader.NumFrames();
 
+  // No output may replace an input or another output: checked before anything is opened.
+  std::vector<RolePath> inputs = options.inputs;
+  for (const std::string& f : reader.InputFiles()) inputs.push_back({f, "the sequence's input file"});
+  CheckOutputPaths(options.Outputs(), inputs);
   // Every output is opened before the first frame: a path that cannot be written fails now.
   std::optional<TextFileOutput> json;
   if (!options.json_path.empty()) json.emplace(options.json_path);
-  std::optional<TumTrajectoryWriter> keyframes_out;
-  if (!options.keyframes_path.empty()) {
-    keyframes_out.emplace(options.keyframes_path,
-                          "keyframe poses at the end of the run (T_origin_kf; '# origin N' starts an origin)");
-  }
+  std::optional<TextFileOutput> keyframes_out;
+  if (!options.keyframes_path.empty()) keyframes_out.emplace(options.keyframes_path);
   // The header does not name the mode: the trajectories of the modes compare byte for byte.
   ReplayOutputs outputs(options.trajectory_path, options.frames_path,
                         options.tool + " " + reader.Name() + " config=" + options.config_name +
@@ -198,9 +225,10 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const R
               summary.dropped_frames, summary.frames + summary.dropped_frames);
   }
   summary.imu = tracker.Imu();
+  if (!summary.depth_problem.empty()) log->warn("{}", summary.depth_problem);
   if (keyframes_out) {
     tracker.FinishMapping();
-    WriteKeyframes(*keyframes_out, tracker.KeyframePoses());
+    keyframes_out->Write(KeyframesText(tracker.KeyframePoses()));
   }
   WriteJsonIfWanted(json, summary);
   return summary;
@@ -250,7 +278,11 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   i["accel_bias"] = vec(imu.accel_bias);
   i["gravity_in_origin"] = imu.gravity_known ? vec(imu.gravity_in_origin) : Json(nullptr);
   i["init_time_s"] = imu.init_time_s;
+  i["dropped"] = imu.dropped;  // the cross-checks against vision dropped it (imu_consistency.h)
+  if (imu.dropped) i["dropped_reason"] = imu.dropped_reason;
   j["imu"] = i;
+  j["depth"] = Json{{"frames", s.depth_frames}, {"valid_frames", s.depth_valid_frames}};
+  if (!s.depth_problem.empty()) j["depth"]["problem"] = s.depth_problem;
   Json runs = Json::object();
   for (const auto& [stage, n] : s.stage_runs) runs[stage] = n;
   j["composition"] = Json{{"runs", runs},
@@ -294,6 +326,8 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
     os << " of " << s.frames << " frames\n";
     os.unsetf(std::ios::floatfield);
   }
+  if (!s.depth_problem.empty()) os << "depth: " << s.depth_problem << "\n";
+  if (s.imu.dropped) os << "imu: dropped: " << s.imu.dropped_reason << "\n";
   if (s.imu.used) {
     std::snprintf(buf, sizeof(buf), "imu: prior on %d frames, %d predicted by it alone; gyro bias (%.4f, %.4f, %.4f) rad/s%s\n",
                   s.imu_prior_frames, s.imu.predicted_frames, s.imu.gyro_bias.x(), s.imu.gyro_bias.y(),

@@ -2,13 +2,38 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "mmvo/core/error.h"
+#include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/io/dataset.h"
 #include "mmvo/pipeline/camera_selection.h"
 
 namespace mmvo {
+
+namespace {
+
+// A rolling shutter reads its rows out within one frame: a readout longer than the sequence's
+// median frame period is a wrong unit or digit (CameraOptions::Validate bounds it absolutely).
+void CheckReadout(const PinholeCamera& camera, const SequenceReader& reader, const std::string& source) {
+  if (!camera.HasRollingShutter()) return;
+  std::vector<double> t = reader.FrameTimestamps();
+  if (t.size() < 3) return;
+  std::vector<double> dt;
+  for (size_t i = 1; i < t.size(); ++i) dt.push_back(t[i] - t[i - 1]);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
+  const double period_ms = dt[dt.size() / 2] * 1000.0;
+  if (camera.options().readout_ms > period_ms) {
+    throw ConfigError(StrPrintf("%s: camera.readout_ms = %g ms is longer than the frame period of %s (%.1f ms, the "
+                                "median): a rolling shutter reads its rows out within a frame",
+                                source.c_str(), camera.options().readout_ms, reader.Name().c_str(), period_ms));
+  }
+}
+
+}  // namespace
 
 TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::string& config_name_or_path,
                                     const std::string& camera_flag,
@@ -31,6 +56,7 @@ TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::
       }
       s.camera = PinholeCamera(embedded);
       s.camera_file = "";
+      CheckReadout(s.camera, *recording, sequence_dir + " (its camera_info)");
       log->info("camera '{}' from the recording {} ({}x{}, fx {:.2f}, fy {:.2f}, cx {:.2f}, cy {:.2f})", embedded.name,
                 sequence_dir, embedded.width, embedded.height, embedded.fx, embedded.fy, embedded.cx, embedded.cy);
       s.reader = std::move(recording);
@@ -56,6 +82,7 @@ TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::
   }
   // A recording of its own kind knows its depth units; a folder's come from the camera.
   s.reader = recording ? std::move(recording) : OpenSequence(sequence_dir, s.config.dataset, s.camera.depth_scale());
+  CheckReadout(s.camera, *s.reader, s.camera_file);
   return s;
 }
 

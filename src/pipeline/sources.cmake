@@ -1,6 +1,7 @@
 list(APPEND MMVO_SOURCES
   src/pipeline/benchmark.cc
   src/pipeline/camera_selection.cc
+  src/pipeline/depth_check.cc
   src/pipeline/frame_pipeline.cc
   src/pipeline/live.cc
   src/pipeline/pipeline_config.cc

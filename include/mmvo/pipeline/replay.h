@@ -25,8 +25,10 @@
 
 #include <atomic>
 #include <map>
+#include <vector>
 #include <string>
 
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/io/sequence.h"
 #include "mmvo/tracking/tracker.h"
@@ -36,6 +38,9 @@ namespace mmvo {
 enum class ReplayMode { kSequential, kPipelined, kRealtime };
 const char* ToString(ReplayMode mode);          // "sequential", "pipelined", "realtime"
 ReplayMode ParseReplayMode(const std::string& name);  // throws ConfigError naming replay.mode
+
+constexpr double kMinRealtimeSpeed = 0.01;  // ReplayOptions::realtime_speed's range
+constexpr double kMaxRealtimeSpeed = 100.0;
 
 struct ReplayOptions {
   std::string trajectory_path;     // TUM trajectory output (required)
@@ -50,7 +55,7 @@ struct ReplayOptions {
   std::string config_name;         // recorded in the JSON
   std::string tool = "mmvo_replay";  // names the run in the trajectory header and the progress line
   ReplayMode mode = ReplayMode::kSequential;
-  double realtime_speed = 1.0;     // realtime: playback speed, > 0 (0.5 = half the recorded rate)
+  double realtime_speed = 1.0;     // realtime: playback speed in [0.01, 100] (0.5 = half the recorded rate)
   // realtime: frames the simulated camera decodes ahead, all of them before its clock starts (>= 1;
   // ~1.5 MB per 640x480 frame, so the default holds up to ~380 MB). A live camera delivers decoded
   // frames: the default keeps PNG decoding (~10 ms of CPU a frame here) out of clips of up to 256
@@ -60,8 +65,13 @@ struct ReplayOptions {
   // boundary: every output is completed with what was tracked so far and the summary says
   // `interrupted` (null = run to the end).
   const std::atomic<bool>* stop = nullptr;
+  // Files the run reads besides the reader's own (SequenceReader::InputFiles): the configuration,
+  // the camera file. No output may be one of them, nor one of the reader's, nor another output.
+  std::vector<RolePath> inputs;
 
   void Validate() const;           // throws ConfigError naming the option
+  // The outputs with their option names (--out, --frames-report, --json, --keyframes-out).
+  std::vector<RolePath> Outputs() const;
 };
 
 struct ReplaySummary {
@@ -89,6 +99,11 @@ struct ReplaySummary {
   StageTimings map;
   ImuStatus imu;                   // the tracker's IMU at the end of the run
   int imu_prior_frames = 0;        // frames whose motion prior (or predicted pose) came from the IMU
+  // Depth: frames given to the tracker with a depth image, and those of them with any usable pixel
+  // (DepthCheck); `depth_problem` says why none had one ("" when some had).
+  int depth_frames = 0;
+  int depth_valid_frames = 0;
+  std::string depth_problem;
   // Feature composition: frames each point / line detector ran on (all of them without a time
   // budget); frames planned under a budget (tracker.budget_ms), the sums of their budgets [ms] and
   // feature scales.
@@ -98,9 +113,12 @@ struct ReplaySummary {
   double feature_scale_sum = 0.0;
 };
 
-// Runs the whole sequence (or max_frames) in options.mode. Every output file is opened before the
-// first frame (IoError naming a path that cannot be written); a write failure during the run is an
-// IoError naming the file. A corrupt frame is logged and skipped,
+// Runs the whole sequence (or max_frames) in options.mode. The outputs are checked first against the
+// inputs and each other (CheckOutputPaths: ConfigError, nothing written), then every output file is
+// opened before the first frame (IoError naming a path that cannot be written); a write failure
+// during the run is an IoError naming the file. The summary and keyframes are written to a
+// temporary beside their path and renamed at the end (TextFileOutput): a failed run leaves them as
+// they were. A corrupt frame is logged and skipped,
 // or — with stop_on_corrupt — ends the run with a FrameError after the outputs so far are written.
 // frames + corrupt_frames + dropped_frames = frames visited.
 ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& processor, const ReplayOptions& options);
