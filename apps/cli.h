@@ -15,6 +15,7 @@
 
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/replay.h"
+#include "mmvo/pipeline/session.h"
 
 namespace mmvo_cli {
 
@@ -69,6 +70,21 @@ inline std::string PositiveNumber(const std::string& v) {
   if (!ParseNumber(v, false, &x) || !(x > 0.0) || !std::isfinite(x)) return "must be a number > 0, got '" + v + "'";
   return "";
 }
+// A number in [lo, hi]: every numeric flag has a range, so that 1e-300 or 1e300 is a usage error,
+// not an overflow later.
+inline CLI::Validator NumberIn(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& v) -> std::string {
+        double x = 0.0;
+        if (!ParseNumber(v, false, &x) || !std::isfinite(x) || x < lo || x > hi) {
+          std::ostringstream os;
+          os << "must be a number in [" << lo << ", " << hi << "], got '" << v << "'";
+          return os.str();
+        }
+        return "";
+      },
+      "NUMBER");
+}
 inline CLI::Validator IntegerIn(long lo, long hi) {
   return CLI::Validator(
       [lo, hi](std::string& v) -> std::string {
@@ -109,7 +125,7 @@ struct ReplayFlags {
     pipelined_ = app.add_flag("--pipelined");
     realtime_ = app.add_flag("--realtime");
     pipelined_->excludes(realtime_);
-    speed_ = app.add_option("--speed", speed)->check(PositiveNumber);
+    speed_ = app.add_option("--speed", speed)->check(NumberIn(mmvo::kMinRealtimeSpeed, mmvo::kMaxRealtimeSpeed));
     read_ahead_ = app.add_option("--read-ahead", read_ahead)->transform(IntegerIn(1, 100000));
   }
 
@@ -141,6 +157,11 @@ struct ReplayFlags {
     o.realtime_read_ahead = read_ahead;
     return o;
   }
+  // The session's files (configuration, camera) as inputs no output may replace; RunReplay adds
+  // the sequence's own.
+  static std::vector<mmvo::RolePath> SessionInputs(const mmvo::TrackingSession& session) {
+    return {{session.config_file, "the configuration file"}, {session.camera_file, "the camera file"}};
+  }
   void PrintOutputs() const {
     std::cout << "trajectory: " << out << "\nper-frame report: " << frames << "\n";
     if (!json.empty()) std::cout << "summary: " << json << "\n";
@@ -152,5 +173,14 @@ struct ReplayFlags {
   CLI::Option* speed_ = nullptr;
   CLI::Option* read_ahead_ = nullptr;
 };
+
+// A run in which no frame was tracked says so on stderr, with what the depth held when that is the
+// reason, and the tool exits 1: its outputs hold nothing usable.
+inline bool NothingTracked(const char* tool, const mmvo::ReplaySummary& summary) {
+  if (summary.frames == 0 || summary.tracked_frames > 0) return false;
+  std::cerr << tool << ": error: none of the " << summary.frames << " frames was tracked"
+            << (summary.depth_problem.empty() ? "" : ": " + summary.depth_problem) << "\n";
+  return true;
+}
 
 }  // namespace mmvo_cli

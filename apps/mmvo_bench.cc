@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/benchmark.h"
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level);
   app.add_flag("!--no-progress", options.progress);
   parser.Parse(argc, argv);
+  mmvo_cli::IgnoreBrokenPipes();
   const bool frames_given = frames_opt->count() > 0;
   const auto Usage = [&](const std::string& error) { parser.Fail(error); };
   if (synthetic_frames > 0) {
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
       synth.seed = seed;
       synth.trajectory.type = trajectory;
       pipeline = mmvo::LoadPipelineConfig(mmvo::FindConfigFile(config));
+      mmvo::CheckOutputPaths({{json, "--json"}}, {{mmvo::FindConfigFile(config), "the configuration file"}});
       mmvo::ApplyConfigOverrides(overrides, &pipeline);
       cam = mmvo::SyntheticCamera(synth.depth_scale);
       reader = mmvo::MakeSyntheticSequence(synth);
@@ -95,6 +98,9 @@ int main(int argc, char** argv) {
                                                                 mmvo_cli::SequenceOpenerFor(sequence, topics));
       pipeline = session.config;
       cam = session.camera;
+      std::vector<mmvo::RolePath> inputs = mmvo_cli::ReplayFlags::SessionInputs(session);
+      for (const std::string& f : session.reader->InputFiles()) inputs.push_back({f, "the sequence's input file"});
+      mmvo::CheckOutputPaths({{json, "--json"}}, inputs);
       reader = std::move(session.reader);
       if (loops > 1) {
         // Every frame of every pass, unless --frames says otherwise.
@@ -113,7 +119,7 @@ int main(int argc, char** argv) {
     // Opened before the run: a path that cannot be written fails now, not after it.
     std::optional<mmvo::TextFileOutput> json_out;
     if (!json.empty()) json_out.emplace(json);
-    // SIGINT / SIGTERM: stop at a frame boundary and report what was measured (a soak stopped
+    // SIGINT / SIGTERM / SIGHUP: stop at a frame boundary and report what was measured (a soak stopped
     // early still gets its JSON and, under ASan, LeakSanitizer's check at exit).
     options.stop = &mmvo_cli::StopFlag();
     mmvo_cli::InstallStopSignalHandlers();

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/eval/evaluate.h"
@@ -38,12 +40,6 @@ std::function<std::string(const std::string&)> CheckWith(Parse parse) {
   };
 }
 
-std::string PositiveNumber(const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  return (v.empty() || *end != '\0' || !std::isfinite(x) || x <= 0.0) ? "'" + v + "' is not a positive number" : "";
-}
-
 std::string Count(const std::string& v) {
   char* end = nullptr;
   const long x = std::strtol(v.c_str(), &end, 10);
@@ -66,7 +62,7 @@ Args ParseArgs(int argc, char** argv) {
   app.add_option("--delta", args.options.rpe_delta)->check(CheckWith(mmvo::ParseRpeDelta));
   app.add_option("--rpe-convention", args.options.rpe_convention)->check(CheckWith(mmvo::ParseRpeConvention));
   app.add_option("--align", args.options.alignment)->check(CheckWith(mmvo::ParseAlignment));
-  app.add_option("--max-diff", args.options.max_diff_s)->check(PositiveNumber);
+  app.add_option("--max-diff", args.options.max_diff_s)->check(mmvo_cli::NumberIn(1e-6, 10.0));
   app.add_option("--gt-header-lines", args.options.gt_header_lines)->check(Count);
   auto* seq = app.add_option("--sequence", sequence);
   auto* list = app.add_option("--rgb-list", rgb_list);
@@ -85,9 +81,18 @@ int main(int argc, char** argv) {
   try {
     const Args args = ParseArgs(argc, argv);
     mmvo::SetLogLevel(args.log_level);
+    mmvo::CheckOutputPaths({{args.json, "--json"}, {args.plot, "--plot"}},
+                           {{args.files.ground_truth, "the ground truth"},
+                            {args.files.estimate, "the estimate"},
+                            {args.files.frames, "--sequence / --rgb-list"},
+                            {args.files.frames + "/rgb.txt", "the sequence's rgb.txt"}});
+    // Opened first: a path that cannot be written fails before the evaluation, and a failed run
+    // leaves an earlier result in place (TextFileOutput).
+    std::optional<mmvo::TextFileOutput> json;
+    if (!args.json.empty()) json.emplace(args.json);
     const mmvo::EvaluationResult result = mmvo::EvaluateFiles(args.files, args.options);
     std::cout << mmvo::FormatEvaluationSummary(result);
-    if (!args.json.empty()) mmvo::WriteTextFile(args.json, mmvo::EvaluationJson(result));
+    if (json) json->Write(mmvo::EvaluationJson(result));
     if (!args.plot.empty()) mmvo::WriteEvaluationPlot(args.plot, result);
     return 0;
   } catch (const mmvo::Error& e) {

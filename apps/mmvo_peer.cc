@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli.h"
+#include "stop_signal.h"
 #include "sequence_opener.h"
 #include "mmvo/baseline/rgbd_odometry.h"
 #include "mmvo/config/yaml_options.h"
@@ -55,6 +56,7 @@ Args Parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mmvo_cli::IgnoreBrokenPipes();
   const Args args = Parse(argc, argv);
   try {
     mmvo::SetLogLevel(args.log_level);
@@ -79,11 +81,13 @@ int main(int argc, char** argv) {
     mmvo::ReplayOptions options =
         args.ToReplayOptions(dataset.on_corrupt_frame == "stop", mmvo::BaselineConfigName(baseline_options));
     options.tool = "mmvo_peer";
+    options.inputs = mmvo_cli::ReplayFlags::SessionInputs(session);
+    if (!args.options_file.empty()) options.inputs.push_back({args.options_file, "the --options file"});
     const mmvo::ReplaySummary summary = mmvo::RunReplay(*reader, baseline, options);
     std::cout << mmvo::ReplaySummaryText(summary);
     std::cout << "OpenCV odometry failures: " << baseline.failures() << "\n";
     args.PrintOutputs();
-    return 0;
+    return mmvo_cli::NothingTracked("mmvo_peer", summary) ? 1 : 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_peer: error: " << e.what() << "\n";
     return 2;

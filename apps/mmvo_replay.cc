@@ -42,7 +42,7 @@ constexpr const char* kUsage =
     "             so the poses then differ)\n"
     "  --realtime frames arrive at their recorded timestamps like a live camera; frames still waiting when\n"
     "             the next one arrives are dropped (counted); reports arrival-to-pose latency\n"
-    "  --speed    realtime playback speed, > 0 (default 1 = the recorded rate; 0.5 = half as fast)\n"
+    "  --speed    realtime playback speed in [0.01, 100] (default 1 = the recorded rate; 0.5 = half as fast)\n"
     "  --read-ahead  realtime: frames the simulated camera decodes before its clock starts and keeps ahead\n"
     "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n"
     "  --opencv-threads  worker threads of OpenCV's parallel loops (0: none, OpenCV runs serially; default:\n"
@@ -69,6 +69,7 @@ Args Parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mmvo_cli::IgnoreBrokenPipes();  // before the first log line: a closed log pipe must not kill the run
   const Args args = Parse(argc, argv);
   try {
     mmvo::SetLogLevel(args.log_level);
@@ -82,7 +83,8 @@ int main(int argc, char** argv) {
     for (const std::string& o : args.overrides) config_name += " --set " + o;
     mmvo::ReplayOptions options = args.ToReplayOptions(config.dataset.on_corrupt_frame == "stop", config_name);
     options.keyframes_path = args.keyframes;
-    options.stop = &mmvo_cli::StopFlag();  // SIGINT / SIGTERM: stop at a frame boundary, outputs complete
+    options.inputs = mmvo_cli::ReplayFlags::SessionInputs(session);
+    options.stop = &mmvo_cli::StopFlag();  // SIGINT / SIGTERM / SIGHUP: stop at a frame boundary, outputs complete
     mmvo_cli::InstallStopSignalHandlers();
     const mmvo::ReplaySummary summary = mmvo::RunReplay(*session.reader, tracker, options);
     std::cout << mmvo::ReplaySummaryText(summary);
@@ -93,7 +95,7 @@ int main(int argc, char** argv) {
                 << " frames; the outputs hold them\n";
       return 128 + mmvo_cli::StopSignal();
     }
-    return 0;
+    return mmvo_cli::NothingTracked("mmvo_replay", summary) ? 1 : 0;
   } catch (const mmvo::Error& e) {
     std::cerr << "mmvo_replay: error: " << e.what() << "\n";
     return 2;

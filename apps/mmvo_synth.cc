@@ -7,6 +7,7 @@
 // write.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <string>
@@ -17,6 +18,7 @@
 #include "cli.h"
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/pipeline/progress.h"
 #include "mmvo/synth/sequence_writer.h"
@@ -157,6 +159,18 @@ int main(int argc, char** argv) {
     args = ParseArgs(argc, argv);
     layout = LayoutFor(args.layout);
     options = MakeOptions(args, layout);
+    // The configuration may not be the output, nor lie inside the folder --force would replace.
+    if (!args.config.empty()) {
+      mmvo::CheckOutputPaths({{args.out, "--out"}}, {{args.config, "--config"}});
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      const std::string out_dir = fs::weakly_canonical(fs::absolute(args.out), ec).string() + "/";
+      const std::string config = fs::weakly_canonical(fs::absolute(args.config), ec).string();
+      if (config.compare(0, out_dir.size(), out_dir) == 0) {
+        throw UsageError{"--out '" + args.out + "' holds --config '" + args.config +
+                         "': the sequence written there would replace its own configuration; nothing was written"};
+      }
+    }
     try {
       layout.check_destination(args.out, args.force);
     } catch (const mmvo::InvalidInput& e) {

@@ -1,7 +1,9 @@
-// SIGINT / SIGTERM for the tools that track a sequence (not part of libmmvo): the first signal sets
-// StopFlag(), which the run checks at each frame boundary before it completes its outputs; a second
-// one ends the process at once (the default action). StopSignal() names the signal, for the exit
-// status 128 + signal.
+// Signals for the tools that track a sequence (not part of libmmvo). SIGINT, SIGTERM and SIGHUP (the
+// terminal closed): the first sets StopFlag(), which the run checks at each frame boundary before it
+// completes its outputs; a second one ends the process at once (the default action). StopSignal()
+// names the signal, for the exit status 128 + signal. SIGPIPE is ignored from the start of main
+// (IgnoreBrokenPipes): a log or stdout piped into `head` that goes away makes those writes fail,
+// it does not kill the run, whose files are completed as usual.
 #pragma once
 
 #include <atomic>
@@ -33,7 +35,10 @@ inline void InstallStopSignalHandlers() {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
 }
+
+inline void IgnoreBrokenPipes() { std::signal(SIGPIPE, SIG_IGN); }
 
 inline const std::atomic<bool>& StopFlag() { return stop_signal_internal::requested; }
 inline int StopSignal() { return static_cast<int>(stop_signal_internal::signal_number); }

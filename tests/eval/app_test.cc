@@ -80,7 +80,7 @@ TEST_F(MmvoEvalApp, ErrorsExitWithCodeTwoAndSayWhat) {
       {gt + " " + est + " --delta 3x", "--delta: RPE delta '3x' is not valid"},
       {gt + " " + est + " --rpe-convention tum", "--rpe-convention: unknown RPE convention 'tum'"},
       {gt + " " + est + " --align affine", "--align: unknown alignment 'affine'"},
-      {gt + " " + est + " --max-diff -1", "--max-diff: '-1' is not a positive number"},
+      {gt + " " + est + " --max-diff -1", "--max-diff: must be a number in [1e-06, 10], got '-1'"},
       {gt + " " + est + " --gt-header-lines two",
        "--gt-header-lines: 'two' is not a non-negative integer"},
       {gt + " " + est + " --frobnicate 1", "not expected: 1 --frobnicate"},
