@@ -110,7 +110,8 @@ class BagWalker {
   };
 
   mmvo::IoError Damaged(uint64_t at, const std::string& what) const {
-    return mmvo::IoError(path_ + ": damaged rosbag: the record at byte " + std::to_string(at) + " " + what);
+    return mmvo::IoError(path_ + ": damaged rosbag: the record at byte " + std::to_string(at) + " " + what +
+                         "; if the recording was cut short, `rosbag reindex` on a copy of it may rebuild its index");
   }
 
   void Read(uint64_t pos, void* out, size_t n) {

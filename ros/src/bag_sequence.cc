@@ -22,6 +22,7 @@
 #include <std_msgs/Header.h>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/logging.h"
 #include "mmvo_ros/message_conversion.h"
 #include "bag_records.h"
@@ -104,6 +105,10 @@ boost::shared_ptr<Msg> ReadChecked(const rosbag::MessageInstance& m) {
   return msg;
 }
 
+// A bag cut short (a recorder killed, a copy interrupted) lacks its index; rosbag can rebuild it.
+constexpr const char* kReindexHint =
+    "; if the recording was cut short, `rosbag reindex` on a copy of it may rebuild its index";
+
 class BagSequenceReader : public mmvo::SequenceReader {
  public:
   BagSequenceReader(const std::string& path, const BagTopics& topics, const mmvo::DatasetOptions& dataset)
@@ -111,19 +116,21 @@ class BagSequenceReader : public mmvo::SequenceReader {
     dataset.Validate();
     name_ = fs::path(path).stem().string();
     std::error_code ec;
+    const std::string kind = mmvo::NotARegularFile(path);
+    if (!kind.empty()) throw IoError(path + ": " + kind + ", not a rosbag file");
     if (!fs::is_regular_file(path, ec)) throw IoError(path + ": no such rosbag file");
     detail::CheckBagRecords(path);
     try {
       bag_.open(path, rosbag::bagmode::Read);
     } catch (const std::exception& e) {  // rosbag::BagException and the like
-      throw IoError(path + ": not a readable rosbag (" + e.what() + ")");
+      throw IoError(path + ": not a readable rosbag (" + e.what() + ")" + kReindexHint);
     }
     try {
       Index(dataset);
     } catch (const mmvo::Error&) {
       throw;
     } catch (const rosbag::BagException& e) {
-      throw IoError(path + ": damaged rosbag (" + e.what() + ")");
+      throw IoError(path + ": damaged rosbag (" + e.what() + ")" + kReindexHint);
     } catch (const ros::Exception& e) {
       throw IoError(path + ": a message could not be read (" + e.what() + ")");
     } catch (const std::exception& e) {  // e.g. a length field that asks for more memory than there is
@@ -132,6 +139,7 @@ class BagSequenceReader : public mmvo::SequenceReader {
   }
 
   std::string Name() const override { return name_; }
+  std::vector<std::string> InputFiles() const override { return {path_}; }
   int NumFrames() const override { return static_cast<int>(frames_.size()); }
   const mmvo::Trajectory& GroundTruth() const override { return ground_truth_; }
   const mmvo::ImuSamples& Imu() const override { return imu_; }
@@ -269,24 +277,37 @@ class BagSequenceReader : public mmvo::SequenceReader {
     throw IoError(os.str());
   }
 
-  // Header stamps of every message of `topic`, sorted (bags are in record order); repeated stamps
-  // keep their first message.
+  // Header stamps of the messages of `topic` in the bag's time order, each after the one before:
+  // a message whose header stamp is not after the latest so far (a stamp going backwards, or a
+  // repeated one) is skipped with a warning, as the node skips it live (front_end_node.h).
   std::vector<Stamped> ListStamps(const std::string& topic, std::vector<rosbag::MessageInstance>* messages) {
     std::vector<Stamped> stamps;
     rosbag::View view(bag_, rosbag::TopicQuery(topic));
+    size_t repeated = 0, backwards = 0;
+    double first_backwards = 0.0;
     for (const rosbag::MessageInstance& m : view) {
       const auto h = m.instantiate<detail::LeadingHeader>();
       if (!h) continue;
-      stamps.push_back({StampSeconds(h->header.stamp), messages->size()});
+      const double t = StampSeconds(h->header.stamp);
+      if (!stamps.empty() && !(t > stamps.back().t_s)) {
+        if (t == stamps.back().t_s) {
+          ++repeated;
+        } else if (backwards++ == 0) {
+          first_backwards = t;
+        }
+        continue;
+      }
+      stamps.push_back({t, messages->size()});
       messages->push_back(m);
     }
-    std::stable_sort(stamps.begin(), stamps.end(), [](const Stamped& a, const Stamped& b) { return a.t_s < b.t_s; });
-    const size_t before = stamps.size();
-    stamps.erase(std::unique(stamps.begin(), stamps.end(), [](const Stamped& a, const Stamped& b) { return a.t_s == b.t_s; }),
-                 stamps.end());
-    if (stamps.size() != before) {
-      log_->warn("{}: {} message(s) on {} repeat an earlier header stamp: the first of each is used", path_,
-                 before - stamps.size(), topic);
+    if (repeated > 0) {
+      log_->warn("{}: {} message(s) on {} repeat an earlier header stamp: the first of each is used", path_, repeated,
+                 topic);
+    }
+    if (backwards > 0) {
+      log_->warn("{}: {} message(s) on {} have a header stamp before an earlier message's (the first at {:.6f}): "
+                 "skipped, as the node skips a stamp going backwards",
+                 path_, backwards, topic, first_backwards);
     }
     return stamps;
   }

@@ -3,12 +3,14 @@
 #include <atomic>
 #include <cmath>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <message_filters/subscriber.h>
@@ -20,6 +22,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/io/trajectory_io.h"
@@ -33,11 +36,46 @@ namespace {
 
 using SyncPolicy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
 
+const char* Expected(const int*) { return "an integer"; }
+const char* Expected(const double*) { return "a number"; }
+const char* Expected(const bool*) { return "true or false"; }
+const char* Expected(const std::string*) { return "a string"; }
+
+// What a parameter server value is, for the message: its type and, for a scalar, its text.
+std::string Describe(const XmlRpc::XmlRpcValue& v) {
+  XmlRpc::XmlRpcValue copy = v;
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeString: return "the string '" + static_cast<std::string>(copy) + "'";
+    case XmlRpc::XmlRpcValue::TypeInt: return "the integer " + std::to_string(static_cast<int>(copy));
+    case XmlRpc::XmlRpcValue::TypeDouble: return "the number " + std::to_string(static_cast<double>(copy));
+    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(copy) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct: return "a map";
+    default: return "a value of another type";
+  }
+}
+
+// A parameter that is set must have the type asked for: roscpp's nh.param would replace
+// `_queue_size:=many` by the default in silence. Names and numbers given for a string are taken
+// as their text (`_origin_frame:=1`).
 template <typename T>
 T Param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
+  if (!nh.hasParam(name)) return fallback;
   T value = fallback;
-  nh.param<T>(name, value, fallback);
-  return value;
+  if (nh.getParam(name, value)) return value;
+  XmlRpc::XmlRpcValue raw;
+  nh.getParam(name, raw);
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (raw.getType() == XmlRpc::XmlRpcValue::TypeInt) return std::to_string(static_cast<int>(raw));
+    if (raw.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+      std::ostringstream os;
+      os << static_cast<double>(raw);
+      return os.str();
+    }
+    if (raw.getType() == XmlRpc::XmlRpcValue::TypeBoolean) return static_cast<bool>(raw) ? "true" : "false";
+  }
+  throw mmvo::ConfigError("~" + name + ": must be " + Expected(static_cast<const T*>(nullptr)) + ", got " +
+                          Describe(raw));
 }
 
 std::string Fixed(double v, int decimals = 3) {
@@ -129,7 +167,7 @@ struct FrontEndNode::Impl {
   std::deque<std::pair<int, ros::Time>> stamps;  // accepted position -> original header stamp
   int accepted = 0;
   std::string camera_frame;
-  bool info_changed_warned = false;
+  std::optional<mmvo::CameraOptions> last_refused;  // the last changed camera_info warned about
   // The newest frame that came before the camera was known: tracked first once it is, so that a
   // driver whose camera_info trails its first images loses no frame.
   std::optional<std::pair<mmvo::RgbdFrame, ros::Time>> pending;
@@ -298,13 +336,13 @@ struct FrontEndNode::Impl {
       return;
     }
     if (camera) {
-      const mmvo::CameraOptions& k = *camera;
-      const bool same = k.width == c.width && k.height == c.height && k.fx == c.fx && k.fy == c.fy && k.cx == c.cx &&
-                        k.cy == c.cy && k.k1 == c.k1 && k.k2 == c.k2 && k.p1 == c.p1 && k.p2 == c.p2 && k.k3 == c.k3;
-      if (!same && !info_changed_warned && params.camera.empty()) {
-        info_changed_warned = true;
+      // A calibration that changes mid-stream is refused (the poses so far belong to the first
+      // one): a warning for each new calibration, which CameraFromInfo has checked as the first.
+      if (c != *camera && (!last_refused || c != *last_refused) && params.camera.empty()) {
+        last_refused = c;
         ROS_WARN_STREAM("mmvo_node: " << params.info_topic << " changed (now " << c.width << "x" << c.height << " fx "
-                                      << c.fx << "); the tracker keeps the calibration it started with");
+                                      << c.fx << " fy " << c.fy << " cx " << c.cx << " cy " << c.cy
+                                      << "); the tracker keeps the calibration it started with");
       }
       return;
     }
@@ -409,8 +447,13 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
     : impl_(std::make_unique<Impl>(nh, pnh, params)) {
   Impl& m = *impl_;
   params.Validate();
-  m.config = mmvo::LoadPipelineConfig(mmvo::FindConfigFile(params.config));
+  const std::string config_file = mmvo::FindConfigFile(params.config);
+  m.config = mmvo::LoadPipelineConfig(config_file);
   mmvo::ApplyConfigOverrides(params.overrides, &m.config);
+  mmvo::CheckOutputPaths({{params.trajectory_out, "~trajectory_out"}},
+                         {{config_file, "the configuration file (~config)"},
+                          {params.camera, "the camera file (~camera)"},
+                          {params.camera.empty() ? "" : mmvo::FindCameraFile(params.camera), "the camera (~camera)"}});
   if (!params.trajectory_out.empty()) {
     m.trajectory = std::make_unique<mmvo::TumTrajectoryWriter>(
         params.trajectory_out, "mmvo_node config=" + m.config.name + " (T_origin_cam; '# origin N' starts an origin)");
@@ -422,7 +465,12 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
   if (params.publish_tf) m.tf = std::make_unique<tf2_ros::TransformBroadcaster>();
 
   if (!params.camera.empty()) {
-    const std::string file = std::ifstream(params.camera).good() ? params.camera : mmvo::FindCameraFile(params.camera);
+    // A path to a directory or a device (/dev/zero) is refused as what it is, before it is read.
+    const std::string kind = mmvo::NotARegularFile(params.camera);
+    if (!kind.empty()) throw mmvo::IoError(params.camera, 0, "~camera " + kind);
+    std::error_code ec;
+    const std::string file =
+        std::filesystem::exists(params.camera, ec) ? params.camera : mmvo::FindCameraFile(params.camera);
     if (file.empty()) throw mmvo::ConfigError("~camera '" + params.camera + "': neither a file nor a camera in config/cameras/");
     mmvo::CameraImuOptions rig;
     if (mmvo::LoadCameraImu(file, &rig)) {
