@@ -150,11 +150,12 @@ EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
     int longest = 0;
     for (const OriginEvaluation& o : result.origins)
       longest = std::max(longest, o.associated_poses);
-    throw InvalidInput("RPE delta " + delta.ToString() +
-                       " is longer than the trajectory: no pose pair fits in any origin (" +
-                       std::to_string(result.associated_poses) + " associated poses, " +
-                       StampSpan(associated_stamps) + ", longest origin " +
-                       std::to_string(longest) + " poses)");
+    result.rpe_missing = "RPE delta " + delta.ToString() +
+                         " is longer than the trajectory: no pose pair fits in any origin (" +
+                         std::to_string(result.associated_poses) + " associated poses, " +
+                         StampSpan(associated_stamps) + ", longest origin " + std::to_string(longest) +
+                         " poses); a shorter --delta gives one";
+    log->warn("{}", result.rpe_missing);
   }
   return result;
 }

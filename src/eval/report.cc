@@ -38,13 +38,17 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
   if (sim3 && r.origins.size() == 1)
     s += Format("  %-14s %.6f (estimate to ground truth)\n", "Sim(3) scale", r.origins[0].scale);
   const std::string unit = RpeUnit(r);
-  s += Format("  %-14s %d pairs (%s convention)\n", ("RPE " + r.options.rpe_delta).c_str(),
-              static_cast<int>(r.rpe.pairs.size()), r.options.rpe_convention.c_str());
-  s += Format("    translation  rmse %.4f  mean %.4f  median %.4f  max %.4f  [%s]\n",
-              r.rpe.trans_m.rmse, r.rpe.trans_m.mean, r.rpe.trans_m.median, r.rpe.trans_m.max,
-              unit.c_str());
-  s += Format("    rotation     rmse %.3f  mean %.3f  [deg per %s]\n", r.rpe.rot_deg.rmse,
-              r.rpe.rot_deg.mean, r.options.rpe_delta.c_str());
+  if (!r.rpe_missing.empty()) {
+    s += Format("  %-14s no pair: %s\n", ("RPE " + r.options.rpe_delta).c_str(), r.rpe_missing.c_str());
+  } else {
+    s += Format("  %-14s %d pairs (%s convention)\n", ("RPE " + r.options.rpe_delta).c_str(),
+                static_cast<int>(r.rpe.pairs.size()), r.options.rpe_convention.c_str());
+    s += Format("    translation  rmse %.4f  mean %.4f  median %.4f  max %.4f  [%s]\n",
+                r.rpe.trans_m.rmse, r.rpe.trans_m.mean, r.rpe.trans_m.median, r.rpe.trans_m.max,
+                unit.c_str());
+    s += Format("    rotation     rmse %.3f  mean %.3f  [deg per %s]\n", r.rpe.rot_deg.rmse,
+                r.rpe.rot_deg.mean, r.options.rpe_delta.c_str());
+  }
   if (r.completeness) {
     const CompletenessResult& c = *r.completeness;
     s += Format(
@@ -81,6 +85,7 @@ std::string EvaluationJson(const EvaluationResult& r) {
   j["rpe_rot_rmse_deg"] = r.rpe.rot_deg.rmse;
   j["rpe_rot_mean_deg"] = r.rpe.rot_deg.mean;
   j["rpe_pairs"] = static_cast<int>(r.rpe.pairs.size());
+  if (!r.rpe_missing.empty()) j["rpe_missing"] = r.rpe_missing;
   j["rpe_delta"] = r.options.rpe_delta;
   j["rpe_convention"] = r.options.rpe_convention;
   j["alignment"] = r.options.alignment;

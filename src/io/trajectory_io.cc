@@ -9,21 +9,41 @@
 #include "mmvo/core/error.h"
 #include "mmvo/core/text_output.h"
 #include "io/text_lines.h"
+#include "mmvo/core/logging.h"
+
+#include <spdlog/spdlog.h>
 
 namespace mmvo {
 
+namespace {
+constexpr double kQuaternionNormTolerance = 0.01;
+}  // namespace
+
 Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOptions& options) {
   Trajectory out;
+  int off_unit = 0, first_off_line = 0;
+  double first_off_norm = 0.0;
   ForEachDataLine(path, options.skip_header_lines, [&](const DataLine& line) {
     const std::vector<double> v = ParseNumbers(line, 8);
     CheckTimestamp(line, 0, v[0]);
     const Quat q(v[7], v[4], v[5], v[6]);
     if (q.norm() < 1e-9) throw IoError(path, line.number, "quaternion is zero");
+    // Written with a few decimals a unit quaternion is off by ~1e-4 at most; farther is a writer's
+    // mistake, which MakeIsometry's normalisation repairs as far as a direction is meant.
+    if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance && off_unit++ == 0) {
+      first_off_line = line.number;
+      first_off_norm = q.norm();
+    }
     if (options.require_increasing && !out.empty() && !(v[0] > out.back().timestamp_s)) {
       throw IoError(path, line.number, "timestamp " + line.fields[0] + " does not increase");
     }
     out.push_back({v[0], MakeIsometry(q, Vec3(v[1], v[2], v[3]))});
   });
+  if (off_unit > 0) {
+    Logger("io")->warn("{}: {} pose(s) have a quaternion whose norm is not 1 (the first at line {}: {:.6g}); "
+                       "normalised",
+                       path, off_unit, first_off_line, first_off_norm);
+  }
   return out;
 }
 

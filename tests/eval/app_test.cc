@@ -87,7 +87,6 @@ TEST_F(MmvoEvalApp, ErrorsExitWithCodeTwoAndSayWhat) {
       {gt + " " + est + " --json", "--json: 1 required TEXT missing"},
       {gt, "EST is required"},
       {gt + " " + dir_ + "/late.txt", "no estimate pose has a ground-truth stamp within 0.02 s"},
-      {gt + " " + est + " --delta 2s", "RPE delta 2s is longer than the trajectory"},
       {gt + " " + est + " --sequence " + dir_ + "/nowhere", "nowhere"},
       {gt + " " + est + " --sequence " + dir_ + " --rgb-list x", "--sequence excludes --rgb-list"},
   };
@@ -98,6 +97,28 @@ TEST_F(MmvoEvalApp, ErrorsExitWithCodeTwoAndSayWhat) {
     EXPECT_TRUE(Has(r.err, "mmvo_eval: ")) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
+}
+
+TEST_F(MmvoEvalApp, TheAteIsPrintedWhenTheRpeHasNoPair) {
+  const RunResult r = Exec(dir_ + "/gt.txt " + dir_ + "/est.txt --delta 2s");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Has(r.out, "ATE se3")) << r.out;
+  EXPECT_TRUE(Has(r.out, "no pair: RPE delta 2s is longer than the trajectory")) << r.out;
+  EXPECT_TRUE(Has(r.err, "RPE delta 2s is longer than the trajectory")) << r.err;
+}
+
+TEST_F(MmvoEvalApp, AnOutputThatIsAnInputIsRefusedAndNothingIsWritten) {
+  const std::string gt = dir_ + "/gt.txt", est = dir_ + "/est.txt";
+  const std::string before = test::ReadFile(gt);
+  for (const std::string& out : {gt, dir_ + "/./x/../gt.txt"}) {
+    const RunResult r = Exec(gt + " " + est + " --json " + out);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(Has(r.err, "is the ground truth")) << r.err;
+  }
+  const RunResult both = Exec(gt + " " + est + " --json " + dir_ + "/r.json --plot " + dir_ + "/r.json");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_TRUE(Has(both.err, "are the same file")) << both.err;
+  EXPECT_EQ(test::ReadFile(gt), before);
 }
 
 TEST_F(MmvoEvalApp, HelpExitsZero) {

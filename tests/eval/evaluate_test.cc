@@ -1,4 +1,5 @@
 #include "mmvo/eval/evaluate.h"
+#include "mmvo/eval/report.h"
 
 #include <gtest/gtest.h>
 
@@ -207,17 +208,17 @@ TEST(Evaluate, NoAssociatedPoseIsAnError) {
   }
 }
 
-TEST(Evaluate, DeltaLongerThanTheTrajectoryIsAnError) {
+TEST(Evaluate, DeltaLongerThanTheTrajectoryKeepsTheAteAndSaysWhyTheRpeIsMissing) {
   const Trajectory gt = CurveGt();
-  try {
-    EvaluateTrajectory(gt, TwoOrigins(gt), Options("3s"));
-    FAIL();
-  } catch (const InvalidInput& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("RPE delta 3s is longer than the trajectory"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("longest origin 61 poses"), std::string::npos) << msg;
-  }
-  EXPECT_THROW(EvaluateTrajectory(gt, TwoOrigins(gt), Options("70f")), InvalidInput);
+  const EvaluationResult r = EvaluateTrajectory(gt, TwoOrigins(gt), Options("3s"));
+  EXPECT_NE(r.rpe_missing.find("RPE delta 3s is longer than the trajectory"), std::string::npos) << r.rpe_missing;
+  EXPECT_NE(r.rpe_missing.find("longest origin 61 poses"), std::string::npos) << r.rpe_missing;
+  EXPECT_TRUE(r.rpe.pairs.empty());
+  EXPECT_GT(r.associated_poses, 0);
+  EXPECT_TRUE(std::isfinite(r.ate_m.rmse));
+  EXPECT_NE(FormatEvaluationSummary(r).find("no pair: RPE delta 3s"), std::string::npos);
+  EXPECT_NE(EvaluationJson(r).find("rpe_missing"), std::string::npos);
+  EXPECT_FALSE(EvaluateTrajectory(gt, TwoOrigins(gt), Options("70f")).rpe_missing.empty());
 }
 
 TEST(Evaluate, OptionsNameTheBadKey) {

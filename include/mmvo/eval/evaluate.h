@@ -47,6 +47,9 @@ struct EvaluationResult {
   int associated_poses = 0;  // poses with a ground-truth stamp within max_diff_s
   ErrorStats ate_m;          // over all origins
   RpeResult rpe;             // over all origins; pair indices refer to `associated`
+  // Why the RPE has no pair (the delta is longer than every origin); "" when it has pairs. The ATE
+  // is still a result: a short clip evaluated at the default 1 s gets its ATE.
+  std::string rpe_missing;
   std::optional<CompletenessResult> completeness;  // only when a frame list was given
   std::vector<OriginEvaluation> origins;
 

@@ -17,7 +17,8 @@ struct TrajectoryReadOptions {
 
 // Reads a TUM-format trajectory. Throws IoError naming the file and line for a missing file, a line
 // with the wrong number of fields, a non-numeric field, a zero quaternion or a timestamp that does
-// not increase.
+// not increase. A quaternion whose norm is off 1 by more than 1 % is normalised with a warning
+// naming the file and its first such line (rounding in the file's decimals stays below that).
 Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOptions& options = {});
 
 // Writes poses line by line, flushing each so that an interrupted run keeps what it has; a failed
