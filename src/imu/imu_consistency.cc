@@ -32,8 +32,10 @@ bool ImuConsistency::AddRotationPair(const Mat3& R_visual, const Mat3& R_gyro) {
   p.visual_rad = v.norm();
   p.gyro_rad = g.norm();
   if (std::max(p.visual_rad, p.gyro_rad) < kMinAngle_rad) return false;
-  // A small offset keeps a near-zero angle from making any ratio huge.
-  const double ratio = (p.gyro_rad + 0.02) / (p.visual_rad + 0.02);
+  // A small offset (above the visual rotation noise of a frame) keeps a near-zero angle from making
+  // any ratio huge.
+  const double ratio = (p.gyro_rad + 0.01) / (p.visual_rad + 0.01);
+  p.ratio = ratio;
   p.axis_deg = -1.0;
   if (std::min(p.visual_rad, p.gyro_rad) >= 0.5 * kMinAngle_rad) {
     p.axis_deg = std::acos(std::clamp(v.normalized().dot(g.normalized()), -1.0, 1.0)) * kRadToDeg;
@@ -49,7 +51,12 @@ void ImuConsistency::DecideGyro() {
   const int disagreeing = static_cast<int>(std::count_if(pairs_.begin(), pairs_.end(), [](const Pair& p) {
     return p.disagrees;
   }));
-  if (disagreeing < kDisagreeing) return;
+  int gross = 0;  // the newest pairs in a row beyond kGrossRatio
+  for (auto it = pairs_.rbegin(); it != pairs_.rend() && (it->ratio > kGrossRatio || it->ratio < 1.0 / kGrossRatio);
+       ++it) {
+    ++gross;
+  }
+  if (disagreeing < kDisagreeing && gross < kGrossPairs) return;
   std::vector<double> ratios, axes;
   for (const Pair& p : pairs_) {
     if (!p.disagrees) continue;
@@ -75,6 +82,55 @@ void ImuConsistency::DecideGyro() {
                          "rotation T_cam_imu (camera file's imu: section or tracker.imu.T_cam_imu) is likely wrong",
                          Median(axes), counted.c_str());
   }
+}
+
+void ImuConsistency::AddImuSample(double t, const Vec3& gyro_rad_s, const Vec3& accel_m_s2) {
+  if (!verdict_.empty()) return;
+  if (window_open_ && t - window_t0_ >= kTiltWindow_s) EndTiltWindow();
+  if (!window_open_) {
+    window_open_ = true;
+    window_t0_ = t;
+    window_R_ = Mat3::Identity();
+    window_accel_ = Vec3::Zero();
+    window_n_ = 0;
+  } else {
+    const Vec3 w = gyro_rad_s * (t - last_t_);
+    if (w.norm() > 1e-12) window_R_ = window_R_ * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  }
+  last_t_ = t;
+  window_accel_ += accel_m_s2;
+  ++window_n_;
+}
+
+void ImuConsistency::EndTiltWindow() {
+  window_open_ = false;
+  if (window_n_ < 3) {
+    have_previous_ = false;
+    return;
+  }
+  const Vec3 mean = window_accel_ / window_n_;
+  const bool quiet = std::abs(mean.norm() / kGravity_m_s2 - 1.0) < kTiltMaxDynamic_g;
+  if (have_previous_ && quiet && RotationVector(previous_R_).norm() >= kMinAngle_rad) {
+    // The previous window's mean, carried by its gyro rotation into this window's frame.
+    const Vec3 predicted = previous_R_.transpose() * previous_accel_;
+    const double miss_deg =
+        std::acos(std::clamp(predicted.normalized().dot(mean.normalized()), -1.0, 1.0)) * kRadToDeg;
+    tilt_misses_.push_back(miss_deg > kMaxTiltDeg);
+    if (miss_deg > kMaxTiltDeg) miss_deg_.push_back(miss_deg);
+    if (static_cast<int>(tilt_misses_.size()) > kWindow) tilt_misses_.pop_front();
+    const int misses = static_cast<int>(std::count(tilt_misses_.begin(), tilt_misses_.end(), true));
+    if (misses >= kDisagreeing) {
+      verdict_ = StrPrintf("the gyro's rotation does not carry the accelerometer's gravity from one %.1f s window to "
+                           "the next (%d of the last %zu windows miss it, by a median %.0f degrees): the gyro is "
+                           "likely in deg/s declared as rad/s (dataset.imu.gyro_unit), or its axes are not the "
+                           "accelerometer's",
+                           kTiltWindow_s, misses, tilt_misses_.size(), Median(miss_deg_));
+      return;
+    }
+  }
+  have_previous_ = quiet;
+  previous_R_ = window_R_;
+  previous_accel_ = mean;
 }
 
 void ImuConsistency::AddAccelMagnitude(double t, double norm_m_s2) {

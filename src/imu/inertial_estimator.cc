@@ -17,6 +17,7 @@ constexpr double kMaxGravityOutlier_m_s2 = 1.0;  // a triple this far from the r
 constexpr int kMaxWarnings = 5;
 constexpr double kBiasSigmaUnknown_rad_s = 5e-3;    // gyro bias before it is estimated (1 sigma)
 constexpr double kBiasSigmaEstimated_rad_s = 5e-4;  // after
+constexpr double kCheckSpan_s = 0.5;  // the consistency checks' longer pairs
 
 Isometry3 FromState(const NavState& s) {
   Isometry3 T = Isometry3::Identity();
@@ -43,6 +44,7 @@ void InertialEstimator::AddSample(const ImuSample& sample) {
   }
   if (sample.has_accel) {
     consistency_.AddAccelMagnitude(sample.timestamp_s, sample.accel_m_s2.norm());
+    if (sample.has_gyro) consistency_.AddImuSample(sample.timestamp_s, sample.gyro_rad_s, sample.accel_m_s2);
     if (!consistency_.Verdict().empty()) Drop(consistency_.Verdict());
   }
 }
@@ -56,17 +58,22 @@ void InertialEstimator::Drop(const std::string& why) {
 }
 
 void InertialEstimator::CheckAgainstVision() {
-  // The newest visual record against the newest visual one kPairSpacing_s before it, unless that
-  // one lies before the last checked pair's end: pairs that do not overlap are independent.
+  // The newest visual record against the visual one before it and against the newest one at least
+  // kCheckSpan_s before it that no earlier span pair covers (each linked by the IMU).
   const size_t j = history_.size() - 1;
-  const int i = VisualBefore(j, ImuConsistency::kPairSpacing_s);
-  if (i < 0 || history_[static_cast<size_t>(i)].t < last_check_t_) return;
-  ImuPreintegration pre(bg_, Vec3::Zero());
-  if (!Between(static_cast<size_t>(i), j, &pre)) return;
-  const Mat3 R_visual = history_[static_cast<size_t>(i)].state.R.transpose() * history_[j].state.R;
-  last_check_t_ = history_[j].t;
-  if (consistency_.AddRotationPair(R_visual, pre.dR()) && !consistency_.Verdict().empty()) {
-    Drop(consistency_.Verdict());
+  const auto Check = [&](int i, ImuConsistency* check) {
+    ImuPreintegration pre(bg_, Vec3::Zero());
+    if (i < 0 || !Between(static_cast<size_t>(i), j, &pre)) return false;
+    const Mat3 R_visual = history_[static_cast<size_t>(i)].state.R.transpose() * history_[j].state.R;
+    check->AddRotationPair(R_visual, pre.dR());
+    if (!check->Verdict().empty()) Drop(check->Verdict());
+    return true;
+  };
+  if (Check(VisualBefore(j, 1e-9), &consistency_) && dropped_) return;
+  const int span_start = VisualBefore(j, kCheckSpan_s);
+  if (span_start >= 0 && history_[static_cast<size_t>(span_start)].t >= last_span_end_ &&
+      Check(span_start, &span_consistency_)) {
+    last_span_end_ = history_[j].t;
   }
 }
 

@@ -134,8 +134,10 @@ class InertialEstimator {
   bool used_ = false;
   int warned_ = 0;
   int next_chain_ = 1;
-  ImuConsistency consistency_;
-  double last_check_t_ = -1e300;  // the newest record a consistency pair ended at
+  // Consecutive visual frames (a unit mistake shows within a few frames) and pairs at least
+  // kCheckSpan_s apart, none overlapping (slow motion: a wrong extrinsic shows over a longer rotation).
+  ImuConsistency consistency_, span_consistency_;
+  double last_span_end_ = -1e300;
   bool dropped_ = false;          // after a verdict every call answers as without an IMU
   std::string dropped_reason_;
 };
