@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/test_support.h"
+
 #include "mmvo/core/error.h"
 
 namespace mmvo {
@@ -59,6 +61,25 @@ TEST(YamlOptions, NonScalarKeyIsAnErrorNamingTheLine) {
   const std::string e = ErrorOf("count: 3\ninner:\n  ? [a, b]\n  : 1\n");
   EXPECT_NE(e.find("test.yaml:3: inner: a key must be a plain name"), std::string::npos) << e;
   EXPECT_NE(ErrorOf("{x: 1}: 2\n").find("test.yaml:1: a key must be a plain name"), std::string::npos);
+}
+
+TEST(YamlOptions, ADuplicateKeyIsAnErrorNamingFileLineAndTheFirst) {
+  const std::string e = ErrorOf("count: 3\ninner:\n  threshold: 0.1\ncount: 4\n");
+  EXPECT_NE(e.find("test.yaml:4: duplicate key 'count' (first at line 1)"), std::string::npos) << e;
+  const std::string nested = ErrorOf("inner:\n  threshold: 0.1\n  threshold: 0.2\n");
+  EXPECT_NE(nested.find("test.yaml:3: duplicate key 'inner.threshold' (first at line 2)"), std::string::npos) << nested;
+}
+
+TEST(YamlOptions, AConfigurationFileThatIsADirectoryIsRefusedAsSuch) {
+  Outer o;
+  const std::string dir = test::MakeTempDir("yaml");
+  try {
+    ApplyYamlFile(dir, VisitOf(&o));
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("configuration file is a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ApplyYamlFile("/dev/zero", VisitOf(&o)), IoError);
 }
 
 TEST(YamlOptions, BadValuesNameTheKey) {

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <functional>
+#include <vector>
+
 #include <opencv2/calib3d.hpp>
 
 #include "common/test_support.h"
@@ -98,6 +102,65 @@ TEST(Camera, CameraFileWithUnknownKeyIsRejected) {
     EXPECT_NE(std::string(e.what()).find("camera.focal"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("cam.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST(Camera, ImplausibleCalibrationsAreNamedErrors) {
+  struct Case {
+    std::function<void(CameraOptions*)> change;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {[](CameraOptions* o) { o->fx = 1e-30; }, "fx = 1e-30 px is not within"},
+      {[](CameraOptions* o) { o->fy = 1e6; }, "fy = 1e+06 px is not within"},
+      {[](CameraOptions* o) { o->fy = 1200; }, "differ by more than a factor 2"},
+      {[](CameraOptions* o) { o->skew = 100; }, "skew = 100 px"},
+      {[](CameraOptions* o) { o->k1 = 50; }, "radial distortion"},
+      {[](CameraOptions* o) { o->k1 = -3; }, "radial distortion"},
+      {[](CameraOptions* o) { o->p1 = 0.5; }, "tangential distortion"},
+      {[](CameraOptions* o) { o->depth_scale = 1e-9; }, "depth_scale = 1e-09"},
+      {[](CameraOptions* o) { o->readout_ms = 999; }, "readout_ms = 999"},
+      {[](CameraOptions* o) { o->cx = 900; }, "principal point (cx, cy) = (900, 239.5) lies outside the 640x480 image"},
+  };
+  for (const Case& c : cases) {
+    CameraOptions o;
+    c.change(&o);
+    try {
+      o.Validate();
+      ADD_FAILURE() << "accepted: " << c.expected;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Camera, EveryShippedCameraFilePassesThePlausibilityBounds) {
+  for (const auto& entry : std::filesystem::directory_iterator(test::SourceDir() + "/config/cameras")) {
+    EXPECT_NO_THROW(LoadCamera(entry.path().string())) << entry.path();
+  }
+}
+
+TEST(Camera, EqualityComparesEveryField) {
+  const CameraOptions a;
+  for (const auto& change : std::vector<std::function<void(CameraOptions*)>>{
+           [](CameraOptions* o) { o->skew = 1; }, [](CameraOptions* o) { o->readout_ms = 10; },
+           [](CameraOptions* o) { o->timestamp_row = 0; }, [](CameraOptions* o) { o->k3 = 0.1; },
+           [](CameraOptions* o) { o->depth_scale = 1000; }, [](CameraOptions* o) { o->name = "x"; }}) {
+    CameraOptions b = a;
+    change(&b);
+    EXPECT_TRUE(a != b);
+  }
+  EXPECT_TRUE(a == CameraOptions());
+}
+
+TEST(Camera, ACameraFileThatIsADirectoryOrDeviceIsRefusedAsSuch) {
+  const std::string dir = test::MakeTempDir("camera");
+  try {
+    LoadCamera(dir);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadCamera("/dev/zero"), IoError);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "io/image_file.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 
@@ -150,6 +151,37 @@ TEST(ImageFile, PngWithoutIendIsTruncated) {
   EXPECT_EQ(e, "image " + path + " is truncated (" + std::to_string(size - 12) +
                    " bytes, PNG chunk stream ends before IEND)");
   EXPECT_TRUE(img.empty());
+}
+
+// An "image bomb": a valid PNG whose header declares 20000x20000 pixels is refused before its
+// decoder allocates 1.2 GB; so is a JPEG frame header, and the bound is an option.
+TEST(ImageFile, AHeaderDeclaringTooManyPixelsIsRefusedBeforeDecoding) {
+  const std::string dir = test::MakeTempDir("img-bomb");
+  const std::string path = dir + "/x.png";
+  test::WriteImage(path, test::TestColor(3));
+  std::string bytes = test::ReadFile(path);
+  for (int k = 0; k < 2; ++k) {  // IHDR width and height (big-endian 20000), CRC left wrong
+    bytes[16 + 4 * k] = 0;
+    bytes[17 + 4 * k] = 0;
+    bytes[18 + 4 * k] = static_cast<char>(0x4E);
+    bytes[19 + 4 * k] = static_cast<char>(0x20);
+  }
+  test::WriteFile(path, bytes);
+  cv::Mat img;
+  const std::string e = DecodeImageFile(path, &img);
+  EXPECT_NE(e.find("declares 20000x20000 pixels, more than dataset.max_image_pixels"), std::string::npos) << e;
+  EXPECT_TRUE(img.empty());
+  const std::string jpeg = dir + "/x.jpg";
+  cv::imwrite(jpeg, test::TestColor(3));
+  EXPECT_EQ(DecodeImageFile(jpeg, &img), "");
+  EXPECT_NE(DecodeImageFile(jpeg, &img, 100).find("more than dataset.max_image_pixels (100)"), std::string::npos);
+}
+
+TEST(ImageFile, AnImagePathThatIsADirectoryOrDeviceSaysSo) {
+  const std::string dir = test::MakeTempDir("img-dir");
+  cv::Mat img;
+  EXPECT_NE(DecodeImageFile(dir, &img).find("is a directory"), std::string::npos);
+  EXPECT_NE(DecodeImageFile("/dev/zero", &img).find("character device"), std::string::npos);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
+#include <sys/stat.h>
 
 #include "io/sequence_fixture.h"
 #include "mmvo/core/error.h"
@@ -201,6 +203,35 @@ TEST(TumDataset, MalformedOptionalFilesAreErrors) {
   test::WriteFile(dir + "/accelerometer.txt", "10.0 0 9.8 0\n10.1 0 9.8\n");
   e = OpenError(dir);
   EXPECT_TRUE(Contains(e, "accelerometer.txt:2: expected 4 fields, found 3")) << e;
+}
+
+TEST(TumDataset, AnOptionalFileThatIsADirectoryOrFifoIsAnErrorNotAbsent) {
+  const std::string dir = MakeTum("tum-dir-imu");
+  std::filesystem::create_directory(dir + "/imu.txt");
+  std::string e = OpenError(dir);
+  EXPECT_TRUE(Contains(e, dir + "/imu.txt: IMU file is a directory")) << e;
+  std::filesystem::remove(dir + "/imu.txt");
+  ASSERT_EQ(::mkfifo((dir + "/groundtruth.txt").c_str(), 0600), 0);
+  e = OpenError(dir);
+  EXPECT_TRUE(Contains(e, "groundtruth.txt: ground truth is a FIFO")) << e;
+}
+
+TEST(TumDataset, TimestampsOutsideThePlausibleRangeAreNamed) {
+  const std::string dir = MakeTum("tum-1e300");
+  test::WriteFile(dir + "/rgb.txt", "10.0 rgb/a.png\n1e300 rgb/b.png\n");
+  const std::string e = OpenError(dir);
+  EXPECT_TRUE(Contains(e, "rgb.txt:2: timestamp '1e300' is outside the plausible range")) << e;
+}
+
+TEST(TumDataset, InputFilesListEveryFileRead) {
+  const std::string dir = MakeTum("tum-inputs");
+  test::WriteFile(dir + "/groundtruth.txt", "10.0 0 0 0 0 0 0 1\n");
+  const auto reader = OpenTumSequence(dir, DatasetOptions{}, 5000.0);
+  const std::vector<std::string> files = reader->InputFiles();
+  for (const std::string& f : {dir + "/rgb.txt", dir + "/depth.txt", dir + "/groundtruth.txt"}) {
+    EXPECT_NE(std::find(files.begin(), files.end(), f), files.end()) << f;
+  }
+  EXPECT_EQ(files.size(), 3u + 2u * static_cast<size_t>(reader->NumFrames()));
 }
 
 }  // namespace

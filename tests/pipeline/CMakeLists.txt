@@ -8,3 +8,5 @@ target_include_directories(test_pipeline_benchmark_test PRIVATE ${PROJECT_SOURCE
 mmvo_add_test(pipeline replay_modes_test.cc LABELS synth threads COST 50)
 mmvo_add_test(pipeline replay_interruption_test.cc LABELS synth threads)
 mmvo_add_test(pipeline live_test.cc LABELS synth threads)
+mmvo_add_test(pipeline depth_check_test.cc)
+mmvo_add_test(pipeline replay_outputs_test.cc)
