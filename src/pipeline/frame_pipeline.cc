@@ -1,5 +1,7 @@
 #include "pipeline/frame_pipeline.h"
 
+#include "mmvo/core/error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -136,7 +138,13 @@ bool ReadPosition(SequenceReader& reader, int position, ReplayItem* item) {
 
 void PrepareItem(FrameProcessor& processor, ReplayItem* item) {
   const RgbdFrame frame = std::move(item->prepared.frame);
-  item->prepared = processor.Prepare(frame);
+  try {
+    item->prepared = processor.Prepare(frame);
+  } catch (const InvalidInput& e) {
+    // The processor names sizes and types; the file they came from is the reader's to say.
+    if (frame.color_path.empty() || std::string(e.what()).find(frame.color_path) != std::string::npos) throw;
+    throw InvalidInput(std::string(e.what()) + " (colour image " + frame.color_path + ")");
+  }
 }
 
 class SequentialSource : public FrameSource {

@@ -79,6 +79,7 @@ TEST(ReplayOutputs, AbsurdStampsGiveWholeLines) {
     FrameResult r;
     r.timestamp_s = 1e300;
     r.state = TrackingState::kTracking;
+    r.origin_id = 0;
     r.T_origin_cam = Isometry3::Identity();
     out.Write(r);
     out.NoteDropped(1, 1e300);

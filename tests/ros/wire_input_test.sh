@@ -53,6 +53,27 @@ expect "colour and depth sizes" "colour 640x480 and depth 320x240 differ"
 expect "images of another size than the camera" "images are 320x240 but the camera is 640x480"
 expect "depth without a valid pixel" "no valid depth pixel"
 expect "a stamp going backwards" "is not after the previous frame's"
+expect "camera_info changing in its skew" "camera_info changed .*keeps the calibration it started with"
+expect "camera_info with fx = 1e-30" "camera_info: camera: fx = 1e-30 px is not within"
+# Parameters of the wrong type, and a camera that is a device: a [FATAL] naming them, exit 2.
+bad_node=0
+fatal() {  # fatal "what" "regex" PARAM...
+  local what="$1" regex="$2"
+  shift 2
+  bad_node=$((bad_node + 1))  # a node name of its own: the master keeps a node's private parameters
+  "$build/ros/mmvo_node" __name:=mmvo_bad_$bad_node "$@" >"$work/bad.log" 2>&1
+  local code=$?
+  if [ "$code" -eq 2 ] && grep -qE "$regex" "$work/bad.log"; then
+    echo "refused: $what"
+  else
+    echo "not refused as expected: $what (exit $code, expected /$regex/)"; cat "$work/bad.log"; status=1
+  fi
+}
+fatal "_queue_size:=many" "FATAL.*~queue_size: must be an integer, got the string 'many'" _queue_size:=many
+fatal "_publish_tf:=maybe" "FATAL.*~publish_tf: must be true or false, got the string 'maybe'" _publish_tf:=maybe
+fatal "_sync_slop_s:=fast" "FATAL.*~sync_slop_s: must be a number, got the string 'fast'" _sync_slop_s:=fast
+fatal "_imu_wait_ms:=abc" "FATAL.*~imu_wait_ms: must be a number, got the string 'abc'" _imu_wait_ms:=abc
+fatal "_camera:=/dev/zero" "FATAL.*/dev/zero: ~camera is a character device" _camera:=/dev/zero
 received=$(wc -l <"$work/received.txt")
 # The good frames, and the one that waited for camera_info.
 [ "$received" -ge "$good" ] || { echo "only $received poses for $good good frames"; status=1; }

@@ -1,7 +1,7 @@
 // Test helper for the bad-input test: publishes, on mmvo_node's default topics, frames that must
 // be skipped with a named warning — two frames before any camera_info, an unsupported colour
 // encoding, colour and depth of different sizes, images of another size than the camera, a
-// stamp going backwards, depth with no valid pixel — and then GOOD rendered frames, which must be
+// stamp going backwards, depth with no valid pixel, a camera_info that changes or is absurd — and then GOOD rendered frames, which must be
 // tracked. Waits for a subscriber first.
 //   mmvo_test_wire_publisher GOOD
 #include <opencv2/core/utility.hpp>
@@ -95,6 +95,15 @@ int main(int argc, char** argv) {
     pair(mmvo_ros::ColorMessage(f.color, At(t)), mmvo_ros::DepthMessage(f.depth_raw, At(t)));
     if (i == 1) pair(mmvo_ros::ColorMessage(f.color, At(t - 0.05)), mmvo_ros::DepthMessage(f.depth_raw, At(t - 0.05)));
   }
+  // 7. A calibration that changes only in its skew (the node compares cameras as a whole), and one
+  // with an absurd focal length.
+  mmvo::CameraOptions skewed = camera;
+  skewed.skew = 0.5;
+  info.publish(mmvo_ros::InfoFromCamera(skewed, At(t)));
+  pause();
+  sensor_msgs::CameraInfo absurd = mmvo_ros::InfoFromCamera(camera, At(t));
+  absurd.K[0] = 1e-30;
+  info.publish(absurd);
   ros::WallDuration(1.0).sleep();
   return 0;
 }
