@@ -10,7 +10,6 @@
 #include <optional>
 #include <sstream>
 #include <thread>
-#include <type_traits>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <message_filters/subscriber.h>
@@ -29,54 +28,15 @@
 #include "mmvo/pipeline/live.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo_ros/message_conversion.h"
+#include "node_params.h"
 
 namespace mmvo_ros {
 
 namespace {
 
+using node_params::Param;
+
 using SyncPolicy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
-
-const char* Expected(const int*) { return "an integer"; }
-const char* Expected(const double*) { return "a number"; }
-const char* Expected(const bool*) { return "true or false"; }
-const char* Expected(const std::string*) { return "a string"; }
-
-// What a parameter server value is, for the message: its type and, for a scalar, its text.
-std::string Describe(const XmlRpc::XmlRpcValue& v) {
-  XmlRpc::XmlRpcValue copy = v;
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeString: return "the string '" + static_cast<std::string>(copy) + "'";
-    case XmlRpc::XmlRpcValue::TypeInt: return "the integer " + std::to_string(static_cast<int>(copy));
-    case XmlRpc::XmlRpcValue::TypeDouble: return "the number " + std::to_string(static_cast<double>(copy));
-    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(copy) ? "true" : "false";
-    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
-    case XmlRpc::XmlRpcValue::TypeStruct: return "a map";
-    default: return "a value of another type";
-  }
-}
-
-// A parameter that is set must have the type asked for: roscpp's nh.param would replace
-// `_queue_size:=many` by the default in silence. Names and numbers given for a string are taken
-// as their text (`_origin_frame:=1`).
-template <typename T>
-T Param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
-  if (!nh.hasParam(name)) return fallback;
-  T value = fallback;
-  if (nh.getParam(name, value)) return value;
-  XmlRpc::XmlRpcValue raw;
-  nh.getParam(name, raw);
-  if constexpr (std::is_same_v<T, std::string>) {
-    if (raw.getType() == XmlRpc::XmlRpcValue::TypeInt) return std::to_string(static_cast<int>(raw));
-    if (raw.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
-      std::ostringstream os;
-      os << static_cast<double>(raw);
-      return os.str();
-    }
-    if (raw.getType() == XmlRpc::XmlRpcValue::TypeBoolean) return static_cast<bool>(raw) ? "true" : "false";
-  }
-  throw mmvo::ConfigError("~" + name + ": must be " + Expected(static_cast<const T*>(nullptr)) + ", got " +
-                          Describe(raw));
-}
 
 std::string Fixed(double v, int decimals = 3) {
   char buf[64];
