@@ -3,13 +3,17 @@
 // T_cam_imu that is wrong, an accelerometer in g declared as m/s^2. The InertialEstimator feeds it
 // and drops the IMU once it gives a verdict, so that the pose is never worse than vision-only.
 //
-// Gyro: consecutive visually tracked frames whose visual or gyro rotation is at least
-// kMinAngle_rad; a pair disagrees when the two angles differ by more than a factor kMaxAngleRatio
+// Gyro against vision: pairs of visually tracked frames (the estimator feeds consecutive ones and,
+// for slow motion, non-overlapping ones 0.5 s apart, each to its own instance) whose visual or gyro
+// rotation is at least kMinAngle_rad; a pair disagrees when the two angles differ by more than a factor kMaxAngleRatio
 // or (both large enough) their axes by more than kMaxAxisDeg. The verdict comes when kDisagreeing
 // of the last kWindow such pairs disagree: one visual glitch or a fast spell with a few saturated
 // samples does not make it, and a unit or extrinsic mistake, which every pair shows, is caught a
 // few frames in, before its priors have led the tracker far (the factors are gross on purpose: a
 // unit is off by 57, a wrong extrinsic by tens of degrees).
+// The tracker takes the gyro's rotation as a strong prior from the second frame on, so the first
+// frames' visual rotations follow even a wrong gyro: the check against vision catches a wrong
+// extrinsic within a few frames, and a unit mistake is caught first by the IMU alone.
 // Gyro against accelerometer, from the IMU alone and so before the first frame's prior: over
 // windows of kTiltWindow_s, the gyro's rotation must carry one window's mean specific force
 // (mostly gravity) onto the next's; a gyro 57 times too large (deg/s declared as rad/s) turns it
@@ -40,6 +44,11 @@ class ImuConsistency {
   // prior 57 times too large is a pose far off.
   static constexpr double kGrossRatio = 20.0;
   static constexpr int kGrossPairs = 2;
+  static constexpr double kTiltWindow_s = 0.1;
+  static constexpr double kTiltMaxDynamic_g = 0.3;
+  // Good data misses by well under a degree (rendered) to a few (handheld linear acceleration); a
+  // gyro 57 times too large by tens of degrees.
+  static constexpr double kMaxTiltDeg = 12.0;
   static constexpr double kAccelWindow_s = 2.0;
   static constexpr int kMinAccelSamples = 20;
   static constexpr double kMinAccel_g = 0.5;
@@ -53,11 +62,6 @@ class ImuConsistency {
   void AddAccelMagnitude(double t, double norm_m_s2);
   // One sample with both gyro [rad/s] and accelerometer [m/s^2], in time order.
   void AddImuSample(double t, const Vec3& gyro_rad_s, const Vec3& accel_m_s2);
-  static constexpr double kTiltWindow_s = 0.1;
-  static constexpr double kTiltMaxDynamic_g = 0.3;
-  // Good data misses by well under a degree (rendered) to a few (handheld linear acceleration); a
-  // gyro 57 times too large by tens of degrees.
-  static constexpr double kMaxTiltDeg = 12.0;
 
   // "" while the IMU agrees with the camera or nothing is decided yet; otherwise what disagrees
   // and its likely cause (a sentence for a warning).
