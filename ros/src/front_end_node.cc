@@ -93,11 +93,17 @@ void FrontEndParams::Validate() const {
   if (color_topic.empty() || depth_topic.empty()) throw mmvo::ConfigError("~color_topic and ~depth_topic cannot be empty");
   if (camera.empty() && info_topic.empty()) throw mmvo::ConfigError("~info_topic is empty and no ~camera is given");
   if (origin_frame.empty()) throw mmvo::ConfigError("~origin_frame cannot be empty");
-  if (!(sync_slop_s > 0.0) || !std::isfinite(sync_slop_s)) {
-    throw mmvo::ConfigError("~sync_slop_s: must be a number > 0 [s], got " + std::to_string(sync_slop_s));
+  // Bounded above too: ros::Duration throws outside 32-bit seconds, and no pairing or report needs more.
+  if (!(sync_slop_s > 0.0 && sync_slop_s <= 10.0)) {
+    throw mmvo::ConfigError("~sync_slop_s: must be a number in (0, 10] [s], got " + std::to_string(sync_slop_s));
   }
-  if (queue_size < 1) throw mmvo::ConfigError("~queue_size: must be >= 1, got " + std::to_string(queue_size));
-  if (!(diagnostics_period_s > 0.0)) throw mmvo::ConfigError("~diagnostics_period_s: must be > 0");
+  if (queue_size < 1 || queue_size > 10000) {
+    throw mmvo::ConfigError("~queue_size: must be in [1, 10000], got " + std::to_string(queue_size));
+  }
+  if (!(diagnostics_period_s > 0.0 && diagnostics_period_s <= 3600.0)) {
+    throw mmvo::ConfigError("~diagnostics_period_s: must be in (0, 3600] [s], got " +
+                            std::to_string(diagnostics_period_s));
+  }
   if (opencv_threads < -1 || opencv_threads > 1024) {
     throw mmvo::ConfigError("~opencv_threads: must be -1 (OpenCV's default) or 0..1024, got " + std::to_string(opencv_threads));
   }

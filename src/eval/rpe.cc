@@ -61,7 +61,7 @@ RpeDelta ParseRpeDelta(const std::string& text) {
     char* end = nullptr;
     const double seconds = std::strtod(number.c_str(), &end);
     if (end == number.c_str() || *end != '\0' || !std::isfinite(seconds)) throw InvalidInput(hint);
-    if (!(seconds > 0.0)) throw InvalidInput(hint + ": seconds must be > 0");
+    if (!(seconds >= 1e-3 && seconds <= 1e6)) throw InvalidInput(hint + ": seconds must be 0.001 .. 1000000");
     delta.value = seconds;
     delta.in_seconds = true;
   } else {

@@ -84,8 +84,9 @@ void LiveOptions::Validate() const {
     throw ConfigError("live.policy: unknown value '" + policy + "' (latest, queue)");
   }
   if (queue_frames < 1) throw ConfigError("live.queue_frames: must be >= 1, got " + std::to_string(queue_frames));
-  if (!(imu_wait_ms >= 0.0) || !std::isfinite(imu_wait_ms)) {
-    throw ConfigError("live.imu_wait_ms: must be a finite number >= 0, got " + std::to_string(imu_wait_ms));
+  // Bounded: a wait of 1e300 ms would overflow the clock's duration (and no IMU is that late).
+  if (!(imu_wait_ms >= 0.0 && imu_wait_ms <= 10000.0)) {
+    throw ConfigError("live.imu_wait_ms: must be in [0, 10000], got " + std::to_string(imu_wait_ms));
   }
 }
 
