@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -20,6 +21,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "mmvo/core/error.h"
+#include "mmvo/core/file_paths.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/io/camera_file.h"
@@ -28,19 +30,15 @@
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/tracking/tracker.h"
 #include "mmvo_ros/message_conversion.h"
+#include "node_params.h"
 
 namespace mmvo_ros {
 
 namespace {
 
-using SyncPolicy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
+using node_params::Param;
 
-template <typename T>
-T Param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
-  T value = fallback;
-  nh.param<T>(name, value, fallback);
-  return value;
-}
+using SyncPolicy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
 
 std::string Fixed(double v, int decimals = 3) {
   char buf[64];
@@ -97,11 +95,17 @@ void FrontEndParams::Validate() const {
   if (color_topic.empty() || depth_topic.empty()) throw mmvo::ConfigError("~color_topic and ~depth_topic cannot be empty");
   if (camera.empty() && info_topic.empty()) throw mmvo::ConfigError("~info_topic is empty and no ~camera is given");
   if (origin_frame.empty()) throw mmvo::ConfigError("~origin_frame cannot be empty");
-  if (!(sync_slop_s > 0.0) || !std::isfinite(sync_slop_s)) {
-    throw mmvo::ConfigError("~sync_slop_s: must be a number > 0 [s], got " + std::to_string(sync_slop_s));
+  // Bounded above too: ros::Duration throws outside 32-bit seconds, and no pairing or report needs more.
+  if (!(sync_slop_s > 0.0 && sync_slop_s <= 10.0)) {
+    throw mmvo::ConfigError("~sync_slop_s: must be a number in (0, 10] [s], got " + std::to_string(sync_slop_s));
   }
-  if (queue_size < 1) throw mmvo::ConfigError("~queue_size: must be >= 1, got " + std::to_string(queue_size));
-  if (!(diagnostics_period_s > 0.0)) throw mmvo::ConfigError("~diagnostics_period_s: must be > 0");
+  if (queue_size < 1 || queue_size > 10000) {
+    throw mmvo::ConfigError("~queue_size: must be in [1, 10000], got " + std::to_string(queue_size));
+  }
+  if (!(diagnostics_period_s > 0.0 && diagnostics_period_s <= 3600.0)) {
+    throw mmvo::ConfigError("~diagnostics_period_s: must be in (0, 3600] [s], got " +
+                            std::to_string(diagnostics_period_s));
+  }
   if (opencv_threads < -1 || opencv_threads > 1024) {
     throw mmvo::ConfigError("~opencv_threads: must be -1 (OpenCV's default) or 0..1024, got " + std::to_string(opencv_threads));
   }
@@ -131,7 +135,7 @@ struct FrontEndNode::Impl {
   std::deque<std::pair<int, ros::Time>> stamps;  // accepted position -> original header stamp
   int accepted = 0;
   std::string camera_frame;
-  bool info_changed_warned = false;
+  std::optional<mmvo::CameraOptions> last_refused;  // the last changed camera_info warned about
   // The newest frame that came before the camera was known: tracked first once it is, so that a
   // driver whose camera_info trails its first images loses no frame.
   std::optional<std::pair<mmvo::RgbdFrame, ros::Time>> pending;
@@ -295,13 +299,13 @@ struct FrontEndNode::Impl {
       return;
     }
     if (camera) {
-      const mmvo::CameraOptions& k = *camera;
-      const bool same = k.width == c.width && k.height == c.height && k.fx == c.fx && k.fy == c.fy && k.cx == c.cx &&
-                        k.cy == c.cy && k.k1 == c.k1 && k.k2 == c.k2 && k.p1 == c.p1 && k.p2 == c.p2 && k.k3 == c.k3;
-      if (!same && !info_changed_warned && params.camera.empty()) {
-        info_changed_warned = true;
+      // A calibration that changes mid-stream is refused (the poses so far belong to the first
+      // one): a warning for each new calibration, which CameraFromInfo has checked as the first.
+      if (c != *camera && (!last_refused || c != *last_refused) && params.camera.empty()) {
+        last_refused = c;
         ROS_WARN_STREAM("mmvo_node: " << params.info_topic << " changed (now " << c.width << "x" << c.height << " fx "
-                                      << c.fx << "); the tracker keeps the calibration it started with");
+                                      << c.fx << " fy " << c.fy << " cx " << c.cx << " cy " << c.cy
+                                      << "); the tracker keeps the calibration it started with");
       }
       return;
     }
@@ -406,8 +410,13 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
     : impl_(std::make_unique<Impl>(nh, pnh, params)) {
   Impl& m = *impl_;
   params.Validate();
-  m.config = mmvo::LoadPipelineConfig(mmvo::FindConfigFile(params.config));
+  const std::string config_file = mmvo::FindConfigFile(params.config);
+  m.config = mmvo::LoadPipelineConfig(config_file);
   mmvo::ApplyConfigOverrides(params.overrides, &m.config);
+  mmvo::CheckOutputPaths({{params.trajectory_out, "~trajectory_out"}},
+                         {{config_file, "the configuration file (~config)"},
+                          {params.camera, "the camera file (~camera)"},
+                          {params.camera.empty() ? "" : mmvo::FindCameraFile(params.camera), "the camera (~camera)"}});
   if (!params.trajectory_out.empty()) {
     m.trajectory = std::make_unique<mmvo::TumTrajectoryWriter>(
         params.trajectory_out, "mmvo_node config=" + m.config.name + " (T_origin_cam; '# origin N' starts an origin)");
@@ -419,7 +428,12 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
   if (params.publish_tf) m.tf = std::make_unique<tf2_ros::TransformBroadcaster>();
 
   if (!params.camera.empty()) {
-    const std::string file = std::ifstream(params.camera).good() ? params.camera : mmvo::FindCameraFile(params.camera);
+    // A path to a directory or a device (/dev/zero) is refused as what it is, before it is read.
+    const std::string kind = mmvo::NotARegularFile(params.camera);
+    if (!kind.empty()) throw mmvo::IoError(params.camera, 0, "~camera " + kind);
+    std::error_code ec;
+    const std::string file =
+        std::filesystem::exists(params.camera, ec) ? params.camera : mmvo::FindCameraFile(params.camera);
     if (file.empty()) throw mmvo::ConfigError("~camera '" + params.camera + "': neither a file nor a camera in config/cameras/");
     mmvo::CameraImuOptions rig;
     if (mmvo::LoadCameraImu(file, &rig)) {

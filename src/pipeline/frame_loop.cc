@@ -4,6 +4,7 @@
 
 #include "mmvo/core/logging.h"
 #include "mmvo/core/timing.h"
+#include "pipeline/depth_check.h"
 
 namespace mmvo {
 
@@ -35,6 +36,17 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
                      std::string* error) {
   auto log = Logger("replay");
   ReplayItem item;
+  DepthCheck depth;
+  // Whatever ends the loop, the summary says what the depth images held.
+  struct DepthInto {
+    const DepthCheck& check;
+    ReplaySummary* summary;
+    ~DepthInto() {
+      summary->depth_frames = check.frames();
+      summary->depth_valid_frames = check.valid_frames();
+      summary->depth_problem = check.Problem();
+    }
+  } depth_into{depth, summary};
   while (source.Next(&item)) {
     if (stop != nullptr && stop->load()) {
       summary->interrupted = true;  // at a frame boundary: this frame is neither tracked nor written
@@ -54,6 +66,7 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
       if (hooks.on_item) hooks.on_item(item, nullptr, *summary);
     } else {
       if (hooks.imu) hooks.imu(item.prepared.frame.timestamp_s, processor);
+      depth.Add(item.prepared.frame);
       const FrameResult r = processor.Process(std::move(item.prepared));
       const double latency_ms = source.NowMs() - item.arrival_ms;
       processor.ObserveLatency(latency_ms);

@@ -1,5 +1,7 @@
 #include "pipeline/frame_pipeline.h"
 
+#include "mmvo/core/error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -137,7 +139,13 @@ bool ReadPosition(SequenceReader& reader, int position, ReplayItem* item) {
 
 void PrepareItem(FrameProcessor& processor, ReplayItem* item) {
   const RgbdFrame frame = std::move(item->prepared.frame);
-  item->prepared = processor.Prepare(frame);
+  try {
+    item->prepared = processor.Prepare(frame);
+  } catch (const InvalidInput& e) {
+    // The processor names sizes and types; the file they came from is the reader's to say.
+    if (frame.color_path.empty() || std::string(e.what()).find(frame.color_path) != std::string::npos) throw;
+    throw InvalidInput(std::string(e.what()) + " (colour image " + frame.color_path + ")");
+  }
 }
 
 // The extraction thread of the real-time and live sources. It takes a frame from the mailbox only
@@ -302,9 +310,12 @@ class RealtimeSource : public FrameSource {
           start = Clock::now();
           start_ms = NowMs();
         }
-        const double due_ms = start_ms + (item.timestamp_s - t0_s) * 1000.0 / speed_;
+        // Clamped: a duration_cast of a double beyond the clock's range is undefined behaviour, and
+        // stamps far apart or a tiny speed give such waits (a year is as good as forever here).
+        const double wait_ms = std::clamp((item.timestamp_s - t0_s) * 1000.0 / speed_, 0.0, kMaxWaitMs);
+        const double due_ms = start_ms + wait_ms;
         const Clock::time_point due = start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double, std::milli>(due_ms - start_ms));
+                                                  std::chrono::duration<double, std::milli>(wait_ms));
         const double late_ms = NowMs() - due_ms;
         if (late_ms > kLateToleranceMs) {
           // The decoder fell behind (the replay machine, not the pipeline): the frame arrives now.
@@ -334,6 +345,7 @@ class RealtimeSource : public FrameSource {
   bool stop_on_corrupt_;
   double speed_;
   static constexpr double kLateToleranceMs = 1.0;  // scheduling slack, and the first frame's "due = now"
+  static constexpr double kMaxWaitMs = 365.0 * 24 * 3600 * 1000;  // a year: beyond, a wait is a clamp
   int read_ahead_;
   std::atomic<int> late_arrivals_{0};      // written by the clock thread only
   std::atomic<double> max_late_ms_{0.0};

@@ -1,6 +1,8 @@
 // What the IMU did over a run, as the tracker reports it (FrameProcessor::Imu()).
 #pragma once
 
+#include <string>
+
 #include "mmvo/core/pose.h"
 
 namespace mmvo {
@@ -27,6 +29,10 @@ struct ImuStatus {
   bool gravity_known = false;
   Vec3 gravity_in_origin = Vec3::Zero();  // unit vector, current origin (camera frame of its anchor)
   double init_time_s = -1.0;       // camera time at which gravity became known (-1: never)
+  // The cross-checks against vision (imu/imu_consistency.h) found the IMU inconsistent with the
+  // camera and the run went on without it; `dropped_reason` names the likely cause.
+  bool dropped = false;
+  std::string dropped_reason;
 };
 
 }  // namespace mmvo

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "mmvo/core/frame.h"
+#include "mmvo/imu/imu_consistency.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/imu/imu_status.h"
 #include "mmvo/imu/imu_stream.h"
@@ -74,6 +75,9 @@ class InertialEstimator {
   // The newest visual record at least `spacing` before record `b` with linked intervals (or -1).
   int VisualBefore(size_t b, double spacing) const;
   void UpdateGyroBias();
+  // The consistency checks on the newest visual record; a verdict drops the IMU (Drop).
+  void CheckAgainstVision();
+  void Drop(const std::string& why);
   void UpdateGravityAndVelocity(Record* current);
   void SolveGravity();
 
@@ -110,6 +114,12 @@ class InertialEstimator {
   bool used_ = false;
   int warned_ = 0;
   int next_chain_ = 1;
+  // Consecutive visual frames (a unit mistake shows within a few frames) and pairs at least
+  // kCheckSpan_s apart, none overlapping (slow motion: a wrong extrinsic shows over a longer rotation).
+  ImuConsistency consistency_, span_consistency_;
+  double last_span_end_ = -1e300;
+  bool dropped_ = false;          // after a verdict every call answers as without an IMU
+  std::string dropped_reason_;
 };
 
 }  // namespace mmvo

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mmvo/core/pose.h"
+#include "mmvo/core/text_output.h"
 
 namespace mmvo {
 
@@ -16,12 +17,29 @@ struct TrajectoryReadOptions {
 
 // Reads a TUM-format trajectory. Throws IoError naming the file and line for a missing file, a line
 // with the wrong number of fields, a non-numeric field, a zero quaternion or a timestamp that does
-// not increase.
+// not increase. A quaternion whose norm is off 1 by more than 1 % is normalised with a warning
+// naming the file and its first such line (rounding in the file's decimals stays below that).
 Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOptions& options = {});
 
-// Writes poses line by line, flushing each so that an interrupted run keeps what it has.
+// The `# origin N` line MMVO's trajectories carry before each coordinate origin's first pose: Next()
+// gives it (with its newline) when `origin_id` differs from the last one asked about, else "".
+class OriginMarker {
+ public:
+  std::string Next(int origin_id) {
+    if (origin_id == origin_id_) return "";
+    origin_id_ = origin_id;
+    return "# origin " + std::to_string(origin_id) + "\n";
+  }
+
+ private:
+  int origin_id_ = -1;
+};
+
+// Writes poses line by line, flushing each so that an interrupted run keeps what it has; a failed
+// write (a full disk) cuts the file back to its last complete line (LineFileOutput).
 class TumTrajectoryWriter {
  public:
+  // `header_comment`: one comment line (newlines in it are replaced by spaces).
   explicit TumTrajectoryWriter(const std::string& path, const std::string& header_comment = "");
   void Write(const StampedPose& pose);
   // Writes the pose of a frame of coordinate origin `origin_id` (>= 0), preceded by `# origin N`
@@ -29,12 +47,11 @@ class TumTrajectoryWriter {
   void Write(int origin_id, const StampedPose& pose);
   // Writes `# <text>` (one line; newlines in `text` are replaced by spaces).
   void WriteComment(const std::string& text);
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return out_.path(); }
 
  private:
-  std::string path_;
-  std::ofstream out_;
-  int origin_id_ = -1;  // of the last pose written with its origin
+  LineFileOutput out_;
+  OriginMarker marker_;  // of the poses written with their origin
 };
 
 // Writes a whole trajectory at once (same format).
