@@ -6,20 +6,12 @@
 #include <iostream>
 #include <string>
 
+#include <spdlog/spdlog.h>
+
 #include "cli.h"
-#include "stop_signal.h"
-#include "sequence_opener.h"
+#include "replay_tool.h"
 #include "mmvo/baseline/rgbd_odometry.h"
 #include "mmvo/config/yaml_options.h"
-#include "mmvo/core/error.h"
-#include "mmvo/core/logging.h"
-#include "mmvo/io/dataset.h"
-#include "mmvo/pipeline/camera_selection.h"
-#include "mmvo/pipeline/pipeline_config.h"
-#include "mmvo/pipeline/replay.h"
-#include "mmvo/pipeline/session.h"
-
-#include <spdlog/spdlog.h>
 
 namespace {
 
@@ -56,43 +48,28 @@ Args Parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mmvo_cli::IgnoreBrokenPipes();
+  mmvo_cli::IgnoreBrokenPipes();  // before the first log line: a closed log pipe must not kill the run
   const Args args = Parse(argc, argv);
-  try {
-    mmvo::SetLogLevel(args.log_level);
-    auto log = mmvo::Logger("peer");
-    mmvo::RgbdBaselineOptions baseline_options;
+  mmvo_cli::ReplayTool tool;
+  tool.name = "mmvo_peer";
+  // The pipeline configuration's `dataset:` section reads the sequence and the camera is resolved
+  // as for mmvo_replay (a rosbag's camera_info included); the tracker options are not used.
+  mmvo::RgbdBaselineOptions baseline_options;
+  tool.prepare = [&] {
     if (!args.options_file.empty()) {
       mmvo::ApplyYamlFile(args.options_file, mmvo::VisitOf(&baseline_options), "baseline");
     }
     if (!args.method.empty()) baseline_options.method = args.method;
     baseline_options.Validate();
-    log->info("baseline options:\n{}", mmvo::DumpYaml(mmvo::VisitOf(&baseline_options)));
-
-    // The pipeline configuration's `dataset:` section reads the sequence and the camera is resolved
-    // as for mmvo_replay (a rosbag's camera_info included); the tracker options are not used.
-    mmvo::TrackingSession session = mmvo::OpenTrackingSession(args.sequence, args.config, args.camera, args.overrides,
-                                                              mmvo_cli::SequenceOpenerFor(args.sequence, args.topics));
-    const mmvo::DatasetOptions& dataset = session.config.dataset;
-    const mmvo::PinholeCamera& camera = session.camera;
-    const auto& reader = session.reader;
-
-    mmvo::RgbdBaseline baseline(baseline_options, camera);
-    mmvo::ReplayOptions options =
-        args.ToReplayOptions(dataset.on_corrupt_frame == "stop", mmvo::BaselineConfigName(baseline_options));
-    options.tool = "mmvo_peer";
-    options.inputs = mmvo_cli::ReplayFlags::SessionInputs(session);
-    if (!args.options_file.empty()) options.inputs.push_back({args.options_file, "the --options file"});
-    const mmvo::ReplaySummary summary = mmvo::RunReplay(*reader, baseline, options);
-    std::cout << mmvo::ReplaySummaryText(summary);
-    std::cout << "OpenCV odometry failures: " << baseline.failures() << "\n";
-    args.PrintOutputs();
-    return mmvo_cli::NothingTracked("mmvo_peer", summary) ? 1 : 0;
-  } catch (const mmvo::Error& e) {
-    std::cerr << "mmvo_peer: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mmvo_peer: internal error: " << e.what() << "\n";
-    return 3;
-  }
+    mmvo::Logger("peer")->info("baseline options:\n{}", mmvo::DumpYaml(mmvo::VisitOf(&baseline_options)));
+  };
+  tool.make = [&](const mmvo::TrackingSession& session, mmvo::ReplayOptions* options) {
+    if (!args.options_file.empty()) options->inputs.push_back({args.options_file, "the --options file"});
+    options->config_name = mmvo::BaselineConfigName(baseline_options);
+    return std::make_unique<mmvo::RgbdBaseline>(baseline_options, session.camera);
+  };
+  tool.report = [](const mmvo::FrameProcessor& processor) {
+    std::cout << "OpenCV odometry failures: " << static_cast<const mmvo::RgbdBaseline&>(processor).failures() << "\n";
+  };
+  return mmvo_cli::RunReplayTool(args, tool);
 }

@@ -11,12 +11,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "cli.h"
-#include "sequence_opener.h"
-#include "stop_signal.h"
-#include "mmvo/core/error.h"
-#include "mmvo/core/logging.h"
-#include "mmvo/pipeline/replay.h"
-#include "mmvo/pipeline/session.h"
+#include "replay_tool.h"
 #include "mmvo/tracking/tracker.h"
 
 namespace {
@@ -72,36 +67,17 @@ Args Parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   mmvo_cli::IgnoreBrokenPipes();  // before the first log line: a closed log pipe must not kill the run
   const Args args = Parse(argc, argv);
-  try {
-    mmvo::SetLogLevel(args.log_level);
+  mmvo_cli::ReplayTool tool;
+  tool.name = "mmvo_replay";
+  tool.prepare = [&] {
     if (args.opencv_threads >= 0) cv::setNumThreads(args.opencv_threads);
-    mmvo::TrackingSession session = mmvo::OpenTrackingSession(args.sequence, args.config, args.camera, args.overrides,
-                                                              mmvo_cli::SequenceOpenerFor(args.sequence, args.topics));
-    const mmvo::PipelineConfig& config = session.config;
-    mmvo::Tracker tracker(config.tracker, session.camera);
+  };
+  tool.make = [&](const mmvo::TrackingSession& session, mmvo::ReplayOptions* options) {
     // The summary names the configuration as run: overrides are part of its name.
-    std::string config_name = config.name;
-    for (const std::string& o : args.overrides) config_name += " --set " + o;
-    mmvo::ReplayOptions options = args.ToReplayOptions(config.dataset.on_corrupt_frame == "stop", config_name);
-    options.keyframes_path = args.keyframes;
-    options.inputs = mmvo_cli::ReplayFlags::SessionInputs(session);
-    options.stop = &mmvo_cli::StopFlag();  // SIGINT / SIGTERM / SIGHUP: stop at a frame boundary, outputs complete
-    mmvo_cli::InstallStopSignalHandlers();
-    const mmvo::ReplaySummary summary = mmvo::RunReplay(*session.reader, tracker, options);
-    std::cout << mmvo::ReplaySummaryText(summary);
-    args.PrintOutputs();
-    if (!args.keyframes.empty()) std::cout << "keyframes: " << args.keyframes << "\n";
-    if (summary.interrupted) {
-      std::cerr << "mmvo_replay: interrupted by signal " << mmvo_cli::StopSignal() << " after " << summary.frames
-                << " frames; the outputs hold them\n";
-      return 128 + mmvo_cli::StopSignal();
-    }
-    return mmvo_cli::NothingTracked("mmvo_replay", summary) ? 1 : 0;
-  } catch (const mmvo::Error& e) {
-    std::cerr << "mmvo_replay: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mmvo_replay: internal error: " << e.what() << "\n";
-    return 3;
-  }
+    options->config_name = session.config.name;
+    for (const std::string& o : args.overrides) options->config_name += " --set " + o;
+    options->keyframes_path = args.keyframes;
+    return std::make_unique<mmvo::Tracker>(session.config.tracker, session.camera);
+  };
+  return mmvo_cli::RunReplayTool(args, tool);
 }
