@@ -16,16 +16,6 @@ namespace mmvo {
 
 namespace {
 
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-std::string KeyPath(const std::string& prefix, const char* key) {
-  return prefix.empty() ? std::string(key) : prefix + "." + key;
-}
-
 // Reads fields from a YAML map, records which keys were used and rejects the others.
 class YamlReader final : public OptionVisitor {
  public:
@@ -65,7 +55,7 @@ class YamlReader final : public OptionVisitor {
     if (!n) return;
     const std::string s = ScalarOf(n, key);
     if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) {
-      Fail(key, "unknown value '" + s + "'; valid values: " + Join(choices));
+      Fail(key, "unknown value '" + s + "'; valid values: " + JoinNames(choices));
     }
     *value = s;
   }
@@ -84,7 +74,7 @@ class YamlReader final : public OptionVisitor {
     const YAML::Node n = Take(key);
     if (!n || n.IsNull()) return;
     if (!n.IsMap()) Fail(key, "must be a map of options");
-    YamlReader sub(n, source_, KeyPath(prefix_, key));
+    YamlReader sub(n, source_, OptionKeyPath(prefix_, key));
     body(sub);
     sub.RejectUnknown();
   }
@@ -98,8 +88,8 @@ class YamlReader final : public OptionVisitor {
       }
       const std::string k = kv.first.Scalar();
       if (!used_.count(k)) {
-        throw ConfigError(source_ + ": unknown key '" + KeyPath(prefix_, k.c_str()) + "'" +
-                          (known_.empty() ? "" : " (known here: " + Join(known_) + ")"));
+        throw ConfigError(source_ + ": unknown key '" + OptionKeyPath(prefix_, k.c_str()) + "'" +
+                          (known_.empty() ? "" : " (known here: " + JoinNames(known_) + ")"));
       }
     }
   }
@@ -112,7 +102,7 @@ class YamlReader final : public OptionVisitor {
     return n;
   }
   [[noreturn]] void Fail(const char* key, const std::string& what) const {
-    throw ConfigError(source_ + ": " + KeyPath(prefix_, key) + ": " + what);
+    throw ConfigError(source_ + ": " + OptionKeyPath(prefix_, key) + ": " + what);
   }
   std::string ScalarOf(const YAML::Node& n, const char* key) const {
     if (!n.IsScalar()) Fail(key, "must be a single value");
@@ -183,10 +173,10 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, cons
     const int line = kv.first.Mark().line + 1;
     const auto [it, inserted] = first_line.emplace(key, line);
     if (!inserted) {
-      throw ConfigError(source + ":" + std::to_string(line) + ": duplicate key '" + KeyPath(prefix, key.c_str()) +
+      throw ConfigError(source + ":" + std::to_string(line) + ": duplicate key '" + OptionKeyPath(prefix, key.c_str()) +
                         "' (first at line " + std::to_string(it->second) + ")");
     }
-    RejectDuplicateKeys(kv.second, source, KeyPath(prefix, key.c_str()));
+    RejectDuplicateKeys(kv.second, source, OptionKeyPath(prefix, key.c_str()));
   }
 }
 

@@ -8,6 +8,16 @@
 
 namespace mmvo {
 
+std::string JoinNames(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+std::string OptionKeyPath(const std::string& prefix, const char* key) {
+  return prefix.empty() ? std::string(key) : prefix + "." + key;
+}
+
 std::string Range::Describe() const {
   std::ostringstream os;
   const bool has_min = std::isfinite(min);
@@ -26,16 +36,6 @@ std::string Range::Describe() const {
 
 namespace {
 
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-std::string KeyPath(const std::string& prefix, const char* key) {
-  return prefix.empty() ? std::string(key) : prefix + "." + key;
-}
-
 // Checks values already in memory against their declared ranges and choices.
 class RangeChecker final : public OptionVisitor {
  public:
@@ -49,18 +49,18 @@ class RangeChecker final : public OptionVisitor {
   void Field(const char* key, std::string* value, const char*,
              const std::vector<std::string>& choices) override {
     if (!choices.empty() && std::find(choices.begin(), choices.end(), *value) == choices.end()) {
-      Fail(key, "unknown value '" + *value + "'; valid values: " + Join(choices));
+      Fail(key, "unknown value '" + *value + "'; valid values: " + JoinNames(choices));
     }
   }
   void Field(const char*, std::vector<std::string>*, const char*) override {}
   void Section(const char* key, const std::function<void(OptionVisitor&)>& body) override {
-    RangeChecker sub(KeyPath(prefix_, key));
+    RangeChecker sub(OptionKeyPath(prefix_, key));
     body(sub);
   }
 
  private:
   [[noreturn]] void Fail(const char* key, const std::string& what) const {
-    throw ConfigError(KeyPath(prefix_, key) + ": " + what);
+    throw ConfigError(OptionKeyPath(prefix_, key) + ": " + what);
   }
   void Check(const char* key, double x, const Range& range) const {
     if (!range.Contains(x)) {

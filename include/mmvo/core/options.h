@@ -71,6 +71,11 @@ VisitFn VisitOf(Options* options) {
   return [options](OptionVisitor& v) { options->Visit(v); };
 }
 
+// "prefix.key" ("key" without a prefix): how errors name an option.
+std::string OptionKeyPath(const std::string& prefix, const char* key);
+// "a, b, c": the registered names or valid values an error lists.
+std::string JoinNames(const std::vector<std::string>& names);
+
 // Checks every visited field against its range and choices; throws ConfigError naming the key as
 // "<key_prefix>.<key>" (the prefix is the section's YAML path, e.g. "tracker.pnp").
 void CheckRanges(const VisitFn& visit, const std::string& key_prefix = "");
