@@ -5,7 +5,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -101,7 +100,8 @@ inline CLI::Validator IntegerIn(long lo, long hi) {
 // SEQUENCE_DIR [--config] [--set KEY=VALUE]... [--camera] [--topics] [--out] [--json] [--frames-report]
 // [--max-frames] [--pipelined | --realtime [--speed] [--read-ahead]] [--log-level] [--no-progress].
 struct ReplayFlags {
-  std::string sequence, config = mmvo::kDefaultConfigName, camera, out = "trajectory.txt", json, frames, log_level = "info";
+  std::string sequence, config = mmvo::kDefaultConfigName, camera, out = "trajectory.txt", json, frames,
+                        log_level = "info";
   std::string topics;                  // --topics KEY=TOPIC,... for a rosbag SEQUENCE
   std::vector<std::string> overrides;  // --set KEY=VALUE, applied after the configuration file
   int max_frames = 0;

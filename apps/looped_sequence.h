@@ -26,7 +26,8 @@ class LoopedSequence final : public mmvo::SequenceReader {
     // and end after the last), plus 1 s.
     double lo = t.front(), hi = t.back();
     for (const mmvo::ImuSample& m : current_->Imu()) lo = std::min(lo, m.timestamp_s), hi = std::max(hi, m.timestamp_s);
-    for (const mmvo::StampedPose& p : current_->GroundTruth()) lo = std::min(lo, p.timestamp_s), hi = std::max(hi, p.timestamp_s);
+    for (const mmvo::StampedPose& p : current_->GroundTruth())
+      lo = std::min(lo, p.timestamp_s), hi = std::max(hi, p.timestamp_s);
     period_s_ = hi - lo + 1.0;
     for (int k = 0; k < loops_; ++k) {
       for (double s : t) stamps_.push_back(s + k * period_s_);

@@ -10,17 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
+#include "looped_sequence.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/file_paths.h"
-#include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/core/text_output.h"
 #include "mmvo/pipeline/benchmark.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/pipeline/session.h"
 #include "mmvo/synth/synthetic_sequence.h"
 #include "mmvo/tracking/tracker.h"
-#include "cli.h"
-#include "looped_sequence.h"
 #include "sequence_opener.h"
 #include "stop_signal.h"
 
@@ -95,8 +95,8 @@ int main(int argc, char** argv) {
       cam = mmvo::SyntheticCamera(synth.depth_scale);
       reader = mmvo::MakeSyntheticSequence(synth);
     } else {
-      mmvo::TrackingSession session = mmvo::OpenTrackingSession(sequence, config, camera, overrides,
-                                                                mmvo_cli::SequenceOpenerFor(sequence, topics));
+      mmvo::TrackingSession session =
+          mmvo::OpenTrackingSession(sequence, config, camera, overrides, mmvo_cli::SequenceOpenerFor(sequence, topics));
       pipeline = session.config;
       cam = session.camera;
       std::vector<mmvo::RolePath> inputs = mmvo_cli::ReplayFlags::SessionInputs(session);
@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
             [=]() -> std::unique_ptr<mmvo::SequenceReader> {
               if (*first) return std::move(*first);  // pass 0: the reader already open
               return mmvo::OpenTrackingSession(sequence, config, camera, overrides,
-                                               mmvo_cli::SequenceOpenerFor(sequence, topics)).reader;
+                                               mmvo_cli::SequenceOpenerFor(sequence, topics))
+                  .reader;
             },
             loops);
       }

@@ -1,17 +1,17 @@
 // mmvo_peer: the peer baseline (OpenCV contrib's cv::rgbd odometry, frame to frame) over a recorded
 // sequence, with mmvo_replay's reader, camera resolution and outputs, so that scripts/benchmark.sh
 // can treat it as one more configuration. The logic lives in libmmvo (baseline/, pipeline/).
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
 
-#include <spdlog/spdlog.h>
-
 #include "cli.h"
-#include "replay_tool.h"
 #include "mmvo/baseline/rgbd_odometry.h"
 #include "mmvo/config/yaml_options.h"
+#include "replay_tool.h"
 
 namespace {
 

@@ -1,18 +1,17 @@
 // mmvo_replay: runs the tracker over a recorded sequence (TUM RGB-D or IndoorMCD folder, rosbag) and writes
 // the trajectory, a per-frame report and a JSON summary. The logic lives in libmmvo (pipeline/).
 #include <atomic>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <opencv2/core/utility.hpp>
 #include <string>
 
-#include <opencv2/core/utility.hpp>
-
 #include "cli.h"
-#include "replay_tool.h"
 #include "mmvo/tracking/tracker.h"
+#include "replay_tool.h"
 
 namespace {
 

@@ -10,10 +10,9 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <opencv2/core/utility.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core/utility.hpp>
 
 #include "cli.h"
 #include "mmvo/config/yaml_options.h"
@@ -108,8 +107,9 @@ mmvo::SequenceLayout LayoutFor(const std::string& name) {
 #ifdef MMVO_HAVE_ROS
     return mmvo_ros::RosbagLayout(mmvo_ros::BagWriteOptions());
 #else
-    throw UsageError{"--layout rosbag: this build has no ROS adapter (install Debian's ROS 1 packages, "
-                     "scripts/common.sh MMVO_ROS_PACKAGES, and rebuild with MMVO_WITH_ROS=AUTO or ON)"};
+    throw UsageError{
+        "--layout rosbag: this build has no ROS adapter (install Debian's ROS 1 packages, "
+        "scripts/common.sh MMVO_ROS_PACKAGES, and rebuild with MMVO_WITH_ROS=AUTO or ON)"};
 #endif
   }
   try {
@@ -196,8 +196,7 @@ int main(int argc, char** argv) {
     progress_line.Finish();
     if (!args.quiet) {
       std::fprintf(stderr, "mmvo_synth: wrote %d frames (%s, %s) to %s in %.1f s\n", options.frames,
-                   args.layout.c_str(), options.trajectory.type.c_str(), args.out.c_str(),
-                   watch.ElapsedMs() / 1000.0);
+                   args.layout.c_str(), options.trajectory.type.c_str(), args.out.c_str(), watch.ElapsedMs() / 1000.0);
     }
   } catch (const mmvo::Error& e) {
     std::cerr << "\nmmvo_synth: " << e.what() << "\n";

@@ -9,13 +9,13 @@
 #include <string>
 
 #include "cli.h"
-#include "sequence_opener.h"
-#include "stop_signal.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
 #include "mmvo/pipeline/replay.h"
 #include "mmvo/pipeline/session.h"
 #include "mmvo/tracking/frame_processor.h"
+#include "sequence_opener.h"
+#include "stop_signal.h"
 
 namespace mmvo_cli {
 

@@ -10,6 +10,7 @@ MMVO_PACKAGES=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libflann-dev
   libyaml-cpp-dev libspdlog-dev libgtest-dev libgmock-dev libceres-dev
   nlohmann-json3-dev libcli11-dev
+  clang-format  # Debian 12's is clang-format 14: ctest tools/check_format (scripts/check_format.sh)
 )
 
 # The ROS 1 adapter (ros/: rosbag sequences, mmvo_node and its tests): Debian 12's ROS 1 (ros_comm

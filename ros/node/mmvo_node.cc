@@ -1,10 +1,10 @@
 // mmvo_node: the MMVO front-end as a ROS 1 node (see ros/include/mmvo_ros/front_end_node.h for its
 // topics and parameters). rosrun-free: `mmvo_node [__name:=NAME] [_param:=value ...]`.
-#include <opencv2/core/utility.hpp>
 #include <ros/ros.h>
 
 #include <exception>
 #include <memory>
+#include <opencv2/core/utility.hpp>
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"

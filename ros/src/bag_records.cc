@@ -96,8 +96,8 @@ class BagWalker {
     }
     for (const auto& [at, chunk_pos] : chunk_infos_) {
       if (chunks_.count(chunk_pos) == 0) {
-        throw Damaged(at, "(chunk information) points to byte " + std::to_string(chunk_pos) +
-                              ", where no chunk record starts");
+        throw Damaged(
+            at, "(chunk information) points to byte " + std::to_string(chunk_pos) + ", where no chunk record starts");
       }
     }
   }
@@ -118,7 +118,8 @@ class BagWalker {
     in_.clear();
     in_.seekg(static_cast<std::streamoff>(pos));
     in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
-    if (!in_) throw mmvo::IoError(path_ + ": cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(pos));
+    if (!in_)
+      throw mmvo::IoError(path_ + ": cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(pos));
   }
 
   // The top-level record at `at`; returns the position after it.
@@ -137,7 +138,8 @@ class BagWalker {
     if (header_len > 0) Read(pos, header_.data(), header_.size());
     pos += header_len;
     Fields f;
-    if (!ParseFields(header_.data(), header_.size(), &f)) throw Damaged(at, "has a header field cut off or longer than its header");
+    if (!ParseFields(header_.data(), header_.size(), &f))
+      throw Damaged(at, "has a header field cut off or longer than its header");
     if (size_ - pos < 4) throw Damaged(at, "has no data length");
     Read(pos, len, 4);
     const uint64_t data_len = Le32(len);
@@ -157,7 +159,8 @@ class BagWalker {
     }
     if (f.op == kOpChunk) {
       if (f.has_size && f.size > kMaxChunkBytes) {
-        throw Damaged(at, "is a chunk of " + std::to_string(f.size) + " bytes uncompressed; MMVO reads chunks of up to " +
+        throw Damaged(at, "is a chunk of " + std::to_string(f.size) +
+                              " bytes uncompressed; MMVO reads chunks of up to " +
                               std::to_string(kMaxChunkBytes >> 20) + " MiB");
       }
       Chunk c;
@@ -180,7 +183,8 @@ class BagWalker {
     if (f.op == kOpConnection) {
       // A connection's data is itself a field list (topic, type, md5sum, message definition), parsed
       // by ros::Header::parse, which trusts every field's length.
-      if (data_len > kMaxHeaderBytes) throw Damaged(at, "(a connection) has " + std::to_string(data_len) + " bytes of data");
+      if (data_len > kMaxHeaderBytes)
+        throw Damaged(at, "(a connection) has " + std::to_string(data_len) + " bytes of data");
       std::vector<unsigned char> fields(static_cast<size_t>(data_len));
       if (data_len > 0) Read(pos, fields.data(), fields.size());
       Fields unused;
@@ -224,16 +228,20 @@ class BagWalker {
       if (end - offset < 4) throw bad("the record at chunk byte " + std::to_string(offset) + " is cut off");
       Read(last_chunk_.data_pos + offset, len, 4);
       const uint64_t header_len = Le32(len);
-      if (header_len > end - offset - 4) throw bad("the record at chunk byte " + std::to_string(offset) + " has a header past the chunk");
+      if (header_len > end - offset - 4)
+        throw bad("the record at chunk byte " + std::to_string(offset) + " has a header past the chunk");
       header_.resize(static_cast<size_t>(header_len));
       if (header_len > 0) Read(last_chunk_.data_pos + offset + 4, header_.data(), header_.size());
       Fields f;
-      if (!ParseFields(header_.data(), header_.size(), &f)) throw bad("the record at chunk byte " + std::to_string(offset) + " has a damaged header");
+      if (!ParseFields(header_.data(), header_.size(), &f))
+        throw bad("the record at chunk byte " + std::to_string(offset) + " has a damaged header");
       const uint64_t after_header = offset + 4 + header_len;
-      if (end - after_header < 4) throw bad("the record at chunk byte " + std::to_string(offset) + " has no data length");
+      if (end - after_header < 4)
+        throw bad("the record at chunk byte " + std::to_string(offset) + " has no data length");
       Read(last_chunk_.data_pos + after_header, len, 4);
       const uint64_t data_len = Le32(len);
-      if (data_len > end - after_header - 4) throw bad("the record at chunk byte " + std::to_string(offset) + " has data past the chunk");
+      if (data_len > end - after_header - 4)
+        throw bad("the record at chunk byte " + std::to_string(offset) + " has data past the chunk");
       if (f.op == kOpMessageData) return;
       if (f.op != kOpConnection && f.op != kOpMessageDefinition) {
         throw bad("points to a record of op " + std::to_string(f.op) + ", not a message");

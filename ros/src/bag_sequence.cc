@@ -1,8 +1,16 @@
 #include "mmvo_ros/bag_sequence.h"
 
+#include <geometry_msgs/PoseStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
 #include <spdlog/spdlog.h>
+#include <std_msgs/Header.h>
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -12,21 +20,12 @@
 #include <stdexcept>
 #include <utility>
 
-#include <boost/make_shared.hpp>
-#include <geometry_msgs/PoseStamped.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/CameraInfo.h>
-#include <sensor_msgs/Image.h>
-#include <sensor_msgs/Imu.h>
-#include <std_msgs/Header.h>
-
+#include "bag_records.h"
+#include "message_bounds.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/file_paths.h"
 #include "mmvo/core/logging.h"
 #include "mmvo_ros/message_conversion.h"
-#include "bag_records.h"
-#include "message_bounds.h"
 
 namespace mmvo_ros {
 namespace detail {
@@ -97,8 +96,10 @@ boost::shared_ptr<Msg> ReadChecked(const rosbag::MessageInstance& m) {
   std::vector<uint8_t> raw(m.size());
   ros::serialization::OStream out(raw.data(), static_cast<uint32_t>(raw.size()));
   m.write(out);
-  const std::string bad = detail::CheckArrayLengths(ros::message_traits::DataType<Msg>::value(), raw.data(), raw.size());
-  if (!bad.empty()) throw std::runtime_error("a length does not fit the message's " + std::to_string(raw.size()) + " bytes: " + bad);
+  const std::string bad =
+      detail::CheckArrayLengths(ros::message_traits::DataType<Msg>::value(), raw.data(), raw.size());
+  if (!bad.empty())
+    throw std::runtime_error("a length does not fit the message's " + std::to_string(raw.size()) + " bytes: " + bad);
   auto msg = boost::make_shared<Msg>();
   ros::serialization::IStream in(raw.data(), static_cast<uint32_t>(raw.size()));
   ros::serialization::deserialize(in, *msg);
@@ -211,8 +212,8 @@ class BagSequenceReader : public mmvo::SequenceReader {
 
   std::string ReadColor(const Pair& p, cv::Mat* bgr) {
     std::string error;
-    const auto msg = Instantiate<sensor_msgs::Image>(color_msgs_[static_cast<size_t>(p.color)], topics_.color,
-                                                     p.color_s, &error);
+    const auto msg =
+        Instantiate<sensor_msgs::Image>(color_msgs_[static_cast<size_t>(p.color)], topics_.color, p.color_s, &error);
     if (!msg) return error;
     error = ColorFromMessage(*msg, bgr);
     return error.empty() ? "" : Where(topics_.color, p.color_s) + error;
@@ -220,8 +221,8 @@ class BagSequenceReader : public mmvo::SequenceReader {
 
   std::string ReadDepth(const Pair& p, cv::Mat* raw, double* scale) {
     std::string error;
-    const auto msg = Instantiate<sensor_msgs::Image>(depth_msgs_[static_cast<size_t>(p.depth)], topics_.depth,
-                                                     p.depth_s, &error);
+    const auto msg =
+        Instantiate<sensor_msgs::Image>(depth_msgs_[static_cast<size_t>(p.depth)], topics_.depth, p.depth_s, &error);
     if (!msg) return error;
     int invalid = 0;
     error = DepthFromMessage(*msg, raw, scale, &invalid);
@@ -229,9 +230,10 @@ class BagSequenceReader : public mmvo::SequenceReader {
     if (invalid > 0) {
       if (!warned_invalid_depth_) {
         warned_invalid_depth_ = true;
-        log_->warn("{}{} depth pixel(s) negative, infinite or beyond {:.1f} m read as 'no measurement' (reported for "
-                   "the first such frame only)",
-                   Where(topics_.depth, p.depth_s), invalid, 65535.0 / kFloatDepthUnitsPerMetre);
+        log_->warn(
+            "{}{} depth pixel(s) negative, infinite or beyond {:.1f} m read as 'no measurement' (reported for "
+            "the first such frame only)",
+            Where(topics_.depth, p.depth_s), invalid, 65535.0 / kFloatDepthUnitsPerMetre);
       }
     }
     return "";
@@ -305,9 +307,10 @@ class BagSequenceReader : public mmvo::SequenceReader {
                  topic);
     }
     if (backwards > 0) {
-      log_->warn("{}: {} message(s) on {} have a header stamp before an earlier message's (the first at {:.6f}): "
-                 "skipped, as the node skips a stamp going backwards",
-                 path_, backwards, topic, first_backwards);
+      log_->warn(
+          "{}: {} message(s) on {} have a header stamp before an earlier message's (the first at {:.6f}): "
+          "skipped, as the node skips a stamp going backwards",
+          path_, backwards, topic, first_backwards);
     }
     return stamps;
   }
@@ -339,8 +342,8 @@ class BagSequenceReader : public mmvo::SequenceReader {
       Check(topics, "gyro", topics_.gyro, "sensor_msgs/Imu", true);
       Check(topics, "accelerometer", topics_.accel, "sensor_msgs/Imu", true);
     }
-    const bool gt = Check(topics, "ground truth", topics_.ground_truth, "geometry_msgs/PoseStamped",
-                          topics_.ground_truth_required);
+    const bool gt =
+        Check(topics, "ground truth", topics_.ground_truth, "geometry_msgs/PoseStamped", topics_.ground_truth_required);
 
     const std::vector<Stamped> color = ListStamps(topics_.color, &color_msgs_);
     const std::vector<Stamped> depth = ListStamps(topics_.depth, &depth_msgs_);
@@ -406,13 +409,15 @@ class BagSequenceReader : public mmvo::SequenceReader {
         p.T_world_cam = mmvo::MakeIsometry(mmvo::Quat(q.w, q.x, q.y, q.z), mmvo::Vec3(t.x, t.y, t.z));
         ground_truth_.push_back(p);
       });
-      std::stable_sort(ground_truth_.begin(), ground_truth_.end(),
-                       [](const mmvo::StampedPose& a, const mmvo::StampedPose& b) { return a.timestamp_s < b.timestamp_s; });
+      std::stable_sort(
+          ground_truth_.begin(), ground_truth_.end(),
+          [](const mmvo::StampedPose& a, const mmvo::StampedPose& b) { return a.timestamp_s < b.timestamp_s; });
     }
-    log_->info("{}: rosbag, {} frames ({} colour and {} depth messages{}), {} IMU samples, {} ground-truth poses{}",
-               name_, frames_.size(), color.size(), depth.size(),
-               unpaired > 0 ? ", " + std::to_string(unpaired) + " colour without depth " + (keep ? "kept" : "dropped") : "",
-               imu_.size(), ground_truth_.size(), has_camera_ ? ", camera from " + topics_.info : "");
+    log_->info(
+        "{}: rosbag, {} frames ({} colour and {} depth messages{}), {} IMU samples, {} ground-truth poses{}", name_,
+        frames_.size(), color.size(), depth.size(),
+        unpaired > 0 ? ", " + std::to_string(unpaired) + " colour without depth " + (keep ? "kept" : "dropped") : "",
+        imu_.size(), ground_truth_.size(), has_camera_ ? ", camera from " + topics_.info : "");
   }
 
   std::string path_;
@@ -440,7 +445,8 @@ BagTopics ParseBagTopics(const std::string& spec, const BagTopics& defaults) {
     if (item.empty()) continue;
     const size_t eq = item.find('=');
     if (eq == std::string::npos) {
-      throw mmvo::ConfigError("--topics: '" + item + "' is not KEY=TOPIC (keys: color, depth, info, imu, gyro, accel, gt)");
+      throw mmvo::ConfigError("--topics: '" + item +
+                              "' is not KEY=TOPIC (keys: color, depth, info, imu, gyro, accel, gt)");
     }
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     if (!value.empty() && value[0] != '/') {
@@ -474,9 +480,7 @@ BagTopics ParseBagTopics(const std::string& spec, const BagTopics& defaults) {
   return t;
 }
 
-bool IsBagPath(const std::string& path) {
-  return path.size() > 4 && path.compare(path.size() - 4, 4, ".bag") == 0;
-}
+bool IsBagPath(const std::string& path) { return path.size() > 4 && path.compare(path.size() - 4, 4, ".bag") == 0; }
 
 std::unique_ptr<mmvo::SequenceReader> OpenBagSequence(const std::string& path, const BagTopics& topics,
                                                       const mmvo::DatasetOptions& dataset) {

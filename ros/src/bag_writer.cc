@@ -1,9 +1,9 @@
 #include "mmvo_ros/bag_writer.h"
 
-#include <filesystem>
-
 #include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
+
+#include <filesystem>
 
 #include "mmvo/core/error.h"
 #include "mmvo_ros/message_conversion.h"

@@ -1,5 +1,14 @@
 #include "mmvo_ros/front_end_node.h"
 
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/synchronizer.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <tf2_ros/transform_broadcaster.h>
+
 #include <atomic>
 #include <cmath>
 #include <deque>
@@ -10,15 +19,6 @@
 #include <optional>
 #include <sstream>
 #include <thread>
-
-#include <diagnostic_msgs/DiagnosticArray.h>
-#include <message_filters/subscriber.h>
-#include <message_filters/sync_policies/approximate_time.h>
-#include <message_filters/synchronizer.h>
-#include <nav_msgs/Odometry.h>
-#include <ros/ros.h>
-#include <std_msgs/String.h>
-#include <tf2_ros/transform_broadcaster.h>
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/file_paths.h"
@@ -92,7 +92,8 @@ FrontEndParams FrontEndParams::FromRos(const ros::NodeHandle& pnh) {
 }
 
 void FrontEndParams::Validate() const {
-  if (color_topic.empty() || depth_topic.empty()) throw mmvo::ConfigError("~color_topic and ~depth_topic cannot be empty");
+  if (color_topic.empty() || depth_topic.empty())
+    throw mmvo::ConfigError("~color_topic and ~depth_topic cannot be empty");
   if (camera.empty() && info_topic.empty()) throw mmvo::ConfigError("~info_topic is empty and no ~camera is given");
   if (origin_frame.empty()) throw mmvo::ConfigError("~origin_frame cannot be empty");
   // Bounded above too: ros::Duration throws outside 32-bit seconds, and no pairing or report needs more.
@@ -107,7 +108,8 @@ void FrontEndParams::Validate() const {
                             std::to_string(diagnostics_period_s));
   }
   if (opencv_threads < -1 || opencv_threads > 1024) {
-    throw mmvo::ConfigError("~opencv_threads: must be -1 (OpenCV's default) or 0..1024, got " + std::to_string(opencv_threads));
+    throw mmvo::ConfigError("~opencv_threads: must be -1 (OpenCV's default) or 0..1024, got " +
+                            std::to_string(opencv_threads));
   }
   mmvo::LiveOptions live;
   live.policy = policy;
@@ -115,7 +117,8 @@ void FrontEndParams::Validate() const {
   try {
     live.Validate();
   } catch (const mmvo::ConfigError& e) {
-    throw mmvo::ConfigError(std::string("~") + (std::string(e.what()).find("policy") != std::string::npos ? "policy" : "imu_wait_ms") +
+    throw mmvo::ConfigError(std::string("~") +
+                            (std::string(e.what()).find("policy") != std::string::npos ? "policy" : "imu_wait_ms") +
                             ": " + e.what());
   }
 }
@@ -146,7 +149,7 @@ struct FrontEndNode::Impl {
 
   std::mutex stats_mu;
   long long frames = 0, dropped = 0, skipped = 0, lost = 0;
-  mmvo::StageTimings period;  // since the last diagnostics message
+  mmvo::StageTimings period;               // since the last diagnostics message
   std::map<std::string, int> period_runs;  // frames each detector ran on (the time budget's choice)
   double period_scale_sum = 0.0, last_budget_ms = 0.0;
   std::string state = "waiting";
@@ -260,8 +263,8 @@ struct FrontEndNode::Impl {
       odom_pub.publish(OdometryMessage(*r, stamp, params.origin_frame, frame_id));
       if (tf) tf->sendTransform(TransformMessage(r->T_origin_cam, stamp, params.origin_frame, frame_id));
       if (r->new_keyframe_index == r->frame_index) {
-        keyframe_pub.publish(PoseMessage(r->T_origin_cam, stamp, params.origin_frame,
-                                         static_cast<uint32_t>(r->frame_index)));
+        keyframe_pub.publish(
+            PoseMessage(r->T_origin_cam, stamp, params.origin_frame, static_cast<uint32_t>(r->frame_index)));
       } else if (r->new_keyframe_index >= 0) {
         // An earlier candidate became the keyframe (two-stage selector): its pose as the tracker
         // keeps it (this callback runs on the tracking thread, between frames).
@@ -329,8 +332,8 @@ struct FrontEndNode::Impl {
     frame.depth_timestamp_s = StampSeconds(depth->header.stamp);
     std::string error = ColorFromMessage(*color, &frame.color);
     if (!error.empty()) {
-      ROS_WARN_STREAM_THROTTLE(5.0, "mmvo_node: " << params.color_topic << " at " << Fixed(t, 6) << ": " << error
-                                                  << " (frame skipped)");
+      ROS_WARN_STREAM_THROTTLE(
+          5.0, "mmvo_node: " << params.color_topic << " at " << Fixed(t, 6) << ": " << error << " (frame skipped)");
       return Skip("colour");
     }
     int invalid = 0;
@@ -343,12 +346,14 @@ struct FrontEndNode::Impl {
     if (frame.depth_raw.size() != frame.color.size()) {
       ROS_WARN_STREAM_THROTTLE(5.0, "mmvo_node: colour " << color->width << "x" << color->height << " and depth "
                                                          << depth->width << "x" << depth->height << " differ at "
-                                                         << Fixed(t, 6) << " (frame skipped; is depth aligned to colour?)");
+                                                         << Fixed(t, 6)
+                                                         << " (frame skipped; is depth aligned to colour?)");
       return Skip("size");
     }
     if (invalid > 0) {
       ROS_WARN_STREAM_THROTTLE(5.0, "mmvo_node: " << params.depth_topic << " at " << Fixed(frame.depth_timestamp_s, 6)
-                                                  << ": " << invalid << " depth pixel(s) infinite, negative or too far, "
+                                                  << ": " << invalid
+                                                  << " depth pixel(s) infinite, negative or too far, "
                                                   << "read as no measurement");
     }
     if (cv::countNonZero(frame.depth_raw) == 0) {
@@ -434,7 +439,8 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
     std::error_code ec;
     const std::string file =
         std::filesystem::exists(params.camera, ec) ? params.camera : mmvo::FindCameraFile(params.camera);
-    if (file.empty()) throw mmvo::ConfigError("~camera '" + params.camera + "': neither a file nor a camera in config/cameras/");
+    if (file.empty())
+      throw mmvo::ConfigError("~camera '" + params.camera + "': neither a file nor a camera in config/cameras/");
     mmvo::CameraImuOptions rig;
     if (mmvo::LoadCameraImu(file, &rig)) {
       m.config.tracker.imu.T_cam_imu = rig.T_cam_imu;
@@ -446,8 +452,10 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
   }
   m.config.Validate();
 
-  m.color_sub = std::make_unique<message_filters::Subscriber<sensor_msgs::Image>>(nh, params.color_topic, params.queue_size);
-  m.depth_sub = std::make_unique<message_filters::Subscriber<sensor_msgs::Image>>(nh, params.depth_topic, params.queue_size);
+  m.color_sub =
+      std::make_unique<message_filters::Subscriber<sensor_msgs::Image>>(nh, params.color_topic, params.queue_size);
+  m.depth_sub =
+      std::make_unique<message_filters::Subscriber<sensor_msgs::Image>>(nh, params.depth_topic, params.queue_size);
   SyncPolicy policy(static_cast<uint32_t>(params.queue_size));
   policy.setMaxIntervalDuration(ros::Duration(params.sync_slop_s));
   // The policy as a const reference: otherwise the three-filter constructor template matches it.
@@ -458,11 +466,11 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
   if (!params.imu_topic.empty()) m.imu_sub = nh.subscribe(params.imu_topic, 2000, &Impl::OnImu, &m);
   m.diag_timer = nh.createTimer(ros::Duration(params.diagnostics_period_s),
                                 [&m](const ros::TimerEvent&) { m.PublishDiagnostics(); });
-  ROS_INFO_STREAM("mmvo_node: colour " << params.color_topic << ", depth " << params.depth_topic << ", "
-                                       << (params.camera.empty() ? "camera_info " + params.info_topic
-                                                                 : "camera " + params.camera)
-                                       << (params.imu_topic.empty() ? "" : ", IMU " + params.imu_topic) << ", policy "
-                                       << params.policy);
+  ROS_INFO_STREAM(
+      "mmvo_node: colour " << params.color_topic << ", depth " << params.depth_topic << ", "
+                           << (params.camera.empty() ? "camera_info " + params.info_topic : "camera " + params.camera)
+                           << (params.imu_topic.empty() ? "" : ", IMU " + params.imu_topic) << ", policy "
+                           << params.policy);
 }
 
 FrontEndNode::~FrontEndNode() {

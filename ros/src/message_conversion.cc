@@ -1,11 +1,10 @@
 #include "mmvo_ros/message_conversion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <cstring>
-
 #include <opencv2/imgproc.hpp>
 
 #include "mmvo/io/dataset.h"
@@ -14,9 +13,7 @@ namespace mmvo_ros {
 
 namespace {
 
-std::string Dims(const sensor_msgs::Image& m) {
-  return std::to_string(m.width) + "x" + std::to_string(m.height);
-}
+std::string Dims(const sensor_msgs::Image& m) { return std::to_string(m.width) + "x" + std::to_string(m.height); }
 
 // Checks step and data size for `bytes_per_pixel`; "" when the buffer holds the whole image.
 std::string CheckLayout(const sensor_msgs::Image& m, size_t bytes_per_pixel) {
@@ -35,8 +32,8 @@ std::string CheckLayout(const sensor_msgs::Image& m, size_t bytes_per_pixel) {
 }
 
 cv::Mat Wrap(const sensor_msgs::Image& m, int type) {
-  return cv::Mat(static_cast<int>(m.height), static_cast<int>(m.width), type,
-                 const_cast<uint8_t*>(m.data.data()), m.step);
+  return cv::Mat(static_cast<int>(m.height), static_cast<int>(m.width), type, const_cast<uint8_t*>(m.data.data()),
+                 m.step);
 }
 
 }  // namespace
@@ -77,13 +74,13 @@ std::string ColorFromMessage(const sensor_msgs::Image& m, cv::Mat* bgr) {
   return "colour image: unsupported encoding '" + m.encoding + "' (bgr8, rgb8, mono8, bgra8, rgba8)";
 }
 
-std::string DepthFromMessage(const sensor_msgs::Image& m, cv::Mat* raw, double* units_per_metre,
-                             int* invalid) {
+std::string DepthFromMessage(const sensor_msgs::Image& m, cv::Mat* raw, double* units_per_metre, int* invalid) {
   if (invalid) *invalid = 0;
   if (m.encoding == "16UC1" || m.encoding == "mono16") {
     const std::string layout = CheckLayout(m, 2);
     if (!layout.empty()) return "depth image: " + layout;
-    if ((m.step % 2) != 0) return "depth image: step " + std::to_string(m.step) + " is not a whole number of 16-bit pixels";
+    if ((m.step % 2) != 0)
+      return "depth image: step " + std::to_string(m.step) + " is not a whole number of 16-bit pixels";
     Wrap(m, CV_16UC1).copyTo(*raw);
     if (m.is_bigendian) {
       for (int v = 0; v < raw->rows; ++v) {
@@ -97,7 +94,8 @@ std::string DepthFromMessage(const sensor_msgs::Image& m, cv::Mat* raw, double* 
   if (m.encoding == "32FC1") {
     const std::string layout = CheckLayout(m, 4);
     if (!layout.empty()) return "depth image: " + layout;
-    if ((m.step % 4) != 0) return "depth image: step " + std::to_string(m.step) + " is not a whole number of float pixels";
+    if ((m.step % 4) != 0)
+      return "depth image: step " + std::to_string(m.step) + " is not a whole number of float pixels";
     raw->create(static_cast<int>(m.height), static_cast<int>(m.width), CV_16UC1);
     const double max_m = 65535.0 / kFloatDepthUnitsPerMetre;
     int bad = 0;

@@ -23,13 +23,20 @@ inline const char* Expected(const std::string*) { return "a string"; }
 inline std::string Describe(const XmlRpc::XmlRpcValue& v) {
   XmlRpc::XmlRpcValue copy = v;
   switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeString: return "the string '" + static_cast<std::string>(copy) + "'";
-    case XmlRpc::XmlRpcValue::TypeInt: return "the integer " + std::to_string(static_cast<int>(copy));
-    case XmlRpc::XmlRpcValue::TypeDouble: return "the number " + std::to_string(static_cast<double>(copy));
-    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(copy) ? "true" : "false";
-    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
-    case XmlRpc::XmlRpcValue::TypeStruct: return "a map";
-    default: return "a value of another type";
+    case XmlRpc::XmlRpcValue::TypeString:
+      return "the string '" + static_cast<std::string>(copy) + "'";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return "the integer " + std::to_string(static_cast<int>(copy));
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return "the number " + std::to_string(static_cast<double>(copy));
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return static_cast<bool>(copy) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeArray:
+      return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      return "a map";
+    default:
+      return "a value of another type";
   }
 }
 

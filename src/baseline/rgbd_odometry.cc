@@ -9,9 +9,9 @@
 #include <opencv2/rgbd.hpp>
 #include <vector>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/timing.h"
 #include "mmvo/tracking/motion_model.h"
 
@@ -26,11 +26,9 @@ void RgbdBaselineOptions::Visit(OptionVisitor& v) {
   v.Field("pyramid_levels", &pyramid_levels, "pyramid levels", Range::Closed(1, 8));
   v.Field("iterations", &iterations, "iterations per level but the coarsest", Range::AtLeast(1));
   v.Field("iterations_coarsest", &iterations_coarsest, "iterations on the coarsest level", Range::AtLeast(1));
-  v.Field("min_gradient_magnitude", &min_gradient_magnitude, "weakest usable intensity gradient",
-          Range::NonNegative());
+  v.Field("min_gradient_magnitude", &min_gradient_magnitude, "weakest usable intensity gradient", Range::NonNegative());
   v.Field("max_translation_m", &max_translation_m, "largest accepted translation per frame [m]", Range::Positive());
-  v.Field("max_rotation_deg", &max_rotation_deg, "largest accepted rotation per frame [deg]",
-          {0.0, 180.0, true});
+  v.Field("max_rotation_deg", &max_rotation_deg, "largest accepted rotation per frame [deg]", {0.0, 180.0, true});
   v.Field("undistort", &undistort, "remap colour and depth to the ideal pinhole before the odometry");
 }
 
@@ -88,7 +86,7 @@ struct RgbdBaseline::State {
   cv::Ptr<cv::rgbd::OdometryFrame> reference;  // see Track(); caches prepared
   Isometry3 T_origin_ref = Isometry3::Identity();
   bool started = false;
-  bool failed_last = false;  // the latest frame with depth was not tracked
+  bool failed_last = false;                // the latest frame with depth was not tracked
   cv::Mat undistort_map1, undistort_map2;  // empty: images are used as recorded
 };
 
@@ -136,8 +134,8 @@ BaselineResult RgbdBaseline::Track(const RgbdFrame& frame) {
       // Nearest neighbour for depth: interpolating across a depth edge would invent surfaces.
       cv::Mat gray_u, depth_u;
       cv::remap(gray, gray_u, state_->undistort_map1, state_->undistort_map2, cv::INTER_LINEAR);
-      cv::remap(depth, depth_u, state_->undistort_map1, state_->undistort_map2, cv::INTER_NEAREST,
-                cv::BORDER_CONSTANT, cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
+      cv::remap(depth, depth_u, state_->undistort_map1, state_->undistort_map2, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
       gray = gray_u;
       depth = depth_u;
     }

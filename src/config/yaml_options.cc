@@ -49,8 +49,7 @@ class YamlReader final : public OptionVisitor {
       Fail(key, "must be true or false, got '" + s + "'");
     }
   }
-  void Field(const char* key, std::string* value, const char* doc,
-             const std::vector<std::string>& choices) override {
+  void Field(const char* key, std::string* value, const char* doc, const std::vector<std::string>& choices) override {
     const YAML::Node n = Take(key);
     if (!n) return;
     const std::string s = ScalarOf(n, key);
@@ -134,7 +133,9 @@ class YamlReader final : public OptionVisitor {
 class YamlDumper final : public OptionVisitor {
  public:
   explicit YamlDumper(YAML::Emitter* out) : out_(out) {}
-  void Field(const char* key, int* value, const char*, Range) override { *out_ << YAML::Key << key << YAML::Value << *value; }
+  void Field(const char* key, int* value, const char*, Range) override {
+    *out_ << YAML::Key << key << YAML::Value << *value;
+  }
   void Field(const char* key, double* value, const char*, Range) override {
     // Shortest text that reads back to the same double (0.3, not 0.29999999999999999).
     char buf[32];

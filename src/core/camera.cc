@@ -34,7 +34,7 @@ namespace {
 
 // Plausibility bounds: a calibration outside them is a mistake (a unit, a swapped or missing
 // digit), not a camera. Every file in config/cameras and the synthetic scenes lie well inside.
-constexpr double kMinFocalPerWidth = 0.1;  // fx / width: a field of view below ~157 degrees
+constexpr double kMinFocalPerWidth = 0.1;   // fx / width: a field of view below ~157 degrees
 constexpr double kMaxFocalPerWidth = 20.0;  // ... and above ~3 degrees
 constexpr double kMaxAspect = 2.0;          // fy / fx within [1/2, 2]
 constexpr double kMaxSkewPerFocal = 0.1;
@@ -112,8 +112,8 @@ bool CameraOptions::operator==(const CameraOptions& o) const {
 
 PinholeCamera::PinholeCamera(const CameraOptions& options) : options_(options) {
   options_.Validate();
-  has_distortion_ = options_.k1 != 0.0 || options_.k2 != 0.0 || options_.p1 != 0.0 ||
-                    options_.p2 != 0.0 || options_.k3 != 0.0;
+  has_distortion_ =
+      options_.k1 != 0.0 || options_.k2 != 0.0 || options_.p1 != 0.0 || options_.p2 != 0.0 || options_.k3 != 0.0;
 }
 
 Vec2 PinholeCamera::DistortNormalized(const Vec2& xn) const {

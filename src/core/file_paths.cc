@@ -75,7 +75,8 @@ void CheckOutputPaths(const std::vector<RolePath>& outputs, const std::vector<Ro
     if (id.exists && input_inodes.count(id.inode)) input = input_inodes[id.inode];
     if (input == nullptr && input_paths.count(id.resolved)) input = input_paths[id.resolved];
     if (input != nullptr) {
-      throw ConfigError(Describe(out) + " is " + Describe(*input) + (out.path == input->path ? "" : " (the same file)") +
+      throw ConfigError(Describe(out) + " is " + Describe(*input) +
+                        (out.path == input->path ? "" : " (the same file)") +
                         ": an output never replaces an input; nothing was written");
     }
     const bool shareable = id.exists && !id.regular;  // /dev/null, a pipe

@@ -46,8 +46,7 @@ class RangeChecker final : public OptionVisitor {
     Check(key, *value, range);
   }
   void Field(const char*, bool*, const char*) override {}
-  void Field(const char* key, std::string* value, const char*,
-             const std::vector<std::string>& choices) override {
+  void Field(const char* key, std::string* value, const char*, const std::vector<std::string>& choices) override {
     if (!choices.empty() && std::find(choices.begin(), choices.end(), *value) == choices.end()) {
       Fail(key, "unknown value '" + *value + "'; valid values: " + JoinNames(choices));
     }

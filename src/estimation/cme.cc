@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimation/cme_residuals.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
-#include "estimation/cme_residuals.h"
 #include "mmvo/estimation/observation.h"
 
 namespace mmvo {
@@ -36,8 +36,10 @@ double Rho(Loss loss, double k, double s) {
       const double e = std::sqrt(s);
       return e <= k ? s : 2.0 * k * e - k * k;
     }
-    case Loss::kCauchy: return k * k * std::log1p(s / (k * k));
-    case Loss::kNone: return s;
+    case Loss::kCauchy:
+      return k * k * std::log1p(s / (k * k));
+    case Loss::kNone:
+      return s;
   }
   return s;
 }
@@ -45,9 +47,12 @@ double Rho(Loss loss, double k, double s) {
 // IRLS weight rho'(s) for a block with norm e [px].
 double IrlsWeight(Loss loss, double k, double e) {
   switch (loss) {
-    case Loss::kHuber: return e <= k ? 1.0 : k / e;
-    case Loss::kCauchy: return 1.0 / (1.0 + (e * e) / (k * k));
-    case Loss::kNone: return 1.0;
+    case Loss::kHuber:
+      return e <= k ? 1.0 : k / e;
+    case Loss::kCauchy:
+      return 1.0 / (1.0 + (e * e) / (k * k));
+    case Loss::kNone:
+      return 1.0;
   }
   return 1.0;
 }
@@ -58,12 +63,12 @@ constexpr double kInvalidErrorPx = 1000.0;
 
 struct Problem {
   std::vector<cme_internal::PreparedPoint> points;
-  std::vector<int> point_ids;   // index into CmeInput::points_source
+  std::vector<int> point_ids;           // index into CmeInput::points_source
   std::vector<double> point_inv_sigma;  // 1 / CmeInput::point_sigma_px (1 without)
   std::vector<double> point_depth_m;    // CmeInput::depth_target_m (0: none)
   double depth_bf_px_m = 0.0;           // 0: no depth blocks
   std::vector<cme_internal::PreparedLine> lines;
-  std::vector<int> line_ids;    // index into CmeInput::lines
+  std::vector<int> line_ids;  // index into CmeInput::lines
   std::vector<char> point_active, line_active;
   double focal_px = 1.0;
   bool orientation = false;
@@ -93,8 +98,8 @@ Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& ca
   p.line_weight = o.line_weight;
   p.depth_bf_px_m = o.depth_bf_px_m;
   p.rotation_prior = in.rotation_prior;
-  if (p.rotation_prior.enabled && !(p.rotation_prior.sqrt_information.allFinite() &&
-                                    p.rotation_prior.R_target_source.allFinite())) {
+  if (p.rotation_prior.enabled &&
+      !(p.rotation_prior.sqrt_information.allFinite() && p.rotation_prior.R_target_source.allFinite())) {
     throw InvalidInput("RefinePoseCme: the rotation prior is not finite");
   }
   for (size_t i = 0; i < in.points_source.size(); ++i) {
@@ -151,7 +156,8 @@ void ForEachBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
   }
   if (p.rotation_prior.enabled) {
     // d Log(Exp(phi) R R_prior^T) / d phi ~ I near the prior (first order).
-    const Vec3 e = p.rotation_prior.sqrt_information * LogSO3(T.linear() * p.rotation_prior.R_target_source.transpose());
+    const Vec3 e =
+        p.rotation_prior.sqrt_information * LogSO3(T.linear() * p.rotation_prior.R_target_source.transpose());
     for (int k = 0; k < 3; ++k) {
       Block b;
       b.dim = 1;
@@ -306,27 +312,25 @@ bool Summarise(const Problem& p, const CmeOptions& o, const Isometry3& T, const 
 
 bool EnoughData(const Problem& p, const CmeOptions& o, CmeReport* r) {
   r->num_points = static_cast<int>(std::count(p.point_active.begin(), p.point_active.end(), 1));
-  r->num_lines = o.line_weight > 0.0
-                     ? static_cast<int>(std::count(p.line_active.begin(), p.line_active.end(), 1))
-                     : 0;
+  r->num_lines = o.line_weight > 0.0 ? static_cast<int>(std::count(p.line_active.begin(), p.line_active.end(), 1)) : 0;
   if (r->num_points >= o.min_points || r->num_lines >= o.min_lines) return true;
   r->failure = "too few correspondences: " + std::to_string(r->num_points) + " points (min_points " +
-               std::to_string(o.min_points) + ") and " + std::to_string(r->num_lines) +
-               " usable lines (min_lines " + std::to_string(o.min_lines) + ")";
+               std::to_string(o.min_points) + ") and " + std::to_string(r->num_lines) + " usable lines (min_lines " +
+               std::to_string(o.min_lines) + ")";
   return false;
 }
 
 // Final checks shared by both arrangements; on success stores the pose.
-bool Finish(const Problem& p, const CmeOptions& o, const Isometry3& T, const Evaluation& at_T,
-            Isometry3* out, CmeReport* r) {
+bool Finish(const Problem& p, const CmeOptions& o, const Isometry3& T, const Evaluation& at_T, Isometry3* out,
+            CmeReport* r) {
   if (!T.matrix().allFinite()) {
     r->failure = "refinement diverged (non-finite pose)";
     return false;
   }
   const bool determined = Summarise(p, o, T, at_T, r);
   if (r->num_inlier_points < o.min_points && r->num_inlier_lines < o.min_lines) {
-    r->failure = "too few inliers after refinement: " + std::to_string(r->num_inlier_points) +
-                 " points, " + std::to_string(r->num_inlier_lines) + " lines";
+    r->failure = "too few inliers after refinement: " + std::to_string(r->num_inlier_points) + " points, " +
+                 std::to_string(r->num_inlier_lines) + " lines";
     return false;
   }
   if (!determined) {
@@ -396,8 +400,8 @@ bool GatedRefinement(Problem& p, const CmeOptions& o, double gate_px, Isometry3*
 
 // The thesis's §6 suggestion: points and lines decide the inlier set together, started from the
 // better of the motion prior and the PnP pose at the wide scale.
-bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCamera& camera,
-                   const Isometry3& prior, const Isometry3* pnp_pose, Isometry3* out, CmeReport* r) {
+bool JointEstimate(const CmeOptions& o, const CmeInput& input, const PinholeCamera& camera, const Isometry3& prior,
+                   const Isometry3* pnp_pose, Isometry3* out, CmeReport* r) {
   const Loss loss = ParseLoss(o.loss);
   const double k_wide = o.loss_scale_px * o.wide_scale_factor;
   Problem p = Prepare(o, input, camera);
@@ -440,9 +444,8 @@ CmeInput CmeInput::WithPoints(const std::vector<int>& indices) const {
   return subset;
 }
 
-bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_options,
-                     const CmeInput& input, const PinholeCamera& camera,
-                     const Isometry3& T_target_source_prior, Isometry3* T_target_source,
+bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_options, const CmeInput& input,
+                     const PinholeCamera& camera, const Isometry3& T_target_source_prior, Isometry3* T_target_source,
                      CmeReport* report, PnpReport* pnp_report) {
   *report = CmeReport{};
   report->mode = options.mode;
@@ -456,8 +459,8 @@ bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_opti
   }
   bool ok = false;
   if (options.mode == "joint") {
-    ok = JointEstimate(options, input, camera, T_target_source_prior, pnp_ok ? &T_pnp : nullptr,
-                       T_target_source, report);
+    ok = JointEstimate(options, input, camera, T_target_source_prior, pnp_ok ? &T_pnp : nullptr, T_target_source,
+                       report);
   } else {
     if (!pnp_ok) {
       report->failure = "PnP-RANSAC failed: " + pnp_report->failure;

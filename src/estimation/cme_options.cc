@@ -1,7 +1,6 @@
-#include "mmvo/estimation/cme.h"
-
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
+#include "mmvo/estimation/cme.h"
 
 namespace mmvo {
 
@@ -31,8 +30,8 @@ void CmeOptions::Validate() const {
   CmeOptions copy = *this;
   CheckRanges(VisitOf(&copy), "tracker.cme");
   if (gate_px < loss_scale_px) {
-    throw ConfigError("tracker.cme.gate_px: must be >= tracker.cme.loss_scale_px (" +
-                      std::to_string(loss_scale_px) + ")");
+    throw ConfigError("tracker.cme.gate_px: must be >= tracker.cme.loss_scale_px (" + std::to_string(loss_scale_px) +
+                      ")");
   }
 }
 

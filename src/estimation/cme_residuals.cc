@@ -1,7 +1,8 @@
 #include "estimation/cme_residuals.h"
 
-#include "mmvo/estimation/observation.h"
 #include <cmath>
+
+#include "mmvo/estimation/observation.h"
 
 namespace mmvo {
 namespace cme_internal {
@@ -104,8 +105,7 @@ Block LineDistanceBlock(const PreparedLine& ln, const Isometry3& T, double focal
   return b;
 }
 
-Block LineOrientationBlock(const PreparedLine& ln, const Isometry3& T, double focal_px,
-                           bool with_jacobian) {
+Block LineOrientationBlock(const PreparedLine& ln, const Isometry3& T, double focal_px, bool with_jacobian) {
   Block b;
   b.dim = 1;
   const Vec3 p1 = T * ln.P, p2 = T * ln.Q;

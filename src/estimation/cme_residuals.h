@@ -26,7 +26,7 @@ struct PreparedPoint {
 struct PreparedLine {
   Vec3 P = Vec3::Zero(), Q = Vec3::Zero();  // keyframe frame [m]
   Vec3 l = Vec3::Zero();
-  double half_length = 0.0;                 // half the current segment's length, normalised units
+  double half_length = 0.0;  // half the current segment's length, normalised units
 };
 
 // One residual block: `dim` rows of r and J are meaningful (1 or 2); `valid` is false when a

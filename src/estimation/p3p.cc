@@ -1,7 +1,6 @@
 #include "estimation/p3p.h"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 

@@ -1,15 +1,14 @@
 #include "mmvo/estimation/pnp_ransac.h"
 
 #include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include "mmvo/core/options.h"
-#include "mmvo/core/error.h"
 #include "estimation/p3p.h"
+#include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -143,8 +142,7 @@ int RequiredIterations(double confidence, double inlier_ratio, int sample_size, 
 
 bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Vec3>& points_source,
                            const std::vector<Vec2>& pixels_target, const PinholeCamera& camera,
-                           const Isometry3& T_target_source_prior, Isometry3* T_target_source,
-                           PnpReport* report) {
+                           const Isometry3& T_target_source_prior, Isometry3* T_target_source, PnpReport* report) {
   if (points_source.size() != pixels_target.size()) {
     throw InvalidInput("EstimatePosePnpRansac: points and pixels differ in number");
   }
@@ -212,8 +210,8 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
   report->iterations = it;
 
   if (static_cast<int>(best_inliers.size()) < options.min_inliers) {
-    report->failure = "no consensus: best hypothesis has " + std::to_string(best_inliers.size()) +
-                      " inliers of " + std::to_string(n);
+    report->failure =
+        "no consensus: best hypothesis has " + std::to_string(best_inliers.size()) + " inliers of " + std::to_string(n);
     report->num_inliers = static_cast<int>(best_inliers.size());
     return false;
   }

@@ -22,10 +22,8 @@ std::vector<int> SortedOrder(const std::vector<double>& v) {
 
 // Calls fn(j) for every j with |b[j] - t| <= max_diff_s.
 template <class Fn>
-void ForEachWithin(const std::vector<double>& b, const std::vector<int>& order, double t,
-                   double max_diff_s, Fn fn) {
-  auto it = std::lower_bound(order.begin(), order.end(), t - max_diff_s,
-                             [&](int j, double x) { return b[j] < x; });
+void ForEachWithin(const std::vector<double>& b, const std::vector<int>& order, double t, double max_diff_s, Fn fn) {
+  auto it = std::lower_bound(order.begin(), order.end(), t - max_diff_s, [&](int j, double x) { return b[j] < x; });
   for (; it != order.end() && b[*it] <= t + max_diff_s; ++it) {
     if (std::abs(b[*it] - t) <= max_diff_s) fn(*it);
   }
@@ -33,18 +31,14 @@ void ForEachWithin(const std::vector<double>& b, const std::vector<int>& order, 
 
 }  // namespace
 
-std::vector<StampMatch> AssociateStamps(const std::vector<double>& a, const std::vector<double>& b,
-                                        double max_diff_s) {
+std::vector<StampMatch> AssociateStamps(const std::vector<double>& a, const std::vector<double>& b, double max_diff_s) {
   if (!(max_diff_s >= 0.0)) {
-    throw InvalidInput("association: max difference must be >= 0 s, got " +
-                       std::to_string(max_diff_s));
+    throw InvalidInput("association: max difference must be >= 0 s, got " + std::to_string(max_diff_s));
   }
   const std::vector<int> order = SortedOrder(b);
   std::vector<StampMatch> candidates;
   for (int i = 0; i < static_cast<int>(a.size()); ++i) {
-    ForEachWithin(b, order, a[i], max_diff_s, [&](int j) {
-      candidates.push_back({i, j, std::abs(a[i] - b[j])});
-    });
+    ForEachWithin(b, order, a[i], max_diff_s, [&](int j) { candidates.push_back({i, j, std::abs(a[i] - b[j])}); });
   }
   // Smallest difference first; ties broken by index so the result does not depend on sort order.
   std::sort(candidates.begin(), candidates.end(), [](const StampMatch& x, const StampMatch& y) {
@@ -57,8 +51,7 @@ std::vector<StampMatch> AssociateStamps(const std::vector<double>& a, const std:
     used_a[c.a] = used_b[c.b] = true;
     matches.push_back(c);
   }
-  std::sort(matches.begin(), matches.end(),
-            [](const StampMatch& x, const StampMatch& y) { return x.a < y.a; });
+  std::sort(matches.begin(), matches.end(), [](const StampMatch& x, const StampMatch& y) { return x.a < y.a; });
   return matches;
 }
 
@@ -69,8 +62,8 @@ std::vector<double> TrajectoryStamps(const Trajectory& trajectory) {
   return stamps;
 }
 
-std::vector<bool> HasStampWithin(const std::vector<double>& query,
-                                 const std::vector<double>& reference, double max_diff_s) {
+std::vector<bool> HasStampWithin(const std::vector<double>& query, const std::vector<double>& reference,
+                                 double max_diff_s) {
   const std::vector<int> order = SortedOrder(reference);
   std::vector<bool> out(query.size(), false);
   for (size_t i = 0; i < query.size(); ++i) {

@@ -10,16 +10,12 @@ Alignment ParseAlignment(const std::string& text) {
   throw InvalidInput("unknown alignment '" + text + "' (choices: se3, sim3)");
 }
 
-std::string AlignmentName(Alignment alignment) {
-  return alignment == Alignment::kSim3 ? "sim3" : "se3";
-}
+std::string AlignmentName(Alignment alignment) { return alignment == Alignment::kSim3 ? "sim3" : "se3"; }
 
-AteResult ComputeAte(const std::vector<Vec3>& est, const std::vector<Vec3>& gt,
-                     Alignment alignment) {
+AteResult ComputeAte(const std::vector<Vec3>& est, const std::vector<Vec3>& gt, Alignment alignment) {
   if (est.size() != gt.size() || est.empty()) {
     throw InvalidInput("ATE needs equally long, non-empty associated position lists (got " +
-                       std::to_string(est.size()) + " estimate, " + std::to_string(gt.size()) +
-                       " ground truth)");
+                       std::to_string(est.size()) + " estimate, " + std::to_string(gt.size()) + " ground truth)");
   }
   const UmeyamaResult fit = UmeyamaAlignment(est, gt, alignment == Alignment::kSim3);
   AteResult result;

@@ -13,8 +13,7 @@ std::vector<double> ReadFrameStamps(const std::string& path) {
   std::string list = path;
   if (fs::is_directory(path)) {
     list = (fs::path(path) / "rgb.txt").string();
-    if (!fs::exists(list))
-      throw IoError(path, 0, "sequence folder has no rgb.txt (TUM layout expected)");
+    if (!fs::exists(list)) throw IoError(path, 0, "sequence folder has no rgb.txt (TUM layout expected)");
   }
   std::vector<double> stamps;
   ForEachDataLine(list, 0, [&](const DataLine& line) { stamps.push_back(ParseNumber(line, 0)); });
@@ -23,8 +22,8 @@ std::vector<double> ReadFrameStamps(const std::string& path) {
 }
 
 CompletenessResult ComputeCompleteness(const std::vector<double>& frame_stamps_s,
-                                       const std::vector<double>& gt_stamps_s,
-                                       const std::vector<double>& est_stamps_s, double max_diff_s) {
+                                       const std::vector<double>& gt_stamps_s, const std::vector<double>& est_stamps_s,
+                                       double max_diff_s) {
   CompletenessResult result;
   result.frames = static_cast<int>(frame_stamps_s.size());
   const std::vector<bool> frame_has_gt = HasStampWithin(frame_stamps_s, gt_stamps_s, max_diff_s);
@@ -35,9 +34,7 @@ CompletenessResult ComputeCompleteness(const std::vector<double>& frame_stamps_s
     result.pose_counted[m.a] = true;
     ++result.counted_poses;
   }
-  result.ratio = result.frames_with_gt > 0
-                     ? static_cast<double>(result.counted_poses) / result.frames_with_gt
-                     : 0.0;
+  result.ratio = result.frames_with_gt > 0 ? static_cast<double>(result.counted_poses) / result.frames_with_gt : 0.0;
   return result;
 }
 

@@ -60,8 +60,7 @@ EstimateTrajectory ReadEstimateTrajectory(const std::string& path, int skip_head
   if (markers.empty()) return SingleOrigin(std::move(poses));
 
   std::vector<int> pose_lines;
-  ForEachDataLine(path, skip_header_lines,
-                  [&](const DataLine& line) { pose_lines.push_back(line.number); });
+  ForEachDataLine(path, skip_header_lines, [&](const DataLine& line) { pose_lines.push_back(line.number); });
   if (pose_lines.size() != poses.size()) throw IoError(path, 0, "file changed while it was read");
 
   EstimateTrajectory out;
@@ -78,10 +77,9 @@ EstimateTrajectory ReadEstimateTrajectory(const std::string& path, int skip_head
         used_ids.insert(current.origin_id);
       }
       if (used_ids.count(markers[m].origin_id)) {
-        throw IoError(
-            path, markers[m].line,
-            "origin " + std::to_string(markers[m].origin_id) +
-                " already named an earlier segment (poses before the first marker are origin 0)");
+        throw IoError(path, markers[m].line,
+                      "origin " + std::to_string(markers[m].origin_id) +
+                          " already named an earlier segment (poses before the first marker are origin 0)");
       }
       current = {markers[m].origin_id, k, k};
     }

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/core/options.h"
 #include "mmvo/eval/association.h"
 #include "mmvo/io/trajectory_io.h"
 
@@ -31,13 +31,11 @@ struct SegmentData {
 }  // namespace
 
 void EvalOptions::Visit(OptionVisitor& v) {
-  v.Field("max_diff_s", &max_diff_s, "association window estimate/ground truth/frames [s]",
-          Range::Positive());
+  v.Field("max_diff_s", &max_diff_s, "association window estimate/ground truth/frames [s]", Range::Positive());
   v.Field("rpe_delta", &rpe_delta, "RPE interval: <n>f frames or <x>s seconds");
   v.Field("rpe_convention", &rpe_convention, "RPE error convention", {"evo", "tum-script"});
   v.Field("alignment", &alignment, "ATE alignment (Umeyama, per origin)", {"se3", "sim3"});
-  v.Field("gt_header_lines", &gt_header_lines, "lines skipped at the top of the ground truth",
-          Range::AtLeast(0));
+  v.Field("gt_header_lines", &gt_header_lines, "lines skipped at the top of the ground truth", Range::AtLeast(0));
 }
 
 void EvalOptions::Validate() const {
@@ -50,9 +48,8 @@ void EvalOptions::Validate() const {
   }
 }
 
-EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
-                                    const EstimateTrajectory& estimate, const EvalOptions& options,
-                                    const std::vector<double>* frame_stamps_s) {
+EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth, const EstimateTrajectory& estimate,
+                                    const EvalOptions& options, const std::vector<double>* frame_stamps_s) {
   options.Validate();
   const RpeDelta delta = ParseRpeDelta(options.rpe_delta);
   const RpeConvention convention = ParseRpeConvention(options.rpe_convention);
@@ -64,22 +61,19 @@ EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
   result.estimated_poses = static_cast<int>(estimate.poses.size());
   const std::vector<double> est_stamps = TrajectoryStamps(estimate.poses);
   const std::vector<double> gt_stamps = TrajectoryStamps(ground_truth);
-  const std::vector<StampMatch> matches =
-      AssociateStamps(est_stamps, gt_stamps, options.max_diff_s);
+  const std::vector<StampMatch> matches = AssociateStamps(est_stamps, gt_stamps, options.max_diff_s);
   if (matches.empty()) {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "%g s", options.max_diff_s);
-    throw InvalidInput("no estimate pose has a ground-truth stamp within " + std::string(buf) +
-                       " (estimate " + StampSpan(est_stamps) + ", ground truth " +
-                       StampSpan(gt_stamps) + ")");
+    throw InvalidInput("no estimate pose has a ground-truth stamp within " + std::string(buf) + " (estimate " +
+                       StampSpan(est_stamps) + ", ground truth " + StampSpan(gt_stamps) + ")");
   }
   std::vector<int> gt_of_est(estimate.poses.size(), -1);
   for (const StampMatch& m : matches) gt_of_est[m.a] = m.b;
   result.associated_poses = static_cast<int>(matches.size());
   if (result.associated_poses < result.estimated_poses) {
     log->info("{} of {} estimate poses have no ground truth within {} s",
-              result.estimated_poses - result.associated_poses, result.estimated_poses,
-              options.max_diff_s);
+              result.estimated_poses - result.associated_poses, result.estimated_poses, options.max_diff_s);
   }
 
   // Tolerance for Δ in seconds, from the whole associated estimate so all origins use the same.
@@ -88,8 +82,7 @@ EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
   const double tolerance_s = HalfMedianInterval(associated_stamps);
 
   if (frame_stamps_s != nullptr) {
-    result.completeness =
-        ComputeCompleteness(*frame_stamps_s, gt_stamps, est_stamps, options.max_diff_s);
+    result.completeness = ComputeCompleteness(*frame_stamps_s, gt_stamps, est_stamps, options.max_diff_s);
   }
 
   std::vector<double> ate_errors;
@@ -108,8 +101,7 @@ EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
     origin.associated_poses = static_cast<int>(data.est.size());
     if (result.completeness) {
       int counted = 0;
-      for (int k = segment.begin; k < segment.end; ++k)
-        counted += result.completeness->pose_counted[k] ? 1 : 0;
+      for (int k = segment.begin; k < segment.end; ++k) counted += result.completeness->pose_counted[k] ? 1 : 0;
       const int with_gt = result.completeness->frames_with_gt;
       origin.completeness_share = with_gt > 0 ? static_cast<double>(counted) / with_gt : 0.0;
     }
@@ -120,8 +112,7 @@ EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
       origin.scale = ate.T_gt_est.scale;
       origin.scale_degenerate = ate.scale_degenerate;
       if (ate.scale_degenerate) {
-        log->warn("origin {}: estimate positions coincide, Sim(3) scale undefined (left at 1)",
-                  origin.origin_id);
+        log->warn("origin {}: estimate positions coincide, Sim(3) scale undefined (left at 1)", origin.origin_id);
       }
       ate_errors.insert(ate_errors.end(), ate.errors_m.begin(), ate.errors_m.end());
       // RPE on the aligned estimate: the rigid part cancels in P_i^-1 P_j, a Sim(3) scale does not.
@@ -148,13 +139,11 @@ EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
   UpdateRpeStats(&result.rpe);
   if (result.rpe.pairs.empty()) {
     int longest = 0;
-    for (const OriginEvaluation& o : result.origins)
-      longest = std::max(longest, o.associated_poses);
-    result.rpe_missing = "RPE delta " + delta.ToString() +
-                         " is longer than the trajectory: no pose pair fits in any origin (" +
-                         std::to_string(result.associated_poses) + " associated poses, " +
-                         StampSpan(associated_stamps) + ", longest origin " + std::to_string(longest) +
-                         " poses); a shorter --delta gives one";
+    for (const OriginEvaluation& o : result.origins) longest = std::max(longest, o.associated_poses);
+    result.rpe_missing =
+        "RPE delta " + delta.ToString() + " is longer than the trajectory: no pose pair fits in any origin (" +
+        std::to_string(result.associated_poses) + " associated poses, " + StampSpan(associated_stamps) +
+        ", longest origin " + std::to_string(longest) + " poses); a shorter --delta gives one";
     log->warn("{}", result.rpe_missing);
   }
   return result;

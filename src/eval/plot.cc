@@ -25,8 +25,7 @@ std::string Fmt(const char* fmt, double x) {
   return buf;
 }
 
-void Text(cv::Mat& img, const std::string& s, cv::Point p, double scale = kLabel,
-          const cv::Scalar& c = kBlack) {
+void Text(cv::Mat& img, const std::string& s, cv::Point p, double scale = kLabel, const cv::Scalar& c = kBlack) {
   cv::putText(img, s, p, kFont, scale, c, 1, cv::LINE_AA);
 }
 
@@ -68,15 +67,13 @@ struct Axes {
   cv::Rect area;
   double u0 = 0, u1 = 1, v0 = 0, v1 = 1;  // data range shown
   cv::Point ToPx(double u, double v) const {
-    return {
-        area.x + static_cast<int>(std::lround((u - u0) / (u1 - u0) * area.width)),
-        area.y + area.height - static_cast<int>(std::lround((v - v0) / (v1 - v0) * area.height))};
+    return {area.x + static_cast<int>(std::lround((u - u0) / (u1 - u0) * area.width)),
+            area.y + area.height - static_cast<int>(std::lround((v - v0) / (v1 - v0) * area.height))};
   }
 };
 
 // Grid, frame, ticks with labels and axis titles.
-void DrawAxes(cv::Mat& img, const Axes& ax, const std::string& u_label,
-              const std::string& v_label) {
+void DrawAxes(cv::Mat& img, const Axes& ax, const std::string& u_label, const std::string& v_label) {
   const double su = NiceStep(ax.u1 - ax.u0), sv = NiceStep(ax.v1 - ax.v0);
   const std::string fu = TickFormat(su), fv = TickFormat(sv);
   for (double u = std::ceil(ax.u0 / su) * su; u <= ax.u1 + 1e-9 * su; u += su) {
@@ -97,12 +94,10 @@ void DrawAxes(cv::Mat& img, const Axes& ax, const std::string& u_label,
   VerticalText(img, v_label, ax.area.x - 68, ax.area.y + ax.area.height / 2);
 }
 
-void DrawLegend(cv::Mat& img, const cv::Rect& area,
-                const std::vector<std::pair<std::string, cv::Scalar>>& entries) {
+void DrawLegend(cv::Mat& img, const cv::Rect& area, const std::vector<std::pair<std::string, cv::Scalar>>& entries) {
   int width = 0;
   for (const auto& e : entries) width = std::max(width, TextSize(e.first, kSmall).width);
-  const cv::Rect box(area.x + 10, area.y + 10, width + 50,
-                     20 * static_cast<int>(entries.size()) + 8);
+  const cv::Rect box(area.x + 10, area.y + 10, width + 50, 20 * static_cast<int>(entries.size()) + 8);
   cv::rectangle(img, box, cv::Scalar::all(255), cv::FILLED);
   cv::rectangle(img, box, kAxis, 1);
   for (size_t k = 0; k < entries.size(); ++k) {
@@ -134,8 +129,7 @@ void DrawTopView(cv::Mat& img, const cv::Rect& panel, const EvaluationResult& r)
   Axes ax;
   ax.area = cv::Rect(panel.x + 85, panel.y + 40, panel.width - 105, panel.height - 105);
   // Equal scale: the same metres per pixel on both axes, data centred, 6 % margin.
-  const double span =
-      std::max({(u1 - u0) / ax.area.width, (v1 - v0) / ax.area.height, 1e-6}) * 1.12;
+  const double span = std::max({(u1 - u0) / ax.area.width, (v1 - v0) / ax.area.height, 1e-6}) * 1.12;
   const double uc = 0.5 * (u0 + u1), vc = 0.5 * (v0 + v1);
   ax.u0 = uc - 0.5 * span * ax.area.width, ax.u1 = uc + 0.5 * span * ax.area.width;
   ax.v0 = vc - 0.5 * span * ax.area.height, ax.v1 = vc + 0.5 * span * ax.area.height;
@@ -146,8 +140,7 @@ void DrawTopView(cv::Mat& img, const cv::Rect& panel, const EvaluationResult& r)
   cv::polylines(img, gt, false, kGt, 2, cv::LINE_AA);
   std::vector<std::vector<cv::Point>> est(r.origins.size());
   for (size_t k = 0; k < r.aligned_est_positions.size(); ++k) {
-    est[r.origin_index[k]].push_back(
-        ax.ToPx(r.aligned_est_positions[k][a], r.aligned_est_positions[k][b]));
+    est[r.origin_index[k]].push_back(ax.ToPx(r.aligned_est_positions[k][a], r.aligned_est_positions[k][b]));
   }
   std::vector<std::pair<std::string, cv::Scalar>> legend{{"ground truth", kGt}};
   const size_t palette = sizeof(kPalette) / sizeof(kPalette[0]);
@@ -162,9 +155,7 @@ void DrawTopView(cv::Mat& img, const cv::Rect& panel, const EvaluationResult& r)
     }
   }
   DrawLegend(img, ax.area, legend);
-  CenteredText(img,
-               "Top view " + std::string(names[a]) + "-" + names[b] + ", ATE rmse " +
-                   Fmt("%.4f m", r.ate_m.rmse),
+  CenteredText(img, "Top view " + std::string(names[a]) + "-" + names[b] + ", ATE rmse " + Fmt("%.4f m", r.ate_m.rmse),
                ax.area.x + ax.area.width / 2, panel.y + 25, 0.6);
 }
 
@@ -175,8 +166,7 @@ void DrawHistogram(cv::Mat& img, const cv::Rect& panel, const EvaluationResult& 
   const double top = std::max(max_error, r.rpe.trans_m.rmse) * 1.05;
   const double width = top > 0.0 ? top / bins : 1e-3 / bins;
   std::vector<int> counts(bins, 0);
-  for (const RpePair& p : r.rpe.pairs)
-    ++counts[std::min(bins - 1, static_cast<int>(p.trans_error_m / width))];
+  for (const RpePair& p : r.rpe.pairs) ++counts[std::min(bins - 1, static_cast<int>(p.trans_error_m / width))];
   const int max_count = std::max(1, *std::max_element(counts.begin(), counts.end()));
 
   Axes ax;
@@ -184,8 +174,7 @@ void DrawHistogram(cv::Mat& img, const cv::Rect& panel, const EvaluationResult& 
   ax.u0 = 0.0, ax.u1 = width * bins;
   ax.v0 = 0.0, ax.v1 = max_count * 1.1;
   const RpeDelta delta = ParseRpeDelta(r.options.rpe_delta);
-  const std::string unit =
-      delta.in_seconds && delta.value == 1.0 ? "m/s" : "m per " + delta.ToString();
+  const std::string unit = delta.in_seconds && delta.value == 1.0 ? "m/s" : "m per " + delta.ToString();
   DrawAxes(img, ax, "RPE translational error [" + unit + "]", "pairs");
   for (int k = 0; k < bins; ++k) {
     if (counts[k] == 0) continue;
@@ -210,21 +199,19 @@ void DrawHistogram(cv::Mat& img, const cv::Rect& panel, const EvaluationResult& 
 
 cv::Mat RenderEvaluationPlot(const EvaluationResult& result, const PlotOptions& options) {
   if (options.width_px < 400 || options.height_px < 300) {
-    throw InvalidInput("plot size must be at least 400x300 px, got " +
-                       std::to_string(options.width_px) + "x" + std::to_string(options.height_px));
+    throw InvalidInput("plot size must be at least 400x300 px, got " + std::to_string(options.width_px) + "x" +
+                       std::to_string(options.height_px));
   }
   cv::Mat img(options.height_px, options.width_px, CV_8UC3, cv::Scalar::all(255));
   const int title_h = options.title.empty() ? 0 : 30;
   if (title_h > 0) CenteredText(img, options.title, img.cols / 2, 22, 0.65);
   const int half = img.cols / 2;
   DrawTopView(img, cv::Rect(0, title_h, half, img.rows - title_h), result);
-  DrawHistogram(img, cv::Rect(half, title_h, img.cols - half, img.rows - title_h), result,
-                options.histogram_bins);
+  DrawHistogram(img, cv::Rect(half, title_h, img.cols - half, img.rows - title_h), result, options.histogram_bins);
   return img;
 }
 
-void WriteEvaluationPlot(const std::string& path, const EvaluationResult& result,
-                         const PlotOptions& options) {
+void WriteEvaluationPlot(const std::string& path, const EvaluationResult& result, const PlotOptions& options) {
   const cv::Mat img = RenderEvaluationPlot(result, options);
   bool ok = false;
   try {

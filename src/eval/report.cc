@@ -29,12 +29,10 @@ std::string RpeUnit(const EvaluationResult& r) {
 std::string FormatEvaluationSummary(const EvaluationResult& r) {
   const bool sim3 = r.options.alignment == "sim3";
   std::string s = "Trajectory evaluation\n";
-  s += Format("  poses          %d estimated, %d with ground truth within %.3f s, %zu origin%s\n",
-              r.estimated_poses, r.associated_poses, r.options.max_diff_s, r.origins.size(),
-              r.origins.size() == 1 ? "" : "s");
-  s += Format("  %-14s rmse %.4f m  mean %.4f m  median %.4f m  max %.4f m\n",
-              ("ATE " + r.options.alignment).c_str(), r.ate_m.rmse, r.ate_m.mean, r.ate_m.median,
-              r.ate_m.max);
+  s += Format("  poses          %d estimated, %d with ground truth within %.3f s, %zu origin%s\n", r.estimated_poses,
+              r.associated_poses, r.options.max_diff_s, r.origins.size(), r.origins.size() == 1 ? "" : "s");
+  s += Format("  %-14s rmse %.4f m  mean %.4f m  median %.4f m  max %.4f m\n", ("ATE " + r.options.alignment).c_str(),
+              r.ate_m.rmse, r.ate_m.mean, r.ate_m.median, r.ate_m.max);
   if (sim3 && r.origins.size() == 1)
     s += Format("  %-14s %.6f (estimate to ground truth)\n", "Sim(3) scale", r.origins[0].scale);
   const std::string unit = RpeUnit(r);
@@ -43,28 +41,24 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
   } else {
     s += Format("  %-14s %d pairs (%s convention)\n", ("RPE " + r.options.rpe_delta).c_str(),
                 static_cast<int>(r.rpe.pairs.size()), r.options.rpe_convention.c_str());
-    s += Format("    translation  rmse %.4f  mean %.4f  median %.4f  max %.4f  [%s]\n",
-                r.rpe.trans_m.rmse, r.rpe.trans_m.mean, r.rpe.trans_m.median, r.rpe.trans_m.max,
-                unit.c_str());
-    s += Format("    rotation     rmse %.3f  mean %.3f  [deg per %s]\n", r.rpe.rot_deg.rmse,
-                r.rpe.rot_deg.mean, r.options.rpe_delta.c_str());
+    s += Format("    translation  rmse %.4f  mean %.4f  median %.4f  max %.4f  [%s]\n", r.rpe.trans_m.rmse,
+                r.rpe.trans_m.mean, r.rpe.trans_m.median, r.rpe.trans_m.max, unit.c_str());
+    s += Format("    rotation     rmse %.3f  mean %.3f  [deg per %s]\n", r.rpe.rot_deg.rmse, r.rpe.rot_deg.mean,
+                r.options.rpe_delta.c_str());
   }
   if (r.completeness) {
     const CompletenessResult& c = *r.completeness;
-    s += Format(
-        "  completeness   %.4f  (%d poses of %d frames with ground truth; %d frames listed)\n",
-        c.ratio, c.counted_poses, c.frames_with_gt, c.frames);
+    s += Format("  completeness   %.4f  (%d poses of %d frames with ground truth; %d frames listed)\n", c.ratio,
+                c.counted_poses, c.frames_with_gt, c.frames);
   } else {
     s += "  completeness   n/a (no sequence given)\n";
   }
   if (r.origins.size() > 1 || (!r.origins.empty() && r.origins[0].origin_id != 0)) {
     s += "  origins\n";
     for (const OriginEvaluation& o : r.origins) {
-      s += Format("    origin %-4d %5d poses (%d with GT)", o.origin_id, o.poses,
-                  o.associated_poses);
+      s += Format("    origin %-4d %5d poses (%d with GT)", o.origin_id, o.poses, o.associated_poses);
       if (o.completeness_share >= 0.0) s += Format("  share %.4f", o.completeness_share);
-      s += Format("  ATE rmse %.4f m  RPE rmse %.4f (%d pairs)", o.ate_m.rmse, o.rpe_trans_m.rmse,
-                  o.rpe_pairs);
+      s += Format("  ATE rmse %.4f m  RPE rmse %.4f (%d pairs)", o.ate_m.rmse, o.rpe_trans_m.rmse, o.rpe_pairs);
       if (sim3) s += Format("  scale %.4f", o.scale);
       s += "\n";
     }

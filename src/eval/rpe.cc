@@ -11,7 +11,6 @@
 namespace mmvo {
 namespace {
 
-
 // Rotation angle from the quaternion, accurate also for tiny angles (acos of the trace is not).
 double AngleRad(const Isometry3& T) {
   const Quat q(T.linear());
@@ -41,15 +40,13 @@ std::string RpeDelta::ToString() const {
 }
 
 RpeDelta ParseRpeDelta(const std::string& text) {
-  const std::string hint =
-      "RPE delta '" + text + "' is not valid (use frames like 30f or seconds like 1s, 0.5s)";
+  const std::string hint = "RPE delta '" + text + "' is not valid (use frames like 30f or seconds like 1s, 0.5s)";
   if (text.size() < 2) throw InvalidInput(hint);
   const char unit = text.back();
   const std::string number = text.substr(0, text.size() - 1);
   RpeDelta delta;
   if (unit == 'f') {
-    if (!std::all_of(number.begin(), number.end(),
-                     [](unsigned char c) { return std::isdigit(c); })) {
+    if (!std::all_of(number.begin(), number.end(), [](unsigned char c) { return std::isdigit(c); })) {
       throw InvalidInput(hint);
     }
     const long frames = std::strtol(number.c_str(), nullptr, 10);
@@ -69,12 +66,11 @@ RpeDelta ParseRpeDelta(const std::string& text) {
   return delta;
 }
 
-Isometry3 RelativePoseError(const Isometry3& P_i, const Isometry3& P_j, const Isometry3& Q_i,
-                            const Isometry3& Q_j, RpeConvention convention) {
+Isometry3 RelativePoseError(const Isometry3& P_i, const Isometry3& P_j, const Isometry3& Q_i, const Isometry3& Q_j,
+                            RpeConvention convention) {
   const Isometry3 est_rel = P_i.inverse() * P_j;
   const Isometry3 gt_rel = Q_i.inverse() * Q_j;
-  return convention == RpeConvention::kEvo ? gt_rel.inverse() * est_rel
-                                           : est_rel * gt_rel.inverse();
+  return convention == RpeConvention::kEvo ? gt_rel.inverse() * est_rel : est_rel * gt_rel.inverse();
 }
 
 double HalfMedianInterval(const std::vector<double>& stamps_s) {
@@ -86,8 +82,8 @@ double HalfMedianInterval(const std::vector<double>& stamps_s) {
   return 0.5 * dt[dt.size() / 2];
 }
 
-std::vector<std::pair<int, int>> RpePairIndices(const std::vector<double>& stamps_s,
-                                                const RpeDelta& delta, double tolerance_s) {
+std::vector<std::pair<int, int>> RpePairIndices(const std::vector<double>& stamps_s, const RpeDelta& delta,
+                                                double tolerance_s) {
   std::vector<std::pair<int, int>> pairs;
   const int n = static_cast<int>(stamps_s.size());
   if (!delta.in_seconds) {
@@ -118,12 +114,11 @@ void UpdateRpeStats(RpeResult* result) {
   result->rot_deg = ComputeErrorStats(rot);
 }
 
-RpeResult ComputeRpe(const Trajectory& est, const Trajectory& gt, const RpeDelta& delta,
-                     RpeConvention convention, double tolerance_s) {
+RpeResult ComputeRpe(const Trajectory& est, const Trajectory& gt, const RpeDelta& delta, RpeConvention convention,
+                     double tolerance_s) {
   if (est.size() != gt.size()) {
-    throw InvalidInput("RPE needs associated pose lists of equal length (got " +
-                       std::to_string(est.size()) + " estimate, " + std::to_string(gt.size()) +
-                       " ground truth)");
+    throw InvalidInput("RPE needs associated pose lists of equal length (got " + std::to_string(est.size()) +
+                       " estimate, " + std::to_string(gt.size()) + " ground truth)");
   }
   std::vector<double> stamps;
   stamps.reserve(est.size());
@@ -132,8 +127,8 @@ RpeResult ComputeRpe(const Trajectory& est, const Trajectory& gt, const RpeDelta
 
   RpeResult result;
   for (const auto& [i, j] : RpePairIndices(stamps, delta, tolerance_s)) {
-    const Isometry3 E = RelativePoseError(est[i].T_world_cam, est[j].T_world_cam, gt[i].T_world_cam,
-                                          gt[j].T_world_cam, convention);
+    const Isometry3 E =
+        RelativePoseError(est[i].T_world_cam, est[j].T_world_cam, gt[i].T_world_cam, gt[j].T_world_cam, convention);
     result.pairs.push_back({i, j, E.translation().norm(), RadToDeg(AngleRad(E))});
   }
   UpdateRpeStats(&result);

@@ -14,8 +14,7 @@ Isometry3 Similarity3::Apply(const Isometry3& T) const {
   return out;
 }
 
-UmeyamaResult UmeyamaAlignment(const std::vector<Vec3>& src, const std::vector<Vec3>& dst,
-                               bool with_scale) {
+UmeyamaResult UmeyamaAlignment(const std::vector<Vec3>& src, const std::vector<Vec3>& dst, bool with_scale) {
   if (src.size() != dst.size() || src.empty()) {
     throw InvalidInput("Umeyama alignment needs two equally long, non-empty point lists (got " +
                        std::to_string(src.size()) + " and " + std::to_string(dst.size()) + ")");

@@ -1,7 +1,7 @@
 // Exact 2-nearest-neighbour search by Hamming distance. A plain popcount loop: on 500 x 500 rBRIEF
 // descriptors it measured ~0.5 ms against ~2.3 ms for cv::BFMatcher::knnMatch(k=2), and ~0.3 ms with
-// the 32-byte path below, provided the CPU's popcnt instruction is used. The build targets baseline x86-64 (no -mpopcnt), so the loop
-// is compiled twice and the popcnt variant chosen at run time.
+// the 32-byte path below, provided the CPU's popcnt instruction is used. The build targets baseline x86-64 (no
+// -mpopcnt), so the loop is compiled twice and the popcnt variant chosen at run time.
 #include <cstdint>
 #include <cstring>
 
@@ -57,8 +57,8 @@ __attribute__((always_inline)) inline void SearchRowsAnyWidth(const cv::Mat& sou
 
 // Hamming distance of two 32-byte rows held as four words.
 __attribute__((always_inline)) inline int Hamming256(const uint64_t* a, const uint64_t* x) {
-  return __builtin_popcountll(a[0] ^ x[0]) + __builtin_popcountll(a[1] ^ x[1]) +
-         __builtin_popcountll(a[2] ^ x[2]) + __builtin_popcountll(a[3] ^ x[3]);
+  return __builtin_popcountll(a[0] ^ x[0]) + __builtin_popcountll(a[1] ^ x[1]) + __builtin_popcountll(a[2] ^ x[2]) +
+         __builtin_popcountll(a[3] ^ x[3]);
 }
 
 // 32-byte rows (rBRIEF, LBD), two targets per pass over the sources: the targets' words stay in

@@ -20,8 +20,8 @@
 
 #include "features/censure_filters.h"
 #include "features/factories.h"
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -29,11 +29,10 @@ void CensureOptions::Visit(OptionVisitor& v) {
   v.Field("max_features", &max_features, "keypoints kept per frame", Range::AtLeast(1));
   v.Field("shape", &shape, "bi-level filter shape", {"star", "box"});
   v.Field("num_scales", &num_scales, "filter scales n = 1..num_scales", Range::Closed(3, 16));
-  v.Field("response_threshold", &response_threshold, "min |centre - surround| [grey levels]",
-          Range::NonNegative());
+  v.Field("response_threshold", &response_threshold, "min |centre - surround| [grey levels]", Range::NonNegative());
   v.Field("line_threshold", &line_threshold, "max principal curvature ratio", Range::AtLeast(1.0));
-  v.Field("descriptor_patch_ratio", &descriptor_patch_ratio,
-          "rBRIEF patch / keypoint size (octave choice)", Range::Positive());
+  v.Field("descriptor_patch_ratio", &descriptor_patch_ratio, "rBRIEF patch / keypoint size (octave choice)",
+          Range::Positive());
 }
 
 void CensureOptions::Validate() const {
@@ -47,9 +46,7 @@ namespace {
 class CensureDetector final : public FeatureDetector {
  public:
   CensureDetector(const CensureOptions& options, const OrbOptions& orb)
-      : o_(options),
-        orb_(orb),
-        scales_(MakeCensureScales(options.num_scales, options.shape == "star")) {
+      : o_(options), orb_(orb), scales_(MakeCensureScales(options.num_scales, options.shape == "star")) {
     for (const CensureScale& s : scales_) margin_ = std::max(margin_, s.margin);
     const double r = o_.line_threshold;
     max_edge_ratio_ = (r + 1.0) * (r + 1.0) / r;
@@ -57,18 +54,16 @@ class CensureDetector final : public FeatureDetector {
   std::string Name() const override { return "censure"; }
   int MaxFeatures() const override { return o_.max_features; }
 
-  void Detect(const FrameImages& images, int max_keypoints,
-              std::vector<cv::KeyPoint>* keypoints) override {
+  void Detect(const FrameImages& images, int max_keypoints, std::vector<cv::KeyPoint>* keypoints) override {
     keypoints->clear();
     const cv::Mat& gray = images.gray();
     if (gray.cols <= 2 * margin_ + 2 || gray.rows <= 2 * margin_ + 2 || max_keypoints <= 0) return;
     integrals_.Compute(gray, o_.shape == "star");
     std::vector<CensureExtremum> candidates =
         FindCensureExtrema(integrals_, scales_, margin_, static_cast<float>(o_.response_threshold));
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const CensureExtremum& a, const CensureExtremum& b) {
-                       return std::abs(a.value) > std::abs(b.value);
-                     });
+    std::stable_sort(candidates.begin(), candidates.end(), [](const CensureExtremum& a, const CensureExtremum& b) {
+      return std::abs(a.value) > std::abs(b.value);
+    });
     for (const CensureExtremum& c : candidates) {
       if (static_cast<int>(keypoints->size()) >= max_keypoints) break;
       const CensureScale& sc = scales_[c.scale];
@@ -84,8 +79,7 @@ class CensureDetector final : public FeatureDetector {
  private:
   int OctaveFor(float size, int levels) const {
     const double patch = o_.descriptor_patch_ratio * size;
-    const int k = static_cast<int>(
-        std::lround(std::log(patch / orb_.patch_size) / std::log(orb_.scale_factor)));
+    const int k = static_cast<int>(std::lround(std::log(patch / orb_.patch_size) / std::log(orb_.scale_factor)));
     return std::clamp(k, 0, std::min(levels, orb_.levels) - 1);
   }
 

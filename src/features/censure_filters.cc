@@ -96,8 +96,7 @@ int CensureIntegrals::BoxSum(int x, int y, int h) const {
 
 int CensureIntegrals::DiamondSum(int x, int y, int b) const {
   const int* even = cone_even.ptr<int>(y);
-  return even[x + b + 1] - cone_odd.ptr<int>(y - b - 1)[x] - cone_odd.ptr<int>(y + b)[x] +
-         even[x - b];
+  return even[x + b + 1] - cone_odd.ptr<int>(y - b - 1)[x] - cone_odd.ptr<int>(y + b)[x] + even[x - b];
 }
 
 namespace {
@@ -144,8 +143,8 @@ MMVO_AVX2_CLONES void BoxRow(const RowTaps& t, int hi, int ho, float wi, float w
   }
 }
 
-MMVO_AVX2_CLONES void StarRow(const RowTaps& t, int hi, int ho, int bi, int bo, float wi, float wr,
-                              int x0, int x1, float* __restrict out) {
+MMVO_AVX2_CLONES void StarRow(const RowTaps& t, int hi, int ho, int bi, int bo, float wi, float wr, int x0, int x1,
+                              float* __restrict out) {
   const int* __restrict a0 = t.box_in[0];
   const int* __restrict a1 = t.box_in[1];
   const int* __restrict b0 = t.box_out[0];
@@ -169,8 +168,8 @@ MMVO_AVX2_CLONES void StarRow(const RowTaps& t, int hi, int ho, int bi, int bo, 
 namespace {
 
 // Response row y of every scale into out[s] (W floats, columns [x0, x1) written).
-void ResponseRows(const CensureIntegrals& ig, const std::vector<CensureScale>& scales, bool star,
-                  int y, int x0, int x1, float* const* out) {
+void ResponseRows(const CensureIntegrals& ig, const std::vector<CensureScale>& scales, bool star, int y, int x0, int x1,
+                  float* const* out) {
   for (size_t s = 0; s < scales.size(); ++s) {
     const CensureScale& sc = scales[s];
     const int hi = sc.inner_box, ho = sc.outer_box, bi = sc.inner_diamond, bo = sc.outer_diamond;
@@ -198,9 +197,8 @@ bool IsStar(const CensureIntegrals& ig, const std::vector<CensureScale>& scales)
 
 // 3 x 3 maximum and minimum of one scale around row `mid`, from its rows above/at/below, for
 // x in [x0, x1). col_* are scratch of the row width.
-MMVO_AVX2_CLONES void Extremes3x3(const float* __restrict up, const float* __restrict mid,
-                                  const float* __restrict down, int x0, int x1,
-                                  float* __restrict col_max, float* __restrict col_min,
+MMVO_AVX2_CLONES void Extremes3x3(const float* __restrict up, const float* __restrict mid, const float* __restrict down,
+                                  int x0, int x1, float* __restrict col_max, float* __restrict col_min,
                                   float* __restrict max3, float* __restrict min3) {
   for (int x = x0 - 1; x < x1 + 1; ++x) {
     col_max[x] = std::max(std::max(up[x], mid[x]), down[x]);
@@ -216,19 +214,15 @@ MMVO_AVX2_CLONES void Extremes3x3(const float* __restrict up, const float* __res
 // the threshold and strictly above the 3 x 3 neighbourhoods of the scales below and above; the same
 // mirrored for minima.
 MMVO_AVX2_CLONES void FlagExtrema(const float* __restrict v, const float* __restrict max_here,
-                                  const float* __restrict max_below,
-                                  const float* __restrict max_above,
-                                  const float* __restrict min_here,
-                                  const float* __restrict min_below,
-                                  const float* __restrict min_above, float threshold, int x0,
-                                  int x1, uint8_t* __restrict flag) {
+                                  const float* __restrict max_below, const float* __restrict max_above,
+                                  const float* __restrict min_here, const float* __restrict min_below,
+                                  const float* __restrict min_above, float threshold, int x0, int x1,
+                                  uint8_t* __restrict flag) {
   for (int x = x0; x < x1; ++x) {
     const float r = v[x];
     // Bitwise, not short-circuit: branch-free so that it vectorises.
-    const int is_max =
-        (r >= threshold) & (r >= max_here[x]) & (r > max_below[x]) & (r > max_above[x]);
-    const int is_min =
-        (r <= -threshold) & (r <= min_here[x]) & (r < min_below[x]) & (r < min_above[x]);
+    const int is_max = (r >= threshold) & (r >= max_here[x]) & (r > max_below[x]) & (r > max_above[x]);
+    const int is_min = (r <= -threshold) & (r <= min_here[x]) & (r < min_below[x]) & (r < min_above[x]);
     flag[x] = static_cast<uint8_t>(is_max | is_min);
   }
 }
@@ -236,8 +230,7 @@ MMVO_AVX2_CLONES void FlagExtrema(const float* __restrict v, const float* __rest
 // Strict in-scale extremum (the flags allow ties).
 bool StrictInScale(const float* up, const float* mid, const float* down, int x) {
   const float v = mid[x];
-  const float n[8] = {up[x - 1],  up[x],       up[x + 1], mid[x - 1],
-                      mid[x + 1], down[x - 1], down[x],   down[x + 1]};
+  const float n[8] = {up[x - 1], up[x], up[x + 1], mid[x - 1], mid[x + 1], down[x - 1], down[x], down[x + 1]};
   for (float w : n) {
     if (v > 0 ? w >= v : w <= v) return false;
   }
@@ -246,8 +239,8 @@ bool StrictInScale(const float* up, const float* mid, const float* down, int x) 
 
 }  // namespace
 
-void ComputeCensureResponses(const CensureIntegrals& ig, const std::vector<CensureScale>& scales,
-                             int margin, std::vector<cv::Mat>* responses) {
+void ComputeCensureResponses(const CensureIntegrals& ig, const std::vector<CensureScale>& scales, int margin,
+                             std::vector<cv::Mat>* responses) {
   const int rows = ig.box.rows - 1, cols = ig.box.cols - 1;
   responses->resize(scales.size());
   for (cv::Mat& r : *responses) r.create(rows, cols, CV_32F);
@@ -263,9 +256,8 @@ void ComputeCensureResponses(const CensureIntegrals& ig, const std::vector<Censu
   });
 }
 
-std::vector<CensureExtremum> FindCensureExtrema(const CensureIntegrals& ig,
-                                                const std::vector<CensureScale>& scales, int margin,
-                                                float threshold) {
+std::vector<CensureExtremum> FindCensureExtrema(const CensureIntegrals& ig, const std::vector<CensureScale>& scales,
+                                                int margin, float threshold) {
   const int rows = ig.box.rows - 1, cols = ig.box.cols - 1;
   const int num_scales = static_cast<int>(scales.size());
   // Extrema need their 3 x 3 neighbourhood inside the responses, which start `margin` px in.
@@ -282,12 +274,9 @@ std::vector<CensureExtremum> FindCensureExtrema(const CensureIntegrals& ig,
       [&](const cv::Range& range) {
         const size_t width = static_cast<size_t>(cols);
         std::vector<float> ring(static_cast<size_t>(num_scales) * 3 * width);
-        std::vector<float> col_max(width), col_min(width), max3(num_scales * width),
-            min3(num_scales * width);
+        std::vector<float> col_max(width), col_min(width), max3(num_scales * width), min3(num_scales * width);
         std::vector<uint8_t> flag(width);
-        auto row_of = [&](int s, int y) {
-          return ring.data() + (static_cast<size_t>(s) * 3 + (y % 3)) * width;
-        };
+        auto row_of = [&](int s, int y) { return ring.data() + (static_cast<size_t>(s) * 3 + (y % 3)) * width; };
         std::vector<float*> out(num_scales);
         auto compute = [&](int y) {
           for (int s = 0; s < num_scales; ++s) out[s] = row_of(s, y);
@@ -298,15 +287,14 @@ std::vector<CensureExtremum> FindCensureExtrema(const CensureIntegrals& ig,
         for (int y = range.start; y < range.end; ++y) {
           compute(y + 1);
           for (int s = 0; s < num_scales; ++s) {
-            Extremes3x3(row_of(s, y - 1), row_of(s, y), row_of(s, y + 1), x0, x1, col_max.data(),
-                        col_min.data(), max3.data() + s * width, min3.data() + s * width);
+            Extremes3x3(row_of(s, y - 1), row_of(s, y), row_of(s, y + 1), x0, x1, col_max.data(), col_min.data(),
+                        max3.data() + s * width, min3.data() + s * width);
           }
           for (int s = 1; s + 1 < num_scales; ++s) {
             const float* v = row_of(s, y);
-            FlagExtrema(v, max3.data() + s * width, max3.data() + (s - 1) * width,
-                        max3.data() + (s + 1) * width, min3.data() + s * width,
-                        min3.data() + (s - 1) * width, min3.data() + (s + 1) * width, threshold, x0,
-                        x1, flag.data());
+            FlagExtrema(v, max3.data() + s * width, max3.data() + (s - 1) * width, max3.data() + (s + 1) * width,
+                        min3.data() + s * width, min3.data() + (s - 1) * width, min3.data() + (s + 1) * width,
+                        threshold, x0, x1, flag.data());
             // Flags are sparse (a few %): skip eight at a time.
             for (int x = x0; x < x1;) {
               uint64_t word = 0;
@@ -317,8 +305,7 @@ std::vector<CensureExtremum> FindCensureExtrema(const CensureIntegrals& ig,
               }
               const int end = std::min(x + 8, x1);
               for (; x < end; ++x) {
-                if (flag[x] && v[x] != 0.f &&
-                    StrictInScale(row_of(s, y - 1), v, row_of(s, y + 1), x)) {
+                if (flag[x] && v[x] != 0.f && StrictInScale(row_of(s, y - 1), v, row_of(s, y + 1), x)) {
                   per_row[y].push_back({x, y, s, v[x]});
                 }
               }

@@ -33,7 +33,7 @@ struct CensureScale {
   int outer_diamond = -1;  // same, outer
   float inner_weight = 0;  // 1 / weighted pixel count of the inner shape
   float ring_weight = 0;   // 1 / weighted pixel count of outer minus inner
-  int margin = 0;  // lookups stay inside the image for pixels at least this far from the border
+  int margin = 0;          // lookups stay inside the image for pixels at least this far from the border
 };
 
 // Scales n = 1..num_scales of the given shape.
@@ -58,8 +58,7 @@ class CensureIntegrals {
 
 // (*responses)[s] = CV_32F response of scales[s] at every pixel at least `margin` px from the
 // border (margin >= every scale's margin), unset elsewhere. Rows in parallel (cv::parallel_for_).
-void ComputeCensureResponses(const CensureIntegrals& integrals,
-                             const std::vector<CensureScale>& scales, int margin,
+void ComputeCensureResponses(const CensureIntegrals& integrals, const std::vector<CensureScale>& scales, int margin,
                              std::vector<cv::Mat>* responses);
 
 struct CensureExtremum {
@@ -73,7 +72,6 @@ struct CensureExtremum {
 // 3 x 3 x 3 scale-space neighbourhood, at scales 1..size-2 of `scales`. Sorted by row, then scale,
 // then column: deterministic whatever the threading.
 std::vector<CensureExtremum> FindCensureExtrema(const CensureIntegrals& integrals,
-                                                const std::vector<CensureScale>& scales, int margin,
-                                                float threshold);
+                                                const std::vector<CensureScale>& scales, int margin, float threshold);
 
 }  // namespace mmvo::internal

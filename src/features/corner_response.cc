@@ -31,7 +31,7 @@ struct ProductRow {
 // side (reflect-101), and the vertical window sums, padded the same way.
 struct Scratch {
   std::vector<int32_t> smooth, diff;  // p + 2c + n and n - p, W + 2 entries
-  std::vector<float> sxx, sxy, syy;  // vertical 3-row sums, W + 2 entries
+  std::vector<float> sxx, sxy, syy;   // vertical 3-row sums, W + 2 entries
 };
 
 void GradientProducts(const cv::Mat& gray, int y, Scratch* s, ProductRow* out) {

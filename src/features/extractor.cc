@@ -5,16 +5,15 @@
 #include <cmath>
 #include <exception>
 #include <numeric>
+#include <opencv2/core/utility.hpp>
 #include <set>
 #include <thread>
-#include <opencv2/core/utility.hpp>
 
 #include "features/job_pool.h"
 #include "features/job_schedule.h"
 #include "features/orientation.h"
-
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/timing.h"
 
 namespace mmvo {
@@ -27,8 +26,8 @@ std::string Join(const std::vector<std::string>& names) {
 }
 
 // Every name must be registered and appear once; `key` is the option's path for the message.
-void CheckNames(const std::vector<std::string>& names, const std::vector<std::string>& registered,
-                const char* key, const char* kind) {
+void CheckNames(const std::vector<std::string>& names, const std::vector<std::string>& registered, const char* key,
+                const char* kind) {
   std::set<std::string> seen;
   for (const auto& name : names) {
     if (std::find(registered.begin(), registered.end(), name) == registered.end()) {
@@ -77,8 +76,7 @@ double SumMs(const std::map<std::string, double>& times) {
 
 std::string DescribeImage(const cv::Mat& m) {
   if (m.empty()) return "an empty image";
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + " image of type " +
-         cv::typeToString(m.type());
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + " image of type " + cv::typeToString(m.type());
 }
 
 }  // namespace
@@ -101,8 +99,8 @@ void FeatureOptions::Validate() const {
   FeatureOptions copy = *this;
   CheckRanges(VisitOf(&copy), "features");
   if (detectors.empty()) {
-    throw ConfigError("features.detectors: at least one point detector is needed (registered: " +
-                      Join(RegisteredDetectors()) + ")");
+    throw ConfigError(
+        "features.detectors: at least one point detector is needed (registered: " + Join(RegisteredDetectors()) + ")");
   }
   CheckNames(detectors, RegisteredDetectors(), "detectors", "detector");
   CheckNames({descriptor}, RegisteredDescriptors(), "descriptor", "descriptor");
@@ -129,14 +127,14 @@ FeatureExtractor::~FeatureExtractor() = default;
 FrameFeatures FeatureExtractor::Extract(const cv::Mat& gray, std::map<std::string, double>* stage_ms,
                                         KeypointSizer* sizer, const ExtractionPlan* plan) {
   if (gray.empty() || gray.type() != CV_8UC1) {
-    throw InvalidInput("FeatureExtractor::Extract: expected a non-empty CV_8UC1 image, got " +
-                       DescribeImage(gray));
+    throw InvalidInput("FeatureExtractor::Extract: expected a non-empty CV_8UC1 image, got " + DescribeImage(gray));
   }
   if (plan && ((!plan->run_points.empty() && plan->run_points.size() != detectors_.size()) ||
                (!plan->run_lines.empty() && plan->run_lines.size() != line_detectors_.size()) ||
                !(plan->feature_scale > 0.0 && plan->feature_scale <= 1.0))) {
-    throw InvalidInput("FeatureExtractor::Extract: the extraction plan does not match the configured detectors "
-                       "(or its feature_scale is outside (0, 1])");
+    throw InvalidInput(
+        "FeatureExtractor::Extract: the extraction plan does not match the configured detectors "
+        "(or its feature_scale is outside (0, 1])");
   }
   const Stopwatch total;
   std::map<std::string, double> times;
@@ -234,7 +232,8 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
       const Stopwatch sizes_watch;
       sizer->AssignSizes(images, points);
       // Keypoints moved to another pyramid level are re-oriented there (the sizer clears their angle).
-      for (auto& set : *points) internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
+      for (auto& set : *points)
+        internal::AssignIntensityCentroidAngles(images, options_.orb.patch_size / 2, &set.keypoints);
       (*times)["sizes"] = sizes_watch.ElapsedMs();
     }
     if (!run.empty()) DescribePoints(run, images, points, times);
@@ -300,7 +299,8 @@ void FeatureExtractor::DescribePoints(const std::vector<size_t>& run, const Fram
       // level with border 19), hence one pixel more than edge_threshold.
       size_t kept = 0;
       for (size_t k = 0; k < out->keypoints.size(); ++k) {
-        if (!images.InsideLevel(out->keypoints[k].pt, out->keypoints[k].octave, options_.orb.edge_threshold + 1)) continue;
+        if (!images.InsideLevel(out->keypoints[k].pt, out->keypoints[k].octave, options_.orb.edge_threshold + 1))
+          continue;
         out->keypoints[kept] = out->keypoints[k];
         out->size_fallback[kept++] = out->size_fallback[k];
       }

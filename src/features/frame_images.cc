@@ -10,15 +10,13 @@
 
 namespace mmvo {
 
-FrameImages::FrameImages(const cv::Mat& gray, double scale_factor, int levels)
-    : scale_factor_(scale_factor) {
+FrameImages::FrameImages(const cv::Mat& gray, double scale_factor, int levels) : scale_factor_(scale_factor) {
   if (gray.empty() || gray.type() != CV_8UC1) {
-    throw InvalidInput("FrameImages: expected a non-empty CV_8UC1 image, got type " +
-                       cv::typeToString(gray.type()));
+    throw InvalidInput("FrameImages: expected a non-empty CV_8UC1 image, got type " + cv::typeToString(gray.type()));
   }
   if (!(scale_factor > 1.0) || levels < 1) {
-    throw InvalidInput("FrameImages: need scale_factor > 1 and levels >= 1, got " +
-                       std::to_string(scale_factor) + " and " + std::to_string(levels));
+    throw InvalidInput("FrameImages: need scale_factor > 1 and levels >= 1, got " + std::to_string(scale_factor) +
+                       " and " + std::to_string(levels));
   }
   gray_ = gray;
   sizes_.reserve(levels);
@@ -66,8 +64,7 @@ bool FrameImages::InsideLevel(const cv::Point2f& pt, int octave, int border_px) 
   const float inv_scale = static_cast<float>(1.0 / scales_[octave]);
   const float x = pt.x * inv_scale, y = pt.y * inv_scale;
   // Same half-open rule as cv::KeyPointsFilter::runByImageBorder.
-  return x >= border_px && y >= border_px && x < level.width - border_px &&
-         y < level.height - border_px;
+  return x >= border_px && y >= border_px && x < level.width - border_px && y < level.height - border_px;
 }
 
 }  // namespace mmvo

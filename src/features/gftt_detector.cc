@@ -18,8 +18,7 @@ namespace mmvo {
 void GfttOptions::Visit(OptionVisitor& v) {
   v.Field("max_features", &max_features, "keypoints kept per frame", Range::AtLeast(1));
   v.Field("quality_level", &quality_level, "min response / best response", Range{0.0, 1.0, true});
-  v.Field("min_distance_px", &min_distance_px, "min distance between keypoints [px]",
-          Range::NonNegative());
+  v.Field("min_distance_px", &min_distance_px, "min distance between keypoints [px]", Range::NonNegative());
   v.Field("block_size", &block_size, "second-moment window side [px]", Range::Closed(2, 31));
   v.Field("use_harris", &use_harris, "rank by the Harris measure instead of min eigenvalue");
   v.Field("harris_k", &harris_k, "Harris sensitivity", Range::Closed(0.0, 0.25));
@@ -40,8 +39,7 @@ class GfttDetector final : public FeatureDetector {
   std::string Name() const override { return "gftt"; }
   int MaxFeatures() const override { return o_.max_features; }
 
-  void Detect(const FrameImages& images, int max_keypoints,
-              std::vector<cv::KeyPoint>* keypoints) override {
+  void Detect(const FrameImages& images, int max_keypoints, std::vector<cv::KeyPoint>* keypoints) override {
     keypoints->clear();
     const cv::Mat& gray = images.gray();
     // Keypoints the descriptor would drop (too close to the border) must not take budget; the
@@ -62,8 +60,7 @@ class GfttDetector final : public FeatureDetector {
     if (!(best > 0.0)) return;
     const float threshold = static_cast<float>(o_.quality_level * best);
     std::vector<Corner> corners = LocalMaxima(inside, threshold);
-    std::stable_sort(corners.begin(), corners.end(),
-                     [](const Corner& a, const Corner& b) { return a.r > b.r; });
+    std::stable_sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) { return a.r > b.r; });
     ThinByDistance(corners, gray.size(), max_keypoints, keypoints);
   }
 
@@ -84,8 +81,8 @@ class GfttDetector final : public FeatureDetector {
       const float* down = response_.ptr<float>(y + 1);
       const auto is_maximum = [&](int x) {
         const float v = mid[x];
-        return v >= threshold && v > up[x - 1] && v > up[x] && v > up[x + 1] && v > mid[x - 1] &&
-               v >= mid[x + 1] && v >= down[x - 1] && v >= down[x] && v >= down[x + 1];
+        return v >= threshold && v > up[x - 1] && v > up[x] && v > up[x + 1] && v > mid[x - 1] && v >= mid[x + 1] &&
+               v >= down[x - 1] && v >= down[x] && v >= down[x + 1];
       };
       int x = inside.x;
 #if CV_SIMD
@@ -95,10 +92,10 @@ class GfttDetector final : public FeatureDetector {
       const cv::v_float32 vthreshold = cv::vx_setall_f32(threshold);
       for (; x + lanes <= x_end; x += lanes) {
         const cv::v_float32 v = cv::vx_load(mid + x);
-        const cv::v_float32 is_max =
-            (v >= vthreshold) & (v > cv::vx_load(up + x - 1)) & (v > cv::vx_load(up + x)) &
-            (v > cv::vx_load(up + x + 1)) & (v > cv::vx_load(mid + x - 1)) & (v >= cv::vx_load(mid + x + 1)) &
-            (v >= cv::vx_load(down + x - 1)) & (v >= cv::vx_load(down + x)) & (v >= cv::vx_load(down + x + 1));
+        const cv::v_float32 is_max = (v >= vthreshold) & (v > cv::vx_load(up + x - 1)) & (v > cv::vx_load(up + x)) &
+                                     (v > cv::vx_load(up + x + 1)) & (v > cv::vx_load(mid + x - 1)) &
+                                     (v >= cv::vx_load(mid + x + 1)) & (v >= cv::vx_load(down + x - 1)) &
+                                     (v >= cv::vx_load(down + x)) & (v >= cv::vx_load(down + x + 1));
         if (!cv::v_check_any(is_max)) continue;
         for (int k = 0; k < lanes; ++k) {
           if (is_maximum(x + k)) out.push_back({mid[x + k], x + k, y});

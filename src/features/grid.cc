@@ -11,10 +11,8 @@ void GridOptions::Visit(OptionVisitor& v) {
   v.Field("enabled", &enabled, "apply the homogeneous-distribution grid to every point detector");
   v.Field("columns", &columns, "grid cells across the image", Range::Closed(1, 1000));
   v.Field("rows", &rows, "grid cells down the image", Range::Closed(1, 1000));
-  v.Field("relative_threshold", &relative_threshold, "keep responses >= this x the cell's best",
-          Range::Fraction());
-  v.Field("cell_share", &cell_share, "cap per cell = max(1, ceil(share x budget / occupied cells))",
-          Range::Positive());
+  v.Field("relative_threshold", &relative_threshold, "keep responses >= this x the cell's best", Range::Fraction());
+  v.Field("cell_share", &cell_share, "cap per cell = max(1, ceil(share x budget / occupied cells))", Range::Positive());
   v.Field("max_per_cell", &max_per_cell, "hard cap per cell (0 = none)", Range::NonNegative());
   v.Field("candidate_factor", &candidate_factor, "candidates asked of a detector per kept feature",
           Range::Closed(1.0, 100.0));
@@ -36,8 +34,7 @@ namespace {
 // Steps 1-3 of grid.h on the candidates `idx` (one octave) with budget `budget`; appends the chosen
 // indices to *chosen_out.
 GridLevel SelectLevel(const std::vector<cv::KeyPoint>& kps, const std::vector<int>& idx, int budget,
-                      const cv::Size& image_size, const GridOptions& o,
-                      std::vector<int>* chosen_out) {
+                      const cv::Size& image_size, const GridOptions& o, std::vector<int>* chosen_out) {
   GridLevel level;
   level.budget = budget;
   const int n = static_cast<int>(idx.size());
@@ -51,15 +48,13 @@ GridLevel SelectLevel(const std::vector<cv::KeyPoint>& kps, const std::vector<in
   // a stable sort's result, without its buffer).
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     if (cell[a] != cell[b]) return cell[a] < cell[b];
-    if (kps[idx[a]].response != kps[idx[b]].response)
-      return kps[idx[a]].response > kps[idx[b]].response;
+    if (kps[idx[a]].response != kps[idx[b]].response) return kps[idx[a]].response > kps[idx[b]].response;
     return a < b;
   });
   for (int i = 0; i < n; ++i) {
     if (i == 0 || cell[order[i]] != cell[order[i - 1]]) ++level.occupied_cells;
   }
-  level.cap =
-      std::max(1, static_cast<int>(std::ceil(o.cell_share * budget / level.occupied_cells)));
+  level.cap = std::max(1, static_cast<int>(std::ceil(o.cell_share * budget / level.occupied_cells)));
   if (o.max_per_cell > 0) level.cap = std::min(level.cap, o.max_per_cell);
 
   std::vector<int> rank(n, -1);  // rank within the cell of each survivor, -1 = dropped
@@ -67,8 +62,8 @@ GridLevel SelectLevel(const std::vector<cv::KeyPoint>& kps, const std::vector<in
     if (i > 0 && cell[order[i]] != cell[order[i - 1]]) start = i;
     const float best = kps[idx[order[start]]].response;
     // For a negative best (Harris on a weak corner) "this fraction of the best" is best / t.
-    const float floor = best >= 0.f ? static_cast<float>(o.relative_threshold * best)
-                                    : static_cast<float>(best / o.relative_threshold);
+    const float floor =
+        best >= 0.f ? static_cast<float>(o.relative_threshold * best) : static_cast<float>(best / o.relative_threshold);
     const int r = i - start;
     if (r < level.cap && kps[idx[order[i]]].response >= floor) rank[order[i]] = r;
   }
@@ -78,8 +73,7 @@ GridLevel SelectLevel(const std::vector<cv::KeyPoint>& kps, const std::vector<in
   }
   std::sort(chosen.begin(), chosen.end(), [&](int a, int b) {
     if (rank[a] != rank[b]) return rank[a] < rank[b];
-    if (kps[idx[a]].response != kps[idx[b]].response)
-      return kps[idx[a]].response > kps[idx[b]].response;
+    if (kps[idx[a]].response != kps[idx[b]].response) return kps[idx[a]].response > kps[idx[b]].response;
     return a < b;
   });
   if (static_cast<int>(chosen.size()) > budget) chosen.resize(budget);

@@ -1,10 +1,9 @@
 #include "features/lbd_bands.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace mmvo::internal {
 namespace {
@@ -50,7 +49,8 @@ struct RowSums {
 };
 
 // Central differences of the smoothed image at the pixel nearest to (x, y), clamped to the image.
-inline RowSums SumRow(const cv::Mat& img, cv::Point2f start, cv::Point2f step, int count, cv::Point2f dl, cv::Point2f dn) {
+inline RowSums SumRow(const cv::Mat& img, cv::Point2f start, cv::Point2f step, int count, cv::Point2f dl,
+                      cv::Point2f dn) {
   RowSums r;
   const int max_x = img.cols - 2, max_y = img.rows - 2;
   const size_t stride = img.step[0];

@@ -1,6 +1,5 @@
 // The `lbd` line descriptor and its variants (mmvo/features/line_options.h).
 #include <opencv2/line_descriptor.hpp>
-
 #include <string>
 
 #include "features/factories.h"
@@ -45,8 +44,8 @@ class LbdDescriptor final : public LineDescriptorExtractor {
       ComputeBandDescriptors(gray, lines->keylines, bands_, &band_scratch_, &out);
     }
     if (out.rows != static_cast<int>(lines->keylines.size()) || out.cols != kLbdBytes || out.type() != CV_8UC1) {
-      throw Error("lbd: computed " + std::to_string(out.rows) + "x" + std::to_string(out.cols) +
-                  " descriptors for " + std::to_string(lines->keylines.size()) + " segments");
+      throw Error("lbd: computed " + std::to_string(out.rows) + "x" + std::to_string(out.cols) + " descriptors for " +
+                  std::to_string(lines->keylines.size()) + " segments");
     }
     lines->descriptors = out;
   }

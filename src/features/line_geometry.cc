@@ -126,9 +126,9 @@ void RefineOne(const cv::Mat& gray, const RefineParams& p, RefineScratch* scratc
 float Length(const Segment& s) { return std::hypot(s.p1.x - s.p0.x, s.p1.y - s.p0.y); }
 
 void SelectSegments(float min_length_px, int max_lines, std::vector<Segment>* segments) {
-  segments->erase(std::remove_if(segments->begin(), segments->end(),
-                                 [&](const Segment& s) { return Length(s) < min_length_px; }),
-                  segments->end());
+  segments->erase(
+      std::remove_if(segments->begin(), segments->end(), [&](const Segment& s) { return Length(s) < min_length_px; }),
+      segments->end());
   const auto longer = [](const Segment& a, const Segment& b) {
     const float la = Length(a), lb = Length(b);
     if (la != lb) return la > lb;
@@ -153,7 +153,8 @@ cv::line_descriptor::KeyLine MakeKeyLine(const Segment& s, int index, cv::Size i
   k.angle = std::atan2(dy, dx);
   // The raster length of the segment (what cv::LineIterator counts), which OpenCV's LBD takes as
   // the number of samples along the line.
-  k.numOfPixels = std::max(std::abs(cvRound(s.p1.x) - cvRound(s.p0.x)), std::abs(cvRound(s.p1.y) - cvRound(s.p0.y))) + 1;
+  k.numOfPixels =
+      std::max(std::abs(cvRound(s.p1.x) - cvRound(s.p0.x)), std::abs(cvRound(s.p1.y) - cvRound(s.p0.y))) + 1;
   k.response = k.lineLength / static_cast<float>(std::max(image_size.width, image_size.height));
   k.size = std::abs(dx * dy);
   k.pt = (s.p0 + s.p1) * 0.5f;

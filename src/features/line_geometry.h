@@ -14,8 +14,8 @@ namespace mmvo::internal {
 // of the direction of travel in image coordinates (x right, y down), i.e. the intensity gradient
 // points along (dy, -dx) of the unit direction (dx, dy).
 struct Segment {
-  cv::Point2f p0, p1;   // endpoints [px] in the full-resolution image
-  float width_px = 0;   // width of the line support region [px]
+  cv::Point2f p0, p1;  // endpoints [px] in the full-resolution image
+  float width_px = 0;  // width of the line support region [px]
 };
 
 float Length(const Segment& s);

@@ -3,9 +3,8 @@
 // once per keyframe in SetSource(). Measured here it is far slower than the brute-force popcount
 // loop at the sizes of a frame's line set (see line_matcher.h), which is why it is not the
 // default; it is kept for comparison with the thesis.
-#include <opencv2/line_descriptor.hpp>
-
 #include <algorithm>
+#include <opencv2/line_descriptor.hpp>
 #include <string>
 
 #include "features/factories.h"

@@ -1,7 +1,7 @@
 #include "mmvo/features/line_options.h"
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -9,10 +9,8 @@ void LsdOptions::Visit(OptionVisitor& v) {
   v.Field("variant", &variant, "segment detector implementation", {"grow", "half_res", "faithful"});
   v.Field("refine", &refine, "faithful: OpenCV LSD refinement", {"std", "none"});
   v.Field("scale", &scale, "faithful: LSD's internal image scale", Range{0.0, 1.0, true});
-  v.Field("gradient_quant", &gradient_quant, "LSD's gradient quantisation bound q [grey levels]",
-          Range::Positive());
-  v.Field("angle_tolerance_deg", &angle_tolerance_deg, "level-line alignment tolerance [deg]",
-          Range{0.0, 90.0, true});
+  v.Field("gradient_quant", &gradient_quant, "LSD's gradient quantisation bound q [grey levels]", Range::Positive());
+  v.Field("angle_tolerance_deg", &angle_tolerance_deg, "level-line alignment tolerance [deg]", Range{0.0, 90.0, true});
   // OpenCV asserts density_th < 1.
   v.Field("density_threshold", &density_threshold, "region pixels / rectangle area", Range::Closed(0.0, 0.999));
   v.Field("log_eps", &log_eps, "detection threshold on -log10(NFA)", Range::Any());

@@ -1,7 +1,6 @@
 // The `lsd` line detector and its variants (mmvo/features/line_options.h).
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "features/factories.h"
@@ -30,8 +29,8 @@ class LsdDetector final : public LineDetector {
       const int refine = faithful && o.refine == "none" ? cv::LSD_REFINE_NONE : cv::LSD_REFINE_STD;
       constexpr double kSigmaScale = 0.6;  // OpenCV's default Gaussian sigma / scale
       constexpr int kBins = 1024;          // OpenCV's default pseudo-ordering bins
-      cv_lsd_ = cv::createLineSegmentDetector(refine, faithful ? o.scale : 0.5, kSigmaScale, o.gradient_quant,
-                                              tau_deg, o.log_eps, o.density_threshold, kBins);
+      cv_lsd_ = cv::createLineSegmentDetector(refine, faithful ? o.scale : 0.5, kSigmaScale, o.gradient_quant, tau_deg,
+                                              o.log_eps, o.density_threshold, kBins);
     }
     grow_.gradient_threshold = o.gradient_quant / std::sin(DegToRad(tau_deg));
     grow_.angle_tolerance_deg = tau_deg;

@@ -1,9 +1,10 @@
 #include "features/lsd_grow.h"
 
-#include "mmvo/core/pose.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+
+#include "mmvo/core/pose.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -22,8 +23,8 @@ constexpr int kBins = 1024;
 double Log10BinomialTail(int n, int k, double p) {
   if (k <= 0) return 0.0;
   if (k > n) return -1e9;
-  const double log_first = std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) +
-                           k * std::log(p) + (n - k) * std::log1p(-p);
+  const double log_first = std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) + k * std::log(p) +
+                           (n - k) * std::log1p(-p);
   double sum = 1.0, term = 1.0;
   const double odds = p / (1.0 - p);
   for (int i = k; i < n; ++i) {
@@ -85,10 +86,12 @@ void GradientRow(const uint8_t* a, const uint8_t* c, int cols, float threshold, 
   // Eight pixels per step; std::sqrt would keep the compiler from vectorising (errno).
   const __m128i zero = _mm_setzero_si128();
   const __m128 th2 = _mm_set1_ps(threshold2), unit = _mm_set1_ps(kUnitScale), half = _mm_set1_ps(0.5f),
-               th = _mm_set1_ps(threshold), per_unit = _mm_set1_ps(kBinsPerUnit),
-               top = _mm_set1_ps(kBins - 2.f), tiny = _mm_set1_ps(1e-6f);
+               th = _mm_set1_ps(threshold), per_unit = _mm_set1_ps(kBinsPerUnit), top = _mm_set1_ps(kBins - 2.f),
+               tiny = _mm_set1_ps(1e-6f);
   const __m128i one = _mm_set1_epi32(1);
-  const auto load = [&](const uint8_t* p) { return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero); };
+  const auto load = [&](const uint8_t* p) {
+    return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+  };
   for (; x + 8 <= cols - 1; x += 8) {
     const __m128i A = load(a + x), B = load(a + x + 1), C = load(c + x), D = load(c + x + 1);
     const __m128i gx = _mm_sub_epi16(_mm_add_epi16(B, D), _mm_add_epi16(A, C));
@@ -183,13 +186,13 @@ struct Neighbourhood {
 // tolerance of the unit direction r: ux * rx + uy * ry > cos_tau, in fixed point. Used and
 // unusable pixels hold the zero vector and never pass.
 inline unsigned AlignedNeighbours(const int16_t* dir, int index, int cols, float rx, float ry,
-                                  [[maybe_unused]] const Neighbourhood& nb,
-                                  int limit) {
+                                  [[maybe_unused]] const Neighbourhood& nb, int limit) {
   const int rxi = static_cast<int>(rx * kUnitScale), ryi = static_cast<int>(ry * kUnitScale);
 #if defined(__SSE2__)
   // Each load covers the pixels x - 1 .. x + 2 of a row as (ux, uy) int16 pairs; madd gives
   // their dot products with (rx, ry) as int32.
-  const __m128i r = _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(ryi) << 16) | (static_cast<uint32_t>(rxi) & 0xffffu)));
+  const __m128i r =
+      _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(ryi) << 16) | (static_cast<uint32_t>(rxi) & 0xffffu)));
   const __m128i lim = _mm_set1_epi32(limit);
   const auto row_mask = [&](int first) {
     const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(dir + 2 * first));
@@ -244,7 +247,8 @@ cv::Point2f GrowRegion(int seed, int cols, float cos_tau, const Neighbourhood& n
       const int n = p.index + nb.offset[j];
       const int16_t ux = dir[2 * n], uy = dir[2 * n + 1];
       dir[2 * n] = dir[2 * n + 1] = 0;
-      region.push_back({n, static_cast<int16_t>(p.x + nb.dx[j]), static_cast<int16_t>(p.y + nb.dy[j]), ux, uy, weight(n)});
+      region.push_back(
+          {n, static_cast<int16_t>(p.x + nb.dx[j]), static_cast<int16_t>(p.y + nb.dy[j]), ux, uy, weight(n)});
       sum_x += ux;
       sum_y += uy;
     } while (mask != 0);
@@ -309,7 +313,8 @@ bool Densify(int cols, float cos_tau_max, const Neighbourhood& nb, const GrowPar
   if (Dense(*rect, region.size(), params.density_threshold)) return true;
   // Shrink around the seed: radius from the farther rectangle end, reduced by a quarter each round.
   const cv::Point2d seed_xy(seed.x, seed.y);
-  const cv::Point2d e0 = rect->centre + rect->dir * rect->l_min - seed_xy, e1 = rect->centre + rect->dir * rect->l_max - seed_xy;
+  const cv::Point2d e0 = rect->centre + rect->dir * rect->l_min - seed_xy,
+                    e1 = rect->centre + rect->dir * rect->l_max - seed_xy;
   double radius2 = std::max(e0.dot(e0), e1.dot(e1));
   while (true) {
     radius2 *= 0.75 * 0.75;

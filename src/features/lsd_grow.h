@@ -13,8 +13,8 @@
 namespace mmvo::internal {
 
 struct GrowParams {
-  double gradient_threshold = 5.2;  // minimum gradient magnitude [grey levels / px]; LSD's
-                                    // q / sin(tau) with q = 2 and tau = 22.5 deg
+  double gradient_threshold = 5.2;    // minimum gradient magnitude [grey levels / px]; LSD's
+                                      // q / sin(tau) with q = 2 and tau = 22.5 deg
   double angle_tolerance_deg = 22.5;  // level-line alignment tolerance tau
   double density_threshold = 0.7;     // region pixels / rectangle area
   double log_eps = 0.0;               // -log10(NFA) must exceed this
@@ -23,10 +23,10 @@ struct GrowParams {
 
 // One pixel of a growing region.
 struct RegionPixel {
-  int index;           // y * cols + x
-  int16_t x, y;        // [px]
-  int16_t ux, uy;      // unit gradient direction, scaled by kUnitScale
-  float weight;        // gradient magnitude
+  int index;       // y * cols + x
+  int16_t x, y;    // [px]
+  int16_t ux, uy;  // unit gradient direction, scaled by kUnitScale
+  float weight;    // gradient magnitude
 };
 
 // Scratch buffers of one detector instance, kept across calls to avoid reallocating them.
@@ -46,7 +46,6 @@ constexpr float kBinsPerUnit = 4.f;  // magnitude classes per grey level
 
 // Detects segments in `gray` (CV_8UC1). Coordinates are those of `gray`; the segment directions
 // follow the convention of line_geometry.h; width_px is the rectangle width.
-void GrowSegments(const cv::Mat& gray, const GrowParams& params, GrowScratch* scratch,
-                  std::vector<Segment>* segments);
+void GrowSegments(const cv::Mat& gray, const GrowParams& params, GrowScratch* scratch, std::vector<Segment>* segments);
 
 }  // namespace mmvo::internal

@@ -15,10 +15,9 @@ inline cv::Ptr<cv::ORB> MakeSingleLevelCvOrb(const OrbOptions& o) {
   constexpr int kWtaK = 2;
   constexpr int kFirstLevel = 0;
   constexpr int kLevels = 1;
-  return cv::ORB::create(o.max_features, static_cast<float>(o.scale_factor), kLevels,
-                         o.edge_threshold, kFirstLevel, kWtaK,
-                         o.score_type == "fast" ? cv::ORB::FAST_SCORE : cv::ORB::HARRIS_SCORE,
-                         o.patch_size, o.fast_threshold);
+  return cv::ORB::create(o.max_features, static_cast<float>(o.scale_factor), kLevels, o.edge_threshold, kFirstLevel,
+                         kWtaK, o.score_type == "fast" ? cv::ORB::FAST_SCORE : cv::ORB::HARRIS_SCORE, o.patch_size,
+                         o.fast_threshold);
 }
 
 }  // namespace mmvo::internal

@@ -30,8 +30,7 @@ float HarrisMeasure(const cv::Mat& img, int x, int y) {
     const uint8_t* mid = img.ptr<uint8_t>(y + dy);
     const uint8_t* dn = img.ptr<uint8_t>(y + dy + 1);
     for (int u = x - r; u <= x + r; ++u) {
-      const int ix =
-          (up[u + 1] + 2 * mid[u + 1] + dn[u + 1]) - (up[u - 1] + 2 * mid[u - 1] + dn[u - 1]);
+      const int ix = (up[u + 1] + 2 * mid[u + 1] + dn[u + 1]) - (up[u - 1] + 2 * mid[u - 1] + dn[u - 1]);
       const int iy = (dn[u - 1] + 2 * dn[u] + dn[u + 1]) - (up[u - 1] + 2 * up[u] + up[u + 1]);
       a += ix * ix;
       b += iy * iy;
@@ -65,23 +64,20 @@ class OrbDetector final : public FeatureDetector {
   std::string Name() const override { return "orb"; }
   int MaxFeatures() const override { return o_.max_features; }
 
-  void Detect(const FrameImages& images, int max_keypoints,
-              std::vector<cv::KeyPoint>* keypoints) override {
+  void Detect(const FrameImages& images, int max_keypoints, std::vector<cv::KeyPoint>* keypoints) override {
     keypoints->clear();
     const int levels = std::min(o_.levels, images.NumLevels());
     const std::vector<int> budget = LevelBudgets(max_keypoints, images.scale_factor(), levels);
     std::vector<std::vector<cv::KeyPoint>> per_level(levels);
     // Levels are independent; inside a concurrent extraction OpenCV runs this loop serially.
     cv::parallel_for_(cv::Range(0, levels), [&](const cv::Range& range) {
-      for (int k = range.start; k < range.end; ++k)
-        DetectLevel(images, k, budget[k], &per_level[k]);
+      for (int k = range.start; k < range.end; ++k) DetectLevel(images, k, budget[k], &per_level[k]);
     });
     for (auto& level : per_level) keypoints->insert(keypoints->end(), level.begin(), level.end());
   }
 
  private:
-  void DetectLevel(const FrameImages& images, int k, int budget,
-                   std::vector<cv::KeyPoint>* out) const {
+  void DetectLevel(const FrameImages& images, int k, int budget, std::vector<cv::KeyPoint>* out) const {
     if (budget <= 0) return;
     const cv::Mat& img = images.Level(k);
     std::vector<cv::KeyPoint> found;
@@ -92,8 +88,7 @@ class OrbDetector final : public FeatureDetector {
     if (o_.score_type == "harris") {
       // FAST's score ranks corners poorly: keep twice the budget by it, then rank by Harris.
       KeepStrongest(2 * budget, &found);
-      for (cv::KeyPoint& kp : found)
-        kp.response = HarrisMeasure(img, cvRound(kp.pt.x), cvRound(kp.pt.y));
+      for (cv::KeyPoint& kp : found) kp.response = HarrisMeasure(img, cvRound(kp.pt.x), cvRound(kp.pt.y));
     }
     KeepStrongest(budget, &found);
     const float scale = static_cast<float>(images.Scale(k));

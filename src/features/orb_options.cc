@@ -1,7 +1,7 @@
 #include "mmvo/features/orb_options.h"
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 

@@ -8,18 +8,15 @@
 
 namespace mmvo::internal {
 
-void AssignIntensityCentroidAngles(const FrameImages& images, int radius_px,
-                                   std::vector<cv::KeyPoint>* keypoints) {
+void AssignIntensityCentroidAngles(const FrameImages& images, int radius_px, std::vector<cv::KeyPoint>* keypoints) {
   // Half width of the disc at each row offset.
   std::vector<int> half_width(radius_px + 1);
   for (int dy = 0; dy <= radius_px; ++dy) {
-    half_width[dy] =
-        static_cast<int>(std::lround(std::sqrt(double(radius_px * radius_px - dy * dy))));
+    half_width[dy] = static_cast<int>(std::lround(std::sqrt(double(radius_px * radius_px - dy * dy))));
   }
   for (const cv::KeyPoint& k : *keypoints) {
     if (k.angle < 0.f && (k.octave < 0 || k.octave >= images.NumLevels())) {
-      throw InvalidInput("intensity centroid: keypoint octave " + std::to_string(k.octave) +
-                         " outside the pyramid");
+      throw InvalidInput("intensity centroid: keypoint octave " + std::to_string(k.octave) + " outside the pyramid");
     }
   }
   // Keypoints are independent: stripes of OpenCV's pool (serial inside a concurrent extraction).

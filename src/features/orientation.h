@@ -13,7 +13,6 @@ namespace mmvo::internal {
 // Sets angle [deg, in [0, 360)] of every keypoint whose angle is < 0, from the disc of `radius_px`
 // level pixels around it in images.Level(octave) (pixels outside the level are left out). Keypoints
 // that already carry an orientation are left alone. Octaves must lie in the pyramid.
-void AssignIntensityCentroidAngles(const FrameImages& images, int radius_px,
-                                   std::vector<cv::KeyPoint>* keypoints);
+void AssignIntensityCentroidAngles(const FrameImages& images, int radius_px, std::vector<cv::KeyPoint>* keypoints);
 
 }  // namespace mmvo::internal

@@ -33,8 +33,7 @@ class RbriefDescriptor final : public DescriptorExtractor {
   std::string Name() const override { return "rbrief"; }
   int DescriptorBytes() const override { return kRbriefBytes; }
 
-  void Compute(const FrameImages& images, std::vector<cv::KeyPoint>* keypoints,
-               cv::Mat* descriptors) override {
+  void Compute(const FrameImages& images, std::vector<cv::KeyPoint>* keypoints, cv::Mat* descriptors) override {
     ComputeSets(images, {keypoints}, {descriptors});
   }
 
@@ -44,8 +43,8 @@ class RbriefDescriptor final : public DescriptorExtractor {
   void ComputeSets(const FrameImages& images, const std::vector<std::vector<cv::KeyPoint>*>& sets,
                    const std::vector<cv::Mat*>& outputs) override {
     if (sets.size() != outputs.size()) {
-      throw InvalidInput("rbrief: ComputeSets got " + std::to_string(sets.size()) +
-                         " keypoint sets and " + std::to_string(outputs.size()) + " outputs");
+      throw InvalidInput("rbrief: ComputeSets got " + std::to_string(sets.size()) + " keypoint sets and " +
+                         std::to_string(outputs.size()) + " outputs");
     }
     // Global index of keypoint k of set s: offset[s] + k.
     std::vector<size_t> offset(sets.size() + 1, 0);
@@ -76,15 +75,13 @@ class RbriefDescriptor final : public DescriptorExtractor {
         try {
           orbs_[level]->compute(images.Level(level), kps, d);
         } catch (const std::exception& e) {
-          errors[level] = std::string("rbrief: cv::ORB::compute failed on level ") +
-                          std::to_string(level) + ": " + e.what();
+          errors[level] =
+              std::string("rbrief: cv::ORB::compute failed on level ") + std::to_string(level) + ": " + e.what();
           continue;
         }
-        if (!kps.empty() &&
-            (d.rows != static_cast<int>(kps.size()) || d.cols != kRbriefBytes || d.type() != CV_8U)) {
-          errors[level] = "rbrief: cv::ORB::compute returned " + std::to_string(d.rows) + "x" +
-                          std::to_string(d.cols) + " descriptors for " + std::to_string(kps.size()) +
-                          " keypoints";
+        if (!kps.empty() && (d.rows != static_cast<int>(kps.size()) || d.cols != kRbriefBytes || d.type() != CV_8U)) {
+          errors[level] = "rbrief: cv::ORB::compute returned " + std::to_string(d.rows) + "x" + std::to_string(d.cols) +
+                          " descriptors for " + std::to_string(kps.size()) + " keypoints";
         }
         level_rows[level] = d;
       }
@@ -124,16 +121,14 @@ class RbriefDescriptor final : public DescriptorExtractor {
   // checking them; wrong values give valid-looking but meaningless descriptors.
   void CheckInputs(const FrameImages& images, const std::vector<cv::KeyPoint>& keypoints) const {
     if (images.scale_factor() != options_.scale_factor) {
-      throw InvalidInput("rbrief: the frame pyramid has scale factor " +
-                         std::to_string(images.scale_factor()) + ", features.orb.scale_factor is " +
-                         std::to_string(options_.scale_factor));
+      throw InvalidInput("rbrief: the frame pyramid has scale factor " + std::to_string(images.scale_factor()) +
+                         ", features.orb.scale_factor is " + std::to_string(options_.scale_factor));
     }
     for (size_t i = 0; i < keypoints.size(); ++i) {
       const cv::KeyPoint& k = keypoints[i];
       if (k.octave < 0 || k.octave >= options_.levels || k.octave >= images.NumLevels()) {
-        throw InvalidInput("rbrief: keypoint " + std::to_string(i) + " has octave " +
-                           std::to_string(k.octave) + ", outside the pyramid [0, " +
-                           std::to_string(options_.levels) + ") of features.orb.levels");
+        throw InvalidInput("rbrief: keypoint " + std::to_string(i) + " has octave " + std::to_string(k.octave) +
+                           ", outside the pyramid [0, " + std::to_string(options_.levels) + ") of features.orb.levels");
       }
       if (!(k.angle >= 0.f)) {
         throw InvalidInput("rbrief: keypoint " + std::to_string(i) +

@@ -73,13 +73,12 @@ std::string Listing(const std::vector<std::string>& names) {
 }
 
 template <class Product, class Options>
-std::unique_ptr<Product> CreateFrom(const Table<Product, Options>& table, const char* key,
-                                    const char* kind, const std::string& name, const Options& options) {
+std::unique_ptr<Product> CreateFrom(const Table<Product, Options>& table, const char* key, const char* kind,
+                                    const std::string& name, const Options& options) {
   for (const auto& e : table) {
     if (name == e.name) return e.create(options);
   }
-  throw ConfigError(std::string(key) + ": unknown " + kind + " '" + name + "' (" +
-                    Listing(NamesOf(table)) + ")");
+  throw ConfigError(std::string(key) + ": unknown " + kind + " '" + name + "' (" + Listing(NamesOf(table)) + ")");
 }
 
 }  // namespace
@@ -89,8 +88,7 @@ std::unique_ptr<FeatureDetector> CreateDetector(const std::string& name, const F
 }
 std::vector<std::string> RegisteredDetectors() { return NamesOf(Detectors()); }
 
-std::unique_ptr<DescriptorExtractor> CreateDescriptor(const std::string& name,
-                                                      const FeatureOptions& options) {
+std::unique_ptr<DescriptorExtractor> CreateDescriptor(const std::string& name, const FeatureOptions& options) {
   return CreateFrom(Descriptors(), "features.descriptor", "descriptor", name, options);
 }
 std::vector<std::string> RegisteredDescriptors() { return NamesOf(Descriptors()); }
@@ -100,8 +98,7 @@ std::unique_ptr<LineDetector> CreateLineDetector(const std::string& name, const 
 }
 std::vector<std::string> RegisteredLineDetectors() { return NamesOf(LineDetectors()); }
 
-std::unique_ptr<LineDescriptorExtractor> CreateLineDescriptor(const std::string& name,
-                                                              const FeatureOptions& options) {
+std::unique_ptr<LineDescriptorExtractor> CreateLineDescriptor(const std::string& name, const FeatureOptions& options) {
   return CreateFrom(LineDescriptors(), "features.line_descriptor", "line descriptor", name, options);
 }
 std::vector<std::string> RegisteredLineDescriptors() { return NamesOf(LineDescriptors()); }
@@ -120,8 +117,8 @@ void DescriptorExtractor::ComputeSets(const FrameImages& images,
                                       const std::vector<std::vector<cv::KeyPoint>*>& keypoints,
                                       const std::vector<cv::Mat*>& descriptors) {
   if (keypoints.size() != descriptors.size()) {
-    throw InvalidInput(Name() + ": ComputeSets got " + std::to_string(keypoints.size()) +
-                       " keypoint sets and " + std::to_string(descriptors.size()) + " outputs");
+    throw InvalidInput(Name() + ": ComputeSets got " + std::to_string(keypoints.size()) + " keypoint sets and " +
+                       std::to_string(descriptors.size()) + " outputs");
   }
   for (size_t i = 0; i < keypoints.size(); ++i) Compute(images, keypoints[i], descriptors[i]);
 }

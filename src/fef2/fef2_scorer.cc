@@ -31,8 +31,7 @@ std::vector<ScoredMatch> Fef2Scorer::Score(const FrameFeatures& source, const Fr
   details_ = Fef2Details{};
   const int w = width_px_, h = height_px_;
   const bool by_target = options_.rank_by == "target";
-  const std::vector<std::vector<double>> iacc =
-      ComputeIaccScores(by_target ? target : source, w, h, options_);
+  const std::vector<std::vector<double>> iacc = ComputeIaccScores(by_target ? target : source, w, h, options_);
 
   std::vector<std::vector<IrccVerdict>> verdicts;
   if (options_.use_line_clusters && source.NumLines() > 0 && target.NumLines() > 0) {
@@ -42,8 +41,8 @@ std::vector<ScoredMatch> Fef2Scorer::Score(const FrameFeatures& source, const Fr
     verdicts = JudgeMatches(sc, tc, correspondence, matches);
     details_.source_clusters = static_cast<int>(sc.clusters.size());
     details_.target_clusters = static_cast<int>(tc.clusters.size());
-    details_.corresponding_clusters = static_cast<int>(
-        std::count_if(correspondence.begin(), correspondence.end(), [](int t) { return t >= 0; }));
+    details_.corresponding_clusters =
+        static_cast<int>(std::count_if(correspondence.begin(), correspondence.end(), [](int t) { return t >= 0; }));
   }
 
   ScoringReport r;
@@ -51,16 +50,15 @@ std::vector<ScoredMatch> Fef2Scorer::Score(const FrameFeatures& source, const Fr
   kept.reserve(matches.NumPoints());
   for (size_t s = 0; s < matches.points.size(); ++s) {
     if (s >= iacc.size()) {
-      throw InvalidInput("FEF²: matches for point set " + std::to_string(s) +
-                         " but the frame has " + std::to_string(iacc.size()) + " point sets");
+      throw InvalidInput("FEF²: matches for point set " + std::to_string(s) + " but the frame has " +
+                         std::to_string(iacc.size()) + " point sets");
     }
     for (size_t k = 0; k < matches.points[s].size(); ++k) {
       const FeatureMatch& m = matches.points[s][k];
       const int feature = by_target ? m.target : m.source;
       if (feature < 0 || feature >= static_cast<int>(iacc[s].size())) {
-        throw InvalidInput("FEF²: point set " + std::to_string(s) + " match " +
-                           std::to_string(m.source) + " -> " + std::to_string(m.target) +
-                           " outside the features");
+        throw InvalidInput("FEF²: point set " + std::to_string(s) + " match " + std::to_string(m.source) + " -> " +
+                           std::to_string(m.target) + " outside the features");
       }
       ++r.input_matches;
       const double s_iacc = iacc[s][feature];

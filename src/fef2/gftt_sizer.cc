@@ -31,8 +31,8 @@ void GfttSizer::AssignSizes(const FrameImages& images, std::vector<PointFeatures
   PointFeatures* orb = FindSet(points, "orb");
   PointFeatures* gftt = FindSet(points, "gftt");
   if (!orb || !gftt) return;
-  const GfttSizes sizes = ApproximateGfttSizes(orb->keypoints, gftt->keypoints, images.size().width,
-                                               images.size().height, fef2_, prior_);
+  const GfttSizes sizes =
+      ApproximateGfttSizes(orb->keypoints, gftt->keypoints, images.size().width, images.size().height, fef2_, prior_);
   prior_ = sizes.next;
   gftt->size_fallback.assign(gftt->keypoints.size(), 0);
   for (size_t i = 0; i < gftt->keypoints.size(); ++i) {

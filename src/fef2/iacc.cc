@@ -10,9 +10,8 @@ namespace mmvo {
 ScoringGrid::ScoringGrid(int width_px, int height_px, int cols, int rows)
     : cols_(cols), rows_(rows), col_per_px_(0.0), row_per_px_(0.0) {
   if (width_px <= 0 || height_px <= 0 || cols <= 0 || rows <= 0) {
-    throw InvalidInput("ScoringGrid: image " + std::to_string(width_px) + "x" +
-                       std::to_string(height_px) + " and grid " + std::to_string(cols) + "x" +
-                       std::to_string(rows) + " must be positive");
+    throw InvalidInput("ScoringGrid: image " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+                       " and grid " + std::to_string(cols) + "x" + std::to_string(rows) + " must be positive");
   }
   col_per_px_ = static_cast<double>(cols) / width_px;
   row_per_px_ = static_cast<double>(rows) / height_px;
@@ -38,12 +37,10 @@ double DetectorWeight(const Fef2Options& options, const std::string& detector) {
 
 std::vector<double> NormalisedResponses(const std::vector<cv::KeyPoint>& keypoints) {
   double max_abs = 0.0;
-  for (const auto& k : keypoints)
-    max_abs = std::max(max_abs, std::abs(static_cast<double>(k.response)));
+  for (const auto& k : keypoints) max_abs = std::max(max_abs, std::abs(static_cast<double>(k.response)));
   std::vector<double> out(keypoints.size(), 1.0);
   if (max_abs <= 0.0) return out;
-  for (size_t i = 0; i < keypoints.size(); ++i)
-    out[i] = std::abs(static_cast<double>(keypoints[i].response)) / max_abs;
+  for (size_t i = 0; i < keypoints.size(); ++i) out[i] = std::abs(static_cast<double>(keypoints[i].response)) / max_abs;
   return out;
 }
 
@@ -71,8 +68,8 @@ std::vector<double> ComputeCellScores(const FrameFeatures& features, const Scori
   return scores;
 }
 
-std::vector<std::vector<double>> ComputeIaccScores(const FrameFeatures& features, int width_px,
-                                                   int height_px, const Fef2Options& options) {
+std::vector<std::vector<double>> ComputeIaccScores(const FrameFeatures& features, int width_px, int height_px,
+                                                   const Fef2Options& options) {
   const ScoringGrid grid(width_px, height_px, options.grid_cols, options.grid_rows);
   const std::vector<double> cells = ComputeCellScores(features, grid, options);
   std::vector<std::vector<double>> out(features.points.size());
@@ -84,9 +81,8 @@ std::vector<std::vector<double>> ComputeIaccScores(const FrameFeatures& features
   return out;
 }
 
-GfttSizes ApproximateGfttSizes(const std::vector<cv::KeyPoint>& orb,
-                               const std::vector<cv::KeyPoint>& gftt, int width_px, int height_px,
-                               const Fef2Options& options, const GfttSizePrior& previous) {
+GfttSizes ApproximateGfttSizes(const std::vector<cv::KeyPoint>& orb, const std::vector<cv::KeyPoint>& gftt,
+                               int width_px, int height_px, const Fef2Options& options, const GfttSizePrior& previous) {
   const ScoringGrid grid(width_px, height_px, options.grid_cols, options.grid_rows);
   std::vector<double> size_sum(grid.NumCells(), 0.0);
   std::vector<int> count(grid.NumCells(), 0);
@@ -119,8 +115,7 @@ GfttSizes ApproximateGfttSizes(const std::vector<cv::KeyPoint>& orb,
       for (int dr = -1; dr <= 1; ++dr) {
         for (int dc = -1; dc <= 1; ++dc) {
           const int r2 = row + dr, c2 = col + dc;
-          if ((dr == 0 && dc == 0) || r2 < 0 || c2 < 0 || r2 >= grid.rows() || c2 >= grid.cols())
-            continue;
+          if ((dr == 0 && dc == 0) || r2 < 0 || c2 < 0 || r2 >= grid.rows() || c2 >= grid.cols()) continue;
           sum += size_sum[r2 * grid.cols() + c2];
           n += count[r2 * grid.cols() + c2];
         }

@@ -102,8 +102,7 @@ std::vector<std::pair<int, int>> SelectBaselines(const FrameFeatures& features, 
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return length[a] < length[b]; });
   // floor: with N = 5 and 25 %, only the shortest one lies within the shortest 25 %.
-  const size_t drop =
-      static_cast<size_t>(std::floor(drop_share * static_cast<double>(all.size()) + 1e-9));
+  const size_t drop = static_cast<size_t>(std::floor(drop_share * static_cast<double>(all.size()) + 1e-9));
   std::vector<char> keep(all.size(), 1);
   for (size_t k = 0; k < drop; ++k) keep[order[k]] = 0;
   std::vector<std::pair<int, int>> out;
@@ -113,8 +112,7 @@ std::vector<std::pair<int, int>> SelectBaselines(const FrameFeatures& features, 
   return out;
 }
 
-bool InClusterRegion(const cv::Point2f& start, const cv::Point2f& end, float region_width_px,
-                     const cv::Point2f& p) {
+bool InClusterRegion(const cv::Point2f& start, const cv::Point2f& end, float region_width_px, const cv::Point2f& p) {
   const double dx = end.x - start.x, dy = end.y - start.y;
   const double length = std::hypot(dx, dy);
   const double half_w = 0.5 * region_width_px;
@@ -129,8 +127,7 @@ bool InClusterRegion(const cv::Point2f& start, const cv::Point2f& end, float reg
 LineClusters BuildLineClusters(const FrameFeatures& features, const Fef2Options& options) {
   LineClusters out;
   out.of_point.resize(features.points.size());
-  for (size_t s = 0; s < features.points.size(); ++s)
-    out.of_point[s].resize(features.points[s].keypoints.size());
+  for (size_t s = 0; s < features.points.size(); ++s) out.of_point[s].resize(features.points[s].keypoints.size());
   out.of_line.resize(features.lines.size());
   for (size_t l = 0; l < features.lines.size(); ++l) {
     const auto& set = features.lines[l];
@@ -141,8 +138,7 @@ LineClusters BuildLineClusters(const FrameFeatures& features, const Fef2Options&
     }
     out.of_line[l].assign(set.keylines.size(), -1);
   }
-  const std::vector<std::pair<int, int>> baselines =
-      SelectBaselines(features, options.baseline_drop_shortest);
+  const std::vector<std::pair<int, int>> baselines = SelectBaselines(features, options.baseline_drop_shortest);
   if (baselines.empty()) return out;
 
   const PointBuckets buckets(features);
@@ -154,23 +150,19 @@ LineClusters BuildLineClusters(const FrameFeatures& features, const Fef2Options&
     c.line_index = i;
     c.start = cv::Point2f(kl.startPointX, kl.startPointY);
     c.end = cv::Point2f(kl.endPointX, kl.endPointY);
-    c.region_width_px =
-        static_cast<float>(options.cluster_width_factor * features.lines[l].widths_px[i]);
+    c.region_width_px = static_cast<float>(options.cluster_width_factor * features.lines[l].widths_px[i]);
     const int id = static_cast<int>(out.clusters.size());
     // The rectangle extends at most half the width (times sqrt 2 at the corners) beyond the
     // endpoints' bounding box; one pixel more absorbs rounding.
     const float m = 0.7072f * c.region_width_px + 1.f;
     buckets.ForEachNear(std::min(c.start.x, c.end.x) - m, std::max(c.start.x, c.end.x) + m,
-                        std::min(c.start.y, c.end.y) - m, std::max(c.start.y, c.end.y) + m,
-                        [&](const PointRef& r) {
+                        std::min(c.start.y, c.end.y) - m, std::max(c.start.y, c.end.y) + m, [&](const PointRef& r) {
                           const cv::Point2f& p = features.points[r.set].keypoints[r.index].pt;
-                          if (InClusterRegion(c.start, c.end, c.region_width_px, p))
-                            c.members.push_back(r);
+                          if (InClusterRegion(c.start, c.end, c.region_width_px, p)) c.members.push_back(r);
                         });
     // Bucket order is spatial; set/index order makes the member list independent of it.
-    std::sort(c.members.begin(), c.members.end(), [](const PointRef& a, const PointRef& b) {
-      return a.set != b.set ? a.set < b.set : a.index < b.index;
-    });
+    std::sort(c.members.begin(), c.members.end(),
+              [](const PointRef& a, const PointRef& b) { return a.set != b.set ? a.set < b.set : a.index < b.index; });
     for (const PointRef& r : c.members) out.of_point[r.set][r.index].push_back(id);
     out.of_line[l][i] = id;
     out.clusters.push_back(std::move(c));
@@ -191,10 +183,9 @@ MatchIndex IndexBySource(const std::vector<FeatureMatch>& matches, int num_sourc
   idx.first.assign(num_source + 1, 0);
   for (const auto& m : matches) {
     if (m.source < 0 || m.source >= num_source || m.target < 0 || m.target >= num_target) {
-      throw InvalidInput("FEF²: " + what + " match " + std::to_string(m.source) + " -> " +
-                         std::to_string(m.target) + " outside the features (" +
-                         std::to_string(num_source) + " source, " + std::to_string(num_target) +
-                         " target)");
+      throw InvalidInput("FEF²: " + what + " match " + std::to_string(m.source) + " -> " + std::to_string(m.target) +
+                         " outside the features (" + std::to_string(num_source) + " source, " +
+                         std::to_string(num_target) + " target)");
     }
     ++idx.first[m.source + 1];
   }
@@ -207,24 +198,20 @@ MatchIndex IndexBySource(const std::vector<FeatureMatch>& matches, int num_sourc
 
 }  // namespace
 
-std::vector<int> CorrespondClusters(const LineClusters& source, const LineClusters& target,
-                                    const FrameMatches& matches, const Fef2Options& options) {
+std::vector<int> CorrespondClusters(const LineClusters& source, const LineClusters& target, const FrameMatches& matches,
+                                    const Fef2Options& options) {
   std::vector<int> out(source.clusters.size(), -1);
   if (source.clusters.empty() || target.clusters.empty()) return out;
 
   std::vector<MatchIndex> points(source.of_point.size());
-  for (size_t s = 0;
-       s < source.of_point.size() && s < matches.points.size() && s < target.of_point.size(); ++s) {
+  for (size_t s = 0; s < source.of_point.size() && s < matches.points.size() && s < target.of_point.size(); ++s) {
     points[s] = IndexBySource(matches.points[s], static_cast<int>(source.of_point[s].size()),
-                              static_cast<int>(target.of_point[s].size()),
-                              "point set " + std::to_string(s));
+                              static_cast<int>(target.of_point[s].size()), "point set " + std::to_string(s));
   }
   std::vector<MatchIndex> lines(source.of_line.size());
-  for (size_t l = 0;
-       l < source.of_line.size() && l < matches.lines.size() && l < target.of_line.size(); ++l) {
-    lines[l] =
-        IndexBySource(matches.lines[l], static_cast<int>(source.of_line[l].size()),
-                      static_cast<int>(target.of_line[l].size()), "line set " + std::to_string(l));
+  for (size_t l = 0; l < source.of_line.size() && l < matches.lines.size() && l < target.of_line.size(); ++l) {
+    lines[l] = IndexBySource(matches.lines[l], static_cast<int>(source.of_line[l].size()),
+                             static_cast<int>(target.of_line[l].size()), "line set " + std::to_string(l));
   }
 
   std::vector<int> count(target.clusters.size(), 0);
@@ -259,9 +246,7 @@ std::vector<int> CorrespondClusters(const LineClusters& source, const LineCluste
     const double needed = options.cluster_match_share * sc.NumMembers();
     int best = -1;
     for (int t : touched) {
-      if (count[t] > needed &&
-          (best < 0 || count[t] > count[best] || (count[t] == count[best] && t < best)))
-        best = t;
+      if (count[t] > needed && (best < 0 || count[t] > count[best] || (count[t] == count[best] && t < best))) best = t;
     }
     out[c] = best;
     for (int t : touched) {
@@ -272,8 +257,7 @@ std::vector<int> CorrespondClusters(const LineClusters& source, const LineCluste
   return out;
 }
 
-std::vector<std::vector<IrccVerdict>> JudgeMatches(const LineClusters& source,
-                                                   const LineClusters& target,
+std::vector<std::vector<IrccVerdict>> JudgeMatches(const LineClusters& source, const LineClusters& target,
                                                    const std::vector<int>& correspondence,
                                                    const FrameMatches& matches) {
   std::vector<std::vector<IrccVerdict>> out(matches.points.size());
@@ -284,9 +268,8 @@ std::vector<std::vector<IrccVerdict>> JudgeMatches(const LineClusters& source,
       const FeatureMatch& m = matches.points[s][k];
       if (m.source < 0 || m.source >= static_cast<int>(source.of_point[s].size()) || m.target < 0 ||
           m.target >= static_cast<int>(target.of_point[s].size())) {
-        throw InvalidInput("FEF²: point set " + std::to_string(s) + " match " +
-                           std::to_string(m.source) + " -> " + std::to_string(m.target) +
-                           " outside the features");
+        throw InvalidInput("FEF²: point set " + std::to_string(s) + " match " + std::to_string(m.source) + " -> " +
+                           std::to_string(m.target) + " outside the features");
       }
       const std::vector<int>& target_clusters = target.of_point[s][m.target];
       bool judged = false, agrees = false;

@@ -48,9 +48,8 @@ bool ImuConsistency::AddRotationPair(const Mat3& R_visual, const Mat3& R_gyro) {
 }
 
 void ImuConsistency::DecideGyro() {
-  const int disagreeing = static_cast<int>(std::count_if(pairs_.begin(), pairs_.end(), [](const Pair& p) {
-    return p.disagrees;
-  }));
+  const int disagreeing =
+      static_cast<int>(std::count_if(pairs_.begin(), pairs_.end(), [](const Pair& p) { return p.disagrees; }));
   int gross = 0;  // the newest pairs in a row beyond kGrossRatio
   for (auto it = pairs_.rbegin(); it != pairs_.rend() && (it->ratio > kGrossRatio || it->ratio < 1.0 / kGrossRatio);
        ++it) {
@@ -64,8 +63,8 @@ void ImuConsistency::DecideGyro() {
     if (p.axis_deg >= 0.0) axes.push_back(p.axis_deg);
   }
   const double ratio = Median(ratios);
-  const std::string counted = std::to_string(disagreeing) + " of the last " + std::to_string(pairs_.size()) +
-                              " checked frame pairs";
+  const std::string counted =
+      std::to_string(disagreeing) + " of the last " + std::to_string(pairs_.size()) + " checked frame pairs";
   if (ratio > kMaxAngleRatio || ratio < 1.0 / kMaxAngleRatio) {
     std::string cause;
     if (ratio > 30.0 && ratio < 110.0) {
@@ -78,9 +77,10 @@ void ImuConsistency::DecideGyro() {
     verdict_ = StrPrintf("the gyro rotates %.3g times as far as the camera (median over %s): %s", ratio,
                          counted.c_str(), cause.c_str());
   } else {
-    verdict_ = StrPrintf("the gyro's rotation axis is %.0f degrees off the camera's (median over %s): the extrinsic "
-                         "rotation T_cam_imu (camera file's imu: section or tracker.imu.T_cam_imu) is likely wrong",
-                         Median(axes), counted.c_str());
+    verdict_ = StrPrintf(
+        "the gyro's rotation axis is %.0f degrees off the camera's (median over %s): the extrinsic "
+        "rotation T_cam_imu (camera file's imu: section or tracker.imu.T_cam_imu) is likely wrong",
+        Median(axes), counted.c_str());
   }
 }
 
@@ -113,18 +113,18 @@ void ImuConsistency::EndTiltWindow() {
   if (have_previous_ && quiet && RotationVector(previous_R_).norm() >= kMinAngle_rad) {
     // The previous window's mean, carried by its gyro rotation into this window's frame.
     const Vec3 predicted = previous_R_.transpose() * previous_accel_;
-    const double miss_deg =
-        std::acos(std::clamp(predicted.normalized().dot(mean.normalized()), -1.0, 1.0)) * kRadToDeg;
+    const double miss_deg = std::acos(std::clamp(predicted.normalized().dot(mean.normalized()), -1.0, 1.0)) * kRadToDeg;
     tilt_misses_.push_back(miss_deg > kMaxTiltDeg);
     if (miss_deg > kMaxTiltDeg) miss_deg_.push_back(miss_deg);
     if (static_cast<int>(tilt_misses_.size()) > kWindow) tilt_misses_.pop_front();
     const int misses = static_cast<int>(std::count(tilt_misses_.begin(), tilt_misses_.end(), true));
     if (misses >= kDisagreeing) {
-      verdict_ = StrPrintf("the gyro's rotation does not carry the accelerometer's gravity from one %.1f s window to "
-                           "the next (%d of the last %zu windows miss it, by a median %.0f degrees): the gyro is "
-                           "likely in deg/s declared as rad/s (dataset.imu.gyro_unit), or its axes are not the "
-                           "accelerometer's",
-                           kTiltWindow_s, misses, tilt_misses_.size(), Median(miss_deg_));
+      verdict_ = StrPrintf(
+          "the gyro's rotation does not carry the accelerometer's gravity from one %.1f s window to "
+          "the next (%d of the last %zu windows miss it, by a median %.0f degrees): the gyro is "
+          "likely in deg/s declared as rad/s (dataset.imu.gyro_unit), or its axes are not the "
+          "accelerometer's",
+          kTiltWindow_s, misses, tilt_misses_.size(), Median(miss_deg_));
       return;
     }
   }
@@ -146,9 +146,10 @@ void ImuConsistency::AddAccelMagnitude(double t, double norm_m_s2) {
     } else if (mean > 5.0 * kGravity_m_s2 && mean < 20.0 * kGravity_m_s2) {
       cause = "it is likely in m/s^2 declared as g (dataset.imu.accel_unit)";
     }
-    verdict_ = StrPrintf("the accelerometer's mean magnitude over its first %.1f s (%d samples) is %.3g m/s^2, not "
-                         "about 9.81: %s",
-                         t - accel_t0_, accel_count_, mean, cause.c_str());
+    verdict_ = StrPrintf(
+        "the accelerometer's mean magnitude over its first %.1f s (%d samples) is %.3g m/s^2, not "
+        "about 9.81: %s",
+        t - accel_t0_, accel_count_, mean, cause.c_str());
     return;
   }
   accel_sum_ += norm_m_s2;

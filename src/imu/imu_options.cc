@@ -26,14 +26,12 @@ Isometry3 ImuExtrinsicsOptions::T_cam_imu() const { return MakeIsometry(Quat(qw,
 
 void ImuOptions::Visit(OptionVisitor& v) {
   v.Field("enabled", &enabled, "use IMU samples when the sequence has them");
-  v.Field("max_predicted_s", &max_predicted_s, "IMU-predicted time before loss of tracking [s]",
-          Range::NonNegative());
+  v.Field("max_predicted_s", &max_predicted_s, "IMU-predicted time before loss of tracking [s]", Range::NonNegative());
   v.Field("max_gap_s", &max_gap_s, "longest gap between samples the IMU is used across [s]", Range::Positive());
   v.Field("time_offset_s", &time_offset_s, "t_imu = t_cam + time_offset_s [s]");
   v.Field("max_time_offset_s", &max_time_offset_s, "largest accepted |time_offset_s| [s]", Range::NonNegative());
   v.Field("gyro_noise_density", &gyro_noise_density, "gyro white noise [rad/s/sqrt(Hz)]", Range::Positive());
-  v.Field("accel_noise_density", &accel_noise_density, "accelerometer white noise [m/s^2/sqrt(Hz)]",
-          Range::Positive());
+  v.Field("accel_noise_density", &accel_noise_density, "accelerometer white noise [m/s^2/sqrt(Hz)]", Range::Positive());
   v.Field("gyro_random_walk", &gyro_random_walk, "gyro bias random walk [rad/s^2/sqrt(Hz)]", Range::NonNegative());
   v.Field("accel_random_walk", &accel_random_walk, "accelerometer bias random walk [m/s^3/sqrt(Hz)]",
           Range::NonNegative());
@@ -65,14 +63,15 @@ void ImuOptions::Validate() const {
     throw ConfigError("tracker.imu.time_offset_s (" + std::to_string(time_offset_s) +
                       " s) is beyond tracker.imu.max_time_offset_s (" + std::to_string(max_time_offset_s) + " s)");
   }
-  const double qn = std::sqrt(T_cam_imu.qw * T_cam_imu.qw + T_cam_imu.qx * T_cam_imu.qx +
-                              T_cam_imu.qy * T_cam_imu.qy + T_cam_imu.qz * T_cam_imu.qz);
+  const double qn = std::sqrt(T_cam_imu.qw * T_cam_imu.qw + T_cam_imu.qx * T_cam_imu.qx + T_cam_imu.qy * T_cam_imu.qy +
+                              T_cam_imu.qz * T_cam_imu.qz);
   if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3) {
     throw ConfigError("tracker.imu.T_cam_imu: the quaternion (qw, qx, qy, qz) must have unit norm (it has " +
                       std::to_string(qn) + ")");
   }
   if (bias_min_s > bias_window_s) throw ConfigError("tracker.imu.bias_min_s exceeds tracker.imu.bias_window_s");
-  if (bias_pair_s >= bias_window_s) throw ConfigError("tracker.imu.bias_pair_s must be below tracker.imu.bias_window_s");
+  if (bias_pair_s >= bias_window_s)
+    throw ConfigError("tracker.imu.bias_pair_s must be below tracker.imu.bias_window_s");
   if (init_min_s > gravity_window_s) throw ConfigError("tracker.imu.init_min_s exceeds tracker.imu.gravity_window_s");
 }
 

@@ -1,8 +1,8 @@
 #include "mmvo/imu/inertial_estimator.h"
 
-#include <Eigen/Cholesky>
 #include <spdlog/spdlog.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "mmvo/core/logging.h"
@@ -12,12 +12,12 @@ namespace mmvo {
 namespace {
 
 constexpr double kGravity_m_s2 = 9.81;
-constexpr double kMaxPairResidualRad = 0.03;   // a visual rotation this far off the gyro's is an outlier
+constexpr double kMaxPairResidualRad = 0.03;     // a visual rotation this far off the gyro's is an outlier
 constexpr double kMaxGravityOutlier_m_s2 = 1.0;  // a triple this far from the running estimate is dropped
 constexpr int kMaxWarnings = 5;
 constexpr double kBiasSigmaUnknown_rad_s = 5e-3;    // gyro bias before it is estimated (1 sigma)
 constexpr double kBiasSigmaEstimated_rad_s = 5e-4;  // after
-constexpr double kCheckSpan_s = 0.5;  // the consistency checks' longer pairs
+constexpr double kCheckSpan_s = 0.5;                // the consistency checks' longer pairs
 
 Isometry3 FromState(const NavState& s) {
   Isometry3 T = Isometry3::Identity();
@@ -29,7 +29,9 @@ Isometry3 FromState(const NavState& s) {
 }  // namespace
 
 InertialEstimator::InertialEstimator(const ImuOptions& options)
-    : options_(options), T_cam_imu_(options.T_cam_imu.T_cam_imu()), T_imu_cam_(T_cam_imu_.inverse()),
+    : options_(options),
+      T_cam_imu_(options.T_cam_imu.T_cam_imu()),
+      T_imu_cam_(T_cam_imu_.inverse()),
       stream_(options) {}
 
 void InertialEstimator::AddSample(const ImuSample& sample) {
@@ -103,8 +105,9 @@ bool InertialEstimator::Predict(const Isometry3& T_origin_cam_cv, Isometry3* T_o
   const NavState next =
       frame_preint_.Predict(last.state, have_full ? *gravity_ : Vec3::Zero(), bg_, have_full ? ba_ : Vec3::Zero());
   Isometry3 T = FromState(next) * T_imu_cam_;
-  if (!have_full) T.translation() = T_origin_cam_cv.translation() + T.linear() * T_cam_imu_.translation() -
-                                    T_origin_cam_cv.linear() * T_cam_imu_.translation();
+  if (!have_full)
+    T.translation() = T_origin_cam_cv.translation() + T.linear() * T_cam_imu_.translation() -
+                      T_origin_cam_cv.linear() * T_cam_imu_.translation();
   *T_origin_cam = T;
   if (full) *full = have_full;
   return true;
@@ -177,7 +180,8 @@ void InertialEstimator::EndFrame(double t_cam, const Isometry3& T_origin_cam, bo
   if (!covered) rec.chain = next_chain_++;
   history_.push_back(rec);
   const double keep = std::max({options_.bias_window_s, options_.gravity_window_s, 2.0 * options_.init_spacing_s,
-                                options_.bias_pair_s}) + 0.5;
+                                options_.bias_pair_s}) +
+                      0.5;
   while (history_.size() > 2 && history_.front().t < t - keep) history_.pop_front();
   stream_.DropBefore(history_.front().t - options_.max_gap_s);
   frame_ok_ = false;
@@ -259,7 +263,8 @@ void InertialEstimator::UpdateGyroBias() {
     pair.R_ij = history_[static_cast<size_t>(i)].state.R.transpose() * history_[j].state.R;
     bias_pairs_.push_back(pair);
   }
-  while (!bias_pairs_.empty() && bias_pairs_.front().t_i < history_[j].t - options_.bias_window_s) bias_pairs_.pop_front();
+  while (!bias_pairs_.empty() && bias_pairs_.front().t_i < history_[j].t - options_.bias_window_s)
+    bias_pairs_.pop_front();
   // Normal equations: e(bg) = Log(dR(bg)^T R_ij) ~ Log(dR(bg0)^T R_ij) - J (bg - bg0), J = dR/dbg.
   Mat3 H = Mat3::Zero();
   Vec3 g = Vec3::Zero();
@@ -306,9 +311,10 @@ void InertialEstimator::UpdateGravityAndVelocity(Record* current) {
   GravityRows rows;
   rows.t = current->t;
   rows.A.leftCols<3>() = 0.5 * (dij + djk) * Mat3::Identity();
-  rows.A.rightCols<3>() = -rj.state.R * pjk.dp_dba() / djk + ri.state.R * pij.dp_dba() / dij + ri.state.R * pij.dv_dba();
+  rows.A.rightCols<3>() =
+      -rj.state.R * pjk.dp_dba() / djk + ri.state.R * pij.dp_dba() / dij + ri.state.R * pij.dv_dba();
   rows.b = a0 - b0 - ri.state.R * dv_ij;
-  const Vec3 g_alone = rows.b / (0.5 * (dij + djk));  // the triple's gravity with ba = 0
+  const Vec3 g_alone = rows.b / (0.5 * (dij + djk));           // the triple's gravity with ba = 0
   if (std::abs(g_alone.norm() - kGravity_m_s2) > 2.0) return;  // not gravity: a visual outlier
   if (gravity_ && (rows.b - rows.A.leftCols<3>() * *gravity_ - rows.A.rightCols<3>() * ba_).norm() >
                       kMaxGravityOutlier_m_s2 * 0.5 * (dij + djk)) {
@@ -323,10 +329,10 @@ void InertialEstimator::UpdateGravityAndVelocity(Record* current) {
     SolveGravity();
     if (init_time_ < 0.0) {
       init_time_ = current->t - options_.time_offset_s;
-      Logger("imu")->info("gravity known at t={:.3f} ({} triples): ({:.3f}, {:.3f}, {:.3f}) m/s^2 in the origin, "
-                          "accelerometer bias ({:.3f}, {:.3f}, {:.3f}) m/s^2",
-                          init_time_, gravity_rows_.size(), gravity_->x(), gravity_->y(), gravity_->z(), ba_.x(),
-                          ba_.y(), ba_.z());
+      Logger("imu")->info(
+          "gravity known at t={:.3f} ({} triples): ({:.3f}, {:.3f}, {:.3f}) m/s^2 in the origin, "
+          "accelerometer bias ({:.3f}, {:.3f}, {:.3f}) m/s^2",
+          init_time_, gravity_rows_.size(), gravity_->x(), gravity_->y(), gravity_->z(), ba_.x(), ba_.y(), ba_.z());
     }
   }
   if (gravity_) {

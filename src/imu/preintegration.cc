@@ -14,8 +14,7 @@ Mat3 Orthonormalised(const Mat3& R) {
 
 }  // namespace
 
-void ImuPreintegration::Integrate(const Vec3& w, const Vec3& a, double dt, double gyro_density,
-                                  double accel_density) {
+void ImuPreintegration::Integrate(const Vec3& w, const Vec3& a, double dt, double gyro_density, double accel_density) {
   if (dt <= 0.0) return;
   const Vec3 wc = w - bg0_;
   const Vec3 ac = a - ba0_;

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <tuple>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 #include "mmvo/io/indoormcd_dataset.h"
 #include "mmvo/io/tum_dataset.h"
 
@@ -40,8 +40,7 @@ void DatasetOptions::Visit(OptionVisitor& v) {
   v.Field("format", &format, "dataset layout", {"auto", "tum", "indoormcd"});
   v.Field("max_association_diff_s", &max_association_diff_s, "max colour/depth time difference [s]",
           Range{0.0, 1.0, true});
-  v.Field("on_corrupt_frame", &on_corrupt_frame, "what the replay does with an unreadable frame",
-          {"skip", "stop"});
+  v.Field("on_corrupt_frame", &on_corrupt_frame, "what the replay does with an unreadable frame", {"skip", "stop"});
   v.Field("unpaired_color", &unpaired_color, "colour images without depth partner: keep (no depth) or drop",
           {"keep", "drop"});
   v.Field("indoormcd_camera", &indoormcd_camera, "IndoorMCD camera sub-folder (left, front, right)");
@@ -67,8 +66,8 @@ void DatasetOptions::Validate() const {
   if (indoormcd_color_dir.empty()) throw ConfigError("dataset: indoormcd_color_dir must not be empty");
   if (indoormcd_depth_dir.empty()) throw ConfigError("dataset: indoormcd_depth_dir must not be empty");
   if (indoormcd_color_dir == indoormcd_depth_dir) {
-    throw ConfigError("dataset: indoormcd_depth_dir must differ from indoormcd_color_dir ('" +
-                      indoormcd_color_dir + "')");
+    throw ConfigError("dataset: indoormcd_depth_dir must differ from indoormcd_color_dir ('" + indoormcd_color_dir +
+                      "')");
   }
 }
 
@@ -79,8 +78,9 @@ std::string DetectDatasetFormat(const std::string& dir, const DatasetOptions& op
   const fs::path color_dir = fs::path(dir) / options.indoormcd_camera / options.indoormcd_color_dir;
   if (fs::is_regular_file(rgb_list, ec)) return "tum";
   if (fs::is_directory(color_dir, ec)) return "indoormcd";
-  throw IoError(dir, 0, "unknown dataset layout: found neither " + rgb_list.string() + " (TUM RGB-D) nor " +
-                            color_dir.string() + " (IndoorMCD)");
+  throw IoError(dir, 0,
+                "unknown dataset layout: found neither " + rgb_list.string() + " (TUM RGB-D) nor " +
+                    color_dir.string() + " (IndoorMCD)");
 }
 
 std::unique_ptr<SequenceReader> OpenSequence(const std::string& dir, const DatasetOptions& options,
@@ -91,8 +91,7 @@ std::unique_ptr<SequenceReader> OpenSequence(const std::string& dir, const Datas
   return OpenIndoorMcdSequence(dir, options, depth_scale);
 }
 
-std::vector<std::pair<size_t, size_t>> AssociateTimestamps(const std::vector<double>& a,
-                                                           const std::vector<double>& b,
+std::vector<std::pair<size_t, size_t>> AssociateTimestamps(const std::vector<double>& a, const std::vector<double>& b,
                                                            double max_diff_s) {
   RequireSorted(a, "a");
   RequireSorted(b, "b");

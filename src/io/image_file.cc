@@ -87,8 +87,7 @@ bool JpegSize(const std::vector<unsigned char>& buf, long* width, long* height) 
 std::string TooLarge(long width, long height, long max_pixels) {
   if (width <= 0 || height <= 0 || static_cast<double>(width) * height <= static_cast<double>(max_pixels)) return "";
   return "declares " + std::to_string(width) + "x" + std::to_string(height) +
-         " pixels, more than dataset.max_image_pixels (" + std::to_string(max_pixels) +
-         "): refused before decoding";
+         " pixels, more than dataset.max_image_pixels (" + std::to_string(max_pixels) + "): refused before decoding";
 }
 
 std::string ReadWholeFile(const std::string& path, std::vector<unsigned char>* buf) {
@@ -160,8 +159,8 @@ std::string DecodeImageFile(const std::string& path, cv::Mat* image, long max_pi
   if (is_png && (image->cols != header.width || image->rows != header.height)) {
     const std::string got = std::to_string(image->cols) + "x" + std::to_string(image->rows);
     *image = cv::Mat();
-    return "image " + path + " decoded to " + got + " but its PNG header says " +
-           std::to_string(header.width) + "x" + std::to_string(header.height);
+    return "image " + path + " decoded to " + got + " but its PNG header says " + std::to_string(header.width) + "x" +
+           std::to_string(header.height);
   }
   return "";
 }

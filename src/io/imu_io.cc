@@ -10,9 +10,9 @@
 #include <map>
 
 #include "io/text_lines.h"
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 namespace {
@@ -49,8 +49,7 @@ void CheckColumns(const std::vector<std::string>& columns, const std::vector<std
   for (const std::string& n : needed) {
     const auto count = std::count(columns.begin(), columns.end(), n);
     if (count != 1) {
-      throw ConfigError(key + ": column '" + n + "' must appear exactly once (found " +
-                        std::to_string(count) + ")");
+      throw ConfigError(key + ": column '" + n + "' must appear exactly once (found " + std::to_string(count) + ")");
     }
   }
 }
@@ -89,30 +88,26 @@ double ParseStamp(const DataLine& line, size_t index, const std::string& unit) {
 void RequireFields(const DataLine& line, size_t count) {
   if (line.fields.size() != count) {
     throw IoError(*line.path, line.number,
-                  "expected " + std::to_string(count) + " fields, found " +
-                      std::to_string(line.fields.size()));
+                  "expected " + std::to_string(count) + " fields, found " + std::to_string(line.fields.size()));
   }
 }
 
 void RequireIncreasing(const ImuSamples& samples, double t, const DataLine& line, size_t field) {
   if (!samples.empty() && !(t > samples.back().timestamp_s)) {
-    throw IoError(*line.path, line.number,
-                  "timestamp " + line.fields[field] + " does not increase");
+    throw IoError(*line.path, line.number, "timestamp " + line.fields[field] + " does not increase");
   }
 }
 
-Vec3 ParseVec(const DataLine& line, const Layout& l, const char* x, const char* y, const char* z,
-              double scale) {
-  return scale * Vec3(ParseNumber(line, l.at.at(x)), ParseNumber(line, l.at.at(y)),
-                      ParseNumber(line, l.at.at(z)));
+Vec3 ParseVec(const DataLine& line, const Layout& l, const char* x, const char* y, const char* z, double scale) {
+  return scale * Vec3(ParseNumber(line, l.at.at(x)), ParseNumber(line, l.at.at(y)), ParseNumber(line, l.at.at(z)));
 }
 
 double GyroScale(const ImuFileFormat& f) { return f.gyro_unit == "deg_s" ? DegToRad(1.0) : 1.0; }
 double AccelScale(const ImuFileFormat& f) { return f.accel_unit == "g" ? kStandardGravity : 1.0; }
 
 // Reads one file with the given columns; `gyro` / `accel` say which readings it has.
-ImuSamples ReadColumns(const std::string& path, const std::vector<std::string>& columns,
-                       const ImuFileFormat& format, bool gyro, bool accel) {
+ImuSamples ReadColumns(const std::string& path, const std::vector<std::string>& columns, const ImuFileFormat& format,
+                       bool gyro, bool accel) {
   const Layout l = MakeLayout(columns);
   ImuSamples out;
   ForEachDataLine(path, format.header_lines, [&](const DataLine& line) {
@@ -137,10 +132,8 @@ void ImuFileFormat::Visit(OptionVisitor& v) {
   v.Field("accel_columns", &accel_columns, "columns of a separate accelerometer file (t ax ay az skip)");
   v.Field("timestamp_unit", &timestamp_unit, "unit of IMU timestamps", {"s", "ms", "us", "ns"});
   v.Field("gyro_unit", &gyro_unit, "unit of gyro readings", {"rad_s", "deg_s"});
-  v.Field("accel_unit", &accel_unit, "unit of accelerometer readings (g = 9.80665 m/s^2)",
-          {"m_s2", "g"});
-  v.Field("header_lines", &header_lines, "lines skipped at the top of each IMU file",
-          Range::Closed(0, 1000));
+  v.Field("accel_unit", &accel_unit, "unit of accelerometer readings (g = 9.80665 m/s^2)", {"m_s2", "g"});
+  v.Field("header_lines", &header_lines, "lines skipped at the top of each IMU file", Range::Closed(0, 1000));
   v.Field("gyro_file", &gyro_file, "separate gyro file relative to the sequence (\"\" = none)");
   v.Field("accel_file", &accel_file, "separate accelerometer file relative to the sequence");
 }
@@ -168,16 +161,14 @@ ImuSamples ReadAccelerometerFile(const std::string& path) {
 }
 
 ImuSamples ReadSeparateImuFiles(const std::string& gyro_path, const std::string& accel_path,
-                                const ImuFileFormat& format, double max_accel_gap_s,
-                                int* dropped) {
+                                const ImuFileFormat& format, double max_accel_gap_s, int* dropped) {
   format.Validate();
   const ImuSamples gyro = ReadColumns(gyro_path, format.gyro_columns, format, true, false);
   const ImuSamples accel = ReadColumns(accel_path, format.accel_columns, format, false, true);
   return MergeImuStreams(gyro, accel, max_accel_gap_s, dropped);
 }
 
-ImuSamples MergeImuStreams(const ImuSamples& gyro, const ImuSamples& accel, double max_accel_gap_s,
-                           int* dropped) {
+ImuSamples MergeImuStreams(const ImuSamples& gyro, const ImuSamples& accel, double max_accel_gap_s, int* dropped) {
   ImuSamples out;
   out.reserve(gyro.size());
   int left_out = 0;
@@ -187,8 +178,7 @@ ImuSamples MergeImuStreams(const ImuSamples& gyro, const ImuSamples& accel, doub
     ImuSample s = g;
     if (j < accel.size() && accel[j].timestamp_s == g.timestamp_s) {
       s.accel_m_s2 = accel[j].accel_m_s2;
-    } else if (j > 0 && j < accel.size() &&
-               accel[j].timestamp_s - accel[j - 1].timestamp_s <= max_accel_gap_s) {
+    } else if (j > 0 && j < accel.size() && accel[j].timestamp_s - accel[j - 1].timestamp_s <= max_accel_gap_s) {
       const ImuSample& a = accel[j - 1];
       const ImuSample& b = accel[j];
       const double w = (g.timestamp_s - a.timestamp_s) / (b.timestamp_s - a.timestamp_s);
@@ -222,9 +212,10 @@ ImuSamples LoadSequenceImu(const std::string& root, const std::string& combined,
     if (files) *files = {gyro, accel};
     ImuSamples out = ReadSeparateImuFiles(gyro, accel, format, 0.1, &dropped);
     if (dropped > 0) {
-      Logger("io")->warn("{}: {} gyro sample(s) without accelerometer samples around them (outside "
-                         "{} or across a gap > 0.1 s) left out",
-                         name, dropped, format.accel_file);
+      Logger("io")->warn(
+          "{}: {} gyro sample(s) without accelerometer samples around them (outside "
+          "{} or across a gap > 0.1 s) left out",
+          name, dropped, format.accel_file);
     }
     WarnIfEmpty(out, gyro + " with " + accel);
     return out;

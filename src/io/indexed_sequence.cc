@@ -65,8 +65,8 @@ class IndexedSequenceReader : public SequenceReader {
       error = LoadDepthImage(f.depth.path, &frame->depth_raw, index_.max_image_pixels);
     }
     if (error.empty() && !frame->depth_raw.empty() && frame->color.size() != frame->depth_raw.size()) {
-      error = "colour image " + f.color.path + " is " + SizeOf(frame->color) + " but depth image " +
-              f.depth.path + " is " + SizeOf(frame->depth_raw);
+      error = "colour image " + f.color.path + " is " + SizeOf(frame->color) + " but depth image " + f.depth.path +
+              " is " + SizeOf(frame->depth_raw);
     }
     if (!error.empty()) {
       frame->color = cv::Mat();
@@ -82,8 +82,8 @@ class IndexedSequenceReader : public SequenceReader {
   // than rejected; one warning per sequence keeps a fully gray sequence from flooding the log.
   void WarnGray(const std::string& path) {
     if (gray_frames_++ == 0) {
-      log_->warn("{}: colour image {} is 1-channel; converted to BGR (further ones logged at debug)",
-                 index_.name, path);
+      log_->warn("{}: colour image {} is 1-channel; converted to BGR (further ones logged at debug)", index_.name,
+                 path);
     } else {
       log_->debug("{}: colour image {} is 1-channel; converted to BGR", index_.name, path);
     }

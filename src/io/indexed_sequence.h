@@ -24,10 +24,10 @@ struct SequenceIndex {
   std::vector<IndexedFrame> frames;  // in colour-time order
   Trajectory ground_truth;
   ImuSamples imu;
-  std::string calibration_file;  // "" when the sequence has none
+  std::string calibration_file;          // "" when the sequence has none
   std::vector<std::string> index_files;  // lists, ground truth, IMU files read (InputFiles, with the images)
-  double depth_scale = 5000.0;   // raw units per metre
-  long max_image_pixels = 40000000;  // DatasetOptions::max_image_pixels
+  double depth_scale = 5000.0;           // raw units per metre
+  long max_image_pixels = 40000000;      // DatasetOptions::max_image_pixels
 };
 
 // Pairs colour and depth images by AssociateTimestamps; colour images without a partner are kept

@@ -32,7 +32,6 @@ bool ParseNanoseconds(const std::string& s, uint64_t* ns) {
   return true;
 }
 
-
 struct NsFile {
   uint64_t ns;
   std::string path;
@@ -68,17 +67,17 @@ std::vector<StampedFile> ListNanosecondImages(const std::string& folder) {
     }
     uint64_t ns = 0;
     if (!ParseNanoseconds(p.stem().string(), &ns)) {
-      throw IoError(p.string(), 0, "image file name is not an integer timestamp in nanoseconds "
-                                   "(expected <timestamp_ns>.png)");
+      throw IoError(p.string(), 0,
+                    "image file name is not an integer timestamp in nanoseconds "
+                    "(expected <timestamp_ns>.png)");
     }
     files.push_back({ns, p.string()});
   }
   if (ignored > 0) Logger("io")->debug("{}: ignored {} entries that are not .png files", folder, ignored);
   if (files.empty()) throw IoError(folder, 0, "no <timestamp_ns>.png images in folder");
 
-  std::sort(files.begin(), files.end(), [](const NsFile& a, const NsFile& b) {
-    return a.ns != b.ns ? a.ns < b.ns : a.path < b.path;
-  });
+  std::sort(files.begin(), files.end(),
+            [](const NsFile& a, const NsFile& b) { return a.ns != b.ns ? a.ns < b.ns : a.path < b.path; });
   std::vector<StampedFile> out;
   out.reserve(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
@@ -106,10 +105,9 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
   index.name = SequenceNameOf(dir);
   index.depth_scale = depth_scale;
   index.max_image_pixels = options.max_image_pixels;
-  index.frames = AssociateColorDepth(ListNanosecondImages(color_dir.string()),
-                                     ListNanosecondImages(depth_dir.string()), options.max_association_diff_s,
-                                     options.unpaired_color == "keep", index.name, color_dir.string(),
-                                     depth_dir.string());
+  index.frames = AssociateColorDepth(ListNanosecondImages(color_dir.string()), ListNanosecondImages(depth_dir.string()),
+                                     options.max_association_diff_s, options.unpaired_color == "keep", index.name,
+                                     color_dir.string(), depth_dir.string());
 
   if (!options.indoormcd_gt_file.empty()) {
     const fs::path gt = fs::path(options.indoormcd_gt_file).is_absolute() ? fs::path(options.indoormcd_gt_file)
@@ -120,8 +118,8 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
       index.ground_truth = ReadTumTrajectory(gt.string(), read);
       index.index_files.push_back(gt.string());
     } else {
-      Logger("io")->warn("{}: ground truth {} not found (dataset.indoormcd_gt_file); continuing without",
-                         index.name, gt.string());
+      Logger("io")->warn("{}: ground truth {} not found (dataset.indoormcd_gt_file); continuing without", index.name,
+                         gt.string());
     }
   }
 
@@ -133,9 +131,8 @@ std::unique_ptr<SequenceReader> OpenIndoorMcdSequence(const std::string& dir, co
   index.calibration_file = OptionalFile(root, options.indoormcd_calibration, camera_dir / "camera.yaml",
                                         "indoormcd_calibration", "calibration file");
 
-  Logger("io")->info("{}: IndoorMCD camera '{}', {} frames, {} ground-truth poses, {} IMU samples{}",
-                     index.name, options.indoormcd_camera, index.frames.size(), index.ground_truth.size(),
-                     index.imu.size(),
+  Logger("io")->info("{}: IndoorMCD camera '{}', {} frames, {} ground-truth poses, {} IMU samples{}", index.name,
+                     options.indoormcd_camera, index.frames.size(), index.ground_truth.size(), index.imu.size(),
                      index.calibration_file.empty() ? "" : ", calibration " + index.calibration_file);
   return MakeIndexedSequenceReader(std::move(index));
 }

@@ -63,8 +63,9 @@ namespace mmvo {
 void CheckTimestamp(const DataLine& line, size_t index, double t) {
   if (t >= kMinTimestamp_s && t <= kMaxTimestamp_s) return;
   throw IoError(*line.path, line.number,
-                "timestamp '" + line.fields.at(index) + "' is outside the plausible range [0, 1e10] s (a corrupt "
-                "field, or a unit declared wrong)");
+                "timestamp '" + line.fields.at(index) +
+                    "' is outside the plausible range [0, 1e10] s (a corrupt "
+                    "field, or a unit declared wrong)");
 }
 
 }  // namespace mmvo

@@ -1,17 +1,17 @@
 #include "mmvo/io/trajectory_io.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
-#include "mmvo/core/error.h"
-#include "mmvo/core/text_output.h"
 #include "io/text_lines.h"
+#include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
-
-#include <spdlog/spdlog.h>
+#include "mmvo/core/text_output.h"
 
 namespace mmvo {
 
@@ -40,9 +40,10 @@ Trajectory ReadTumTrajectory(const std::string& path, const TrajectoryReadOption
     out.push_back({v[0], MakeIsometry(q, Vec3(v[1], v[2], v[3]))});
   });
   if (off_unit > 0) {
-    Logger("io")->warn("{}: {} pose(s) have a quaternion whose norm is not 1 (the first at line {}: {:.6g}); "
-                       "normalised",
-                       path, off_unit, first_off_line, first_off_norm);
+    Logger("io")->warn(
+        "{}: {} pose(s) have a quaternion whose norm is not 1 (the first at line {}: {:.6g}); "
+        "normalised",
+        path, off_unit, first_off_line, first_off_norm);
   }
   return out;
 }

@@ -50,9 +50,8 @@ std::unique_ptr<SequenceReader> OpenTumSequence(const std::string& dir, const Da
   const std::string depth_list = (root / "depth.txt").string();
   const std::vector<StampedFile> color = ReadTumImageList(rgb_list, dir);
   const std::vector<StampedFile> depth = ReadTumImageList(depth_list, dir);
-  index.frames = AssociateColorDepth(color, depth, options.max_association_diff_s,
-                                     options.unpaired_color == "keep", index.name, rgb_list,
-                                     depth_list);
+  index.frames = AssociateColorDepth(color, depth, options.max_association_diff_s, options.unpaired_color == "keep",
+                                     index.name, rgb_list, depth_list);
 
   index.index_files = {rgb_list, depth_list};
   const fs::path gt = root / "groundtruth.txt";

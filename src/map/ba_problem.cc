@@ -15,9 +15,8 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera) {
   if (keyframes.empty()) return p;
   p.newest_keyframe = keyframes.rbegin()->first;
   std::vector<int> window;
-  for (auto it = keyframes.rbegin(); it != keyframes.rend() &&
-                                     static_cast<int>(window.size()) < map.options().ba.window_keyframes;
-       ++it) {
+  for (auto it = keyframes.rbegin();
+       it != keyframes.rend() && static_cast<int>(window.size()) < map.options().ba.window_keyframes; ++it) {
     window.push_back(it->first);
   }
   std::sort(window.begin(), window.end());
@@ -84,7 +83,7 @@ std::map<int, Isometry3> ApplyWindowResult(const BaResult& result, LocalMap* map
     const Landmark& lm = *map->FindLandmark(id);
     const auto solved = result.landmarks.find(id);
     const Vec3 p = solved != result.landmarks.end() ? solved->second
-                                                   : corrections.at(lm.observations.front().keyframe_id) * lm.p_origin;
+                                                    : corrections.at(lm.observations.front().keyframe_id) * lm.p_origin;
     map->SetLandmarkPosition(id, p);
   }
   for (const auto& [landmark_id, keyframe_id] : result.outliers) map->EraseObservation(landmark_id, keyframe_id);

@@ -27,8 +27,8 @@ bool Transform(double const* const* parameters, bool with_jacobians, Vec3* p, Ro
 
 // Fills the reprojection rows (0, 1) of the residual and of the Jacobians with `rows` rows.
 template <int kRows>
-void Reprojection(const Vec3& p, const Vec2& m, double scale, const RowMajor36& dp_dpose, const Mat3& dp_dX,
-                  double* r, double** jacobians) {
+void Reprojection(const Vec3& p, const Vec2& m, double scale, const RowMajor36& dp_dpose, const Mat3& dp_dX, double* r,
+                  double** jacobians) {
   const double iz = 1.0 / p.z();
   r[0] = scale * (p.x() * iz - m.x());
   r[1] = scale * (p.y() * iz - m.y());

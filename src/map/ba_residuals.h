@@ -45,8 +45,7 @@ struct ReprojectionResidual {
 // The reprojection and the keyframe depth as a virtual disparity: bf (1/z_meas - 1/z) / sigma,
 // the third row (ORB-SLAM2's u_right residual for RGB-D).
 struct ReprojectionDepthResidual {
-  ReprojectionDepthResidual(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
-                            double bf_px_m)
+  ReprojectionDepthResidual(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m, double bf_px_m)
       : reprojection(normalised, focal_px, inv_sigma), inv_depth(1.0 / depth_m), bf_scale(bf_px_m * inv_sigma) {}
 
   template <class T>
@@ -96,8 +95,7 @@ class ExtractionYield {
 // of SO(3), dp/dt = I, dp/dX = R. With a `yield`, each evaluation first waits on it.
 class AnalyticReprojectionCost : public ceres::SizedCostFunction<2, 6, 3> {
  public:
-  AnalyticReprojectionCost(const Vec2& normalised, double focal_px, double inv_sigma,
-                           ExtractionYield* yield = nullptr)
+  AnalyticReprojectionCost(const Vec2& normalised, double focal_px, double inv_sigma, ExtractionYield* yield = nullptr)
       : m_(normalised), scale_(focal_px * inv_sigma), yield_(yield) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -111,7 +109,10 @@ class AnalyticReprojectionDepthCost : public ceres::SizedCostFunction<3, 6, 3> {
  public:
   AnalyticReprojectionDepthCost(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
                                 double bf_px_m, ExtractionYield* yield = nullptr)
-      : m_(normalised), scale_(focal_px * inv_sigma), inv_depth_(1.0 / depth_m), bf_scale_(bf_px_m * inv_sigma),
+      : m_(normalised),
+        scale_(focal_px * inv_sigma),
+        inv_depth_(1.0 / depth_m),
+        bf_scale_(bf_px_m * inv_sigma),
         yield_(yield) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 

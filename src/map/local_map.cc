@@ -78,7 +78,8 @@ std::vector<int> LocalMap::LocalKeyframes(int reference_id) const {
   for (const auto& [id, kf] : keyframes_) {
     if (std::find(out.begin(), out.end(), id) != out.end()) continue;
     const double d = (kf.T_origin_kf.translation() - center).norm();
-    if (d <= options_.nearby_distance_m && kf.T_origin_kf.linear().col(2).dot(axis) >= min_cos) nearby.emplace_back(d, id);
+    if (d <= options_.nearby_distance_m && kf.T_origin_kf.linear().col(2).dot(axis) >= min_cos)
+      nearby.emplace_back(d, id);
   }
   std::sort(nearby.begin(), nearby.end());
   for (size_t i = 0; i < nearby.size() && static_cast<int>(i) < options_.nearby_keyframes; ++i) {
@@ -128,10 +129,9 @@ void LocalMap::SetLandmarkPosition(int landmark_id, const Vec3& p_origin) {
 void LocalMap::AddObservation(Landmark* lm, MapKeyframe* kf, const FeatureRef& f) {
   kf->landmark_ids[f.set][f.feature] = lm->id;
   const LandmarkObservation o{kf->id, f};
-  const auto at = std::lower_bound(lm->observations.begin(), lm->observations.end(), o,
-                                   [](const LandmarkObservation& a, const LandmarkObservation& b) {
-                                     return a.keyframe_id < b.keyframe_id;
-                                   });
+  const auto at = std::lower_bound(
+      lm->observations.begin(), lm->observations.end(), o,
+      [](const LandmarkObservation& a, const LandmarkObservation& b) { return a.keyframe_id < b.keyframe_id; });
   lm->observations.insert(at, o);
 }
 
@@ -192,7 +192,8 @@ void LocalMap::UpdateDescriptor(Landmark* lm) {
   std::vector<cv::Mat> descs;
   for (const LandmarkObservation& o : lm->observations) {
     const auto kf = keyframes_.find(o.keyframe_id);
-    if (kf != keyframes_.end()) descs.push_back(kf->second.features.points[o.feature.set].descriptors.row(o.feature.feature));
+    if (kf != keyframes_.end())
+      descs.push_back(kf->second.features.points[o.feature.set].descriptors.row(o.feature.feature));
   }
   if (descs.empty()) return;
   const size_t n = descs.size();

@@ -67,8 +67,7 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
   // 2. New landmarks from the unmatched features with depth (of the mapped detectors).
   for (size_t s = 0; s < kf.points_kf.size(); ++s) {
     const auto& mapped = options_.detectors;
-    if (!mapped.empty() &&
-        std::find(mapped.begin(), mapped.end(), kf.features.points[s].detector) == mapped.end()) {
+    if (!mapped.empty() && std::find(mapped.begin(), mapped.end(), kf.features.points[s].detector) == mapped.end()) {
       continue;
     }
     for (size_t i = 0; i < kf.points_kf[s].size(); ++i) {

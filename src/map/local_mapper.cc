@@ -126,8 +126,12 @@ class LocalMapper::Worker {
 
 LocalMapper::LocalMapper(const MapOptions& options, const CmeOptions& cme, const PyramidScale& pyramid,
                          const PinholeCamera& camera, const std::atomic<int>* extracting)
-    : options_(options), cme_(cme), camera_(camera), map_(options, camera, pyramid),
-      background_(options.ba.thread == "background"), extracting_(extracting) {}
+    : options_(options),
+      cme_(cme),
+      camera_(camera),
+      map_(options, camera, pyramid),
+      background_(options.ba.thread == "background"),
+      extracting_(extracting) {}
 
 LocalMapper::~LocalMapper() = default;
 
@@ -150,17 +154,16 @@ MapOptimisationUpdate LocalMapper::Apply(const BaResult& result) {
   u.solve_ms = result.solve_ms;
   u.iterations = result.iterations;
   if (!result.success) {
-    Logger("map")->debug("bundle adjustment up to keyframe {} not applied: {}", result.newest_keyframe,
-                         result.failure);
+    Logger("map")->debug("bundle adjustment up to keyframe {} not applied: {}", result.newest_keyframe, result.failure);
     return u;
   }
   u.applied = true;
   u.outliers = static_cast<int>(result.outliers.size());
-  Logger("map")->debug("bundle adjustment up to keyframe {}: {} keyframes ({} fixed), {} landmarks, {} observations, "
-                       "{} outliers, {} iterations, cost {:.1f} -> {:.1f}, {:.1f} ms",
-                       result.newest_keyframe, result.num_keyframes, result.num_fixed, result.landmarks.size(),
-                       result.num_observations, result.outliers.size(), result.iterations, result.initial_cost,
-                       result.final_cost, result.solve_ms);
+  Logger("map")->debug(
+      "bundle adjustment up to keyframe {}: {} keyframes ({} fixed), {} landmarks, {} observations, "
+      "{} outliers, {} iterations, cost {:.1f} -> {:.1f}, {:.1f} ms",
+      result.newest_keyframe, result.num_keyframes, result.num_fixed, result.landmarks.size(), result.num_observations,
+      result.outliers.size(), result.iterations, result.initial_cost, result.final_cost, result.solve_ms);
   u.corrections = ApplyWindowResult(result, &map_);
   const auto newest = u.corrections.find(result.newest_keyframe);
   if (newest != u.corrections.end()) {

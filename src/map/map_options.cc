@@ -1,14 +1,13 @@
 #include "mmvo/map/map_options.h"
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
 void MapSearchOptions::Visit(OptionVisitor& v) {
   v.Field("radius_px", &radius_px, "search radius at pyramid level 0 [px]", Range::Positive());
-  v.Field("pose_sigmas", &pose_sigmas, "radius widening per projected pose standard deviation",
-          Range::NonNegative());
+  v.Field("pose_sigmas", &pose_sigmas, "radius widening per projected pose standard deviation", Range::NonNegative());
   v.Field("max_radius_px", &max_radius_px, "largest search radius [px]", Range::Positive());
   v.Field("max_descriptor_distance", &max_descriptor_distance, "largest Hamming distance of a match [bits]",
           Range::Closed(0, 256));
@@ -32,15 +31,14 @@ void MapBaOptions::Visit(OptionVisitor& v) {
           Range::Positive());
   v.Field("depth_bf_px_m", &depth_bf_px_m, "depth residual: focal x virtual baseline [px m]", Range::Positive());
   v.Field("thread", &thread, "where BA runs", {"auto", "inline", "background"});
-  v.Field("thread_nice", &thread_nice, "scheduling niceness of the background BA thread (Linux)",
-          Range::Closed(0, 19));
+  v.Field("thread_nice", &thread_nice, "scheduling niceness of the background BA thread (Linux)", Range::Closed(0, 19));
   v.Field("extraction_yield_ms", &extraction_yield_ms,
-          "background BA: longest wait per iteration while a frame is extracted [ms] (0: none)", Range::Closed(0.0, 1000.0));
+          "background BA: longest wait per iteration while a frame is extracted [ms] (0: none)",
+          Range::Closed(0.0, 1000.0));
 }
 
 void MapCullingOptions::Visit(OptionVisitor& v) {
-  v.Field("min_found_ratio", &min_found_ratio, "found / predicted-visible ratio a landmark keeps",
-          Range::Fraction());
+  v.Field("min_found_ratio", &min_found_ratio, "found / predicted-visible ratio a landmark keeps", Range::Fraction());
   v.Field("min_keyframes", &min_keyframes, "observing keyframes a landmark needs ...", Range::Closed(1, 100));
   v.Field("after_keyframes", &after_keyframes, "... once this many keyframes followed its creation",
           Range::Closed(1, 1000));

@@ -1,15 +1,13 @@
 #include "mmvo/map/projection_search.h"
 
-#include <opencv2/core/hal/hal.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/core/hal/hal.hpp>
 
 namespace mmvo {
 
 namespace {
-
 
 // d(pixel)/d(xi) of a camera-frame point for the left perturbation p <- ExpSO3(phi) p + rho
 // (normalised coordinates times the focal length; distortion is a small correction here).
@@ -42,7 +40,8 @@ bool Landmark::ObservedBy(int keyframe_id) const {
 
 int MapKeyframe::NumLandmarks() const {
   int n = 0;
-  for (const auto& set : landmark_ids) n += static_cast<int>(std::count_if(set.begin(), set.end(), [](int id) { return id >= 0; }));
+  for (const auto& set : landmark_ids)
+    n += static_cast<int>(std::count_if(set.begin(), set.end(), [](int id) { return id >= 0; }));
   return n;
 }
 

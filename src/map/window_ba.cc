@@ -1,8 +1,8 @@
 #include "mmvo/map/window_ba.h"
 
 #include <ceres/ceres.h>
-#include <spdlog/spdlog.h>
 #include <ceres/rotation.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <array>
@@ -119,7 +119,8 @@ struct RelativeRotationCost {
 // of them and one robust loss per kind instead of one per observation.
 struct CostStore {
   CostStore(const MapBaOptions& o, ba_internal::ExtractionYield* yield)
-      : reprojection_loss(std::sqrt(o.chi2_reprojection)), depth_loss(std::sqrt(o.chi2_reprojection_depth)),
+      : reprojection_loss(std::sqrt(o.chi2_reprojection)),
+        depth_loss(std::sqrt(o.chi2_reprojection_depth)),
         yield(yield) {}
   // Deques: elements never move, and they are allocated in chunks.
   std::deque<ba_internal::AnalyticReprojectionCost> reprojection;
@@ -181,9 +182,7 @@ bool RunPass(int iterations, const std::atomic<bool>* cancel, ba_internal::Extra
 
 }  // namespace
 
-bool BaProblem::IsFixed(int keyframe_id) const {
-  return std::binary_search(fixed.begin(), fixed.end(), keyframe_id);
-}
+bool BaProblem::IsFixed(int keyframe_id) const { return std::binary_search(fixed.begin(), fixed.end(), keyframe_id); }
 
 namespace {
 
@@ -211,7 +210,7 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
     return;
   }
   ceres::Problem::Options po;
-  po.enable_fast_removal = true;  // the second pass removes the outliers' blocks
+  po.enable_fast_removal = true;                              // the second pass removes the outliers' blocks
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // CostStore owns them
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ba_internal::ExtractionYield yield(hold, o.extraction_yield_ms);

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "mmvo/core/error.h"
 #include "core/json.h"
+#include "mmvo/core/error.h"
 #include "mmvo/pipeline/imu_feed.h"
 #include "mmvo/pipeline/progress.h"
 #include "pipeline/stage_json.h"
@@ -109,8 +109,8 @@ std::string BenchmarkJson(const BenchmarkResult& b) {
     Json samples = Json::array();
     for (const MemorySample& m : b.memory) {
       peak = std::max(peak, m.usage.hwm_mb);
-      samples.push_back(Json{{"frame", m.frame}, {"elapsed_s", m.elapsed_s}, {"rss_mb", m.usage.rss_mb},
-                             {"hwm_mb", m.usage.hwm_mb}});
+      samples.push_back(
+          Json{{"frame", m.frame}, {"elapsed_s", m.elapsed_s}, {"rss_mb", m.usage.rss_mb}, {"hwm_mb", m.usage.hwm_mb}});
     }
     j["memory"] = Json{{"peak_rss_mb", peak}, {"samples", samples}};
   }
@@ -125,8 +125,8 @@ std::string BenchmarkText(const BenchmarkResult& b) {
   os << line;
   for (const auto& stage : b.timings.Stages()) {
     const TimingSummary t = b.timings.Summary(stage);
-    std::snprintf(line, sizeof(line), "%-24s %9.2f %9.2f %9.2f %9.2f\n", stage.c_str(), t.mean_ms, t.p50_ms,
-                  t.p95_ms, t.max_ms);
+    std::snprintf(line, sizeof(line), "%-24s %9.2f %9.2f %9.2f %9.2f\n", stage.c_str(), t.mean_ms, t.p50_ms, t.p95_ms,
+                  t.max_ms);
     os << line;
   }
   for (const auto& kv : b.features) {

@@ -46,14 +46,15 @@ std::string DepthCheck::Problem() const {
   const auto share = [&](long n) { return total > 0 ? 100.0 * n / total : 0.0; };
   std::string why;
   if (zero_ + saturated_ >= near_ + far_) {
-    why = StrPrintf("%.0f%% of the pixels are 0 (no measurement; a 32FC1 image of NaN converts to 0) and %.0f%% "
-                    "saturated (65535)",
-                    share(zero_), share(saturated_));
+    why = StrPrintf(
+        "%.0f%% of the pixels are 0 (no measurement; a 32FC1 image of NaN converts to 0) and %.0f%% "
+        "saturated (65535)",
+        share(zero_), share(saturated_));
   } else {
-    why = StrPrintf("at depth_scale %g raw units per metre, %.0f%% of the measured pixels are nearer than %.1f m and "
-                    "%.0f%% farther than %.0f m: the camera's depth_scale is likely wrong (TUM 5000, RealSense 1000)",
-                    depth_scale_, share(near_), kMinDepth_m, share(far_),
-                    kMaxDepth_m);
+    why = StrPrintf(
+        "at depth_scale %g raw units per metre, %.0f%% of the measured pixels are nearer than %.1f m and "
+        "%.0f%% farther than %.0f m: the camera's depth_scale is likely wrong (TUM 5000, RealSense 1000)",
+        depth_scale_, share(near_), kMinDepth_m, share(far_), kMaxDepth_m);
   }
   return "no frame has usable depth (" + std::to_string(frames_) + " depth images): " + why;
 }

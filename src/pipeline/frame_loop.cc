@@ -11,9 +11,15 @@ namespace mmvo {
 void CountFrame(const FrameResult& r, ReplaySummary* s, bool keep_samples) {
   ++s->frames;
   switch (r.state) {
-    case TrackingState::kTracking: ++s->tracked_frames; break;
-    case TrackingState::kPredicted: ++s->predicted_frames; break;
-    case TrackingState::kLost: ++s->lost_frames; break;
+    case TrackingState::kTracking:
+      ++s->tracked_frames;
+      break;
+    case TrackingState::kPredicted:
+      ++s->predicted_frames;
+      break;
+    case TrackingState::kLost:
+      ++s->lost_frames;
+      break;
   }
   if (r.loss_event) ++s->lost_events;
   if (r.new_origin) ++s->origins;

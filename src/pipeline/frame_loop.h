@@ -24,9 +24,9 @@ struct FrameLoopHooks {
 };
 
 enum class LoopEnd {
-  kEnd,              // the source ended
-  kInterrupted,      // *stop was set (summary.interrupted)
-  kCorruptStop,      // a corrupt frame with stop_on_corrupt; *error says which
+  kEnd,          // the source ended
+  kInterrupted,  // *stop was set (summary.interrupted)
+  kCorruptStop,  // a corrupt frame with stop_on_corrupt; *error says which
 };
 
 // Counts one processed frame into the summary (states, events, stage times, map, IMU prior).

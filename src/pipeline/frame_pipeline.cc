@@ -1,17 +1,17 @@
 #include "pipeline/frame_pipeline.h"
 
-#include "mmvo/core/error.h"
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
-#include <mutex>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <utility>
+
+#include "mmvo/core/error.h"
 
 namespace mmvo {
 
@@ -207,7 +207,10 @@ class PipelinedSource : public FrameSource {
   static constexpr int kQueuedFrames = 2;
 
   PipelinedSource(SequenceReader& reader, FrameProcessor& processor, int max_positions, bool stop_on_corrupt)
-      : reader_(reader), processor_(processor), max_positions_(max_positions), stop_on_corrupt_(stop_on_corrupt),
+      : reader_(reader),
+        processor_(processor),
+        max_positions_(max_positions),
+        stop_on_corrupt_(stop_on_corrupt),
         worker_([this] { Produce(); }) {}
 
   ~PipelinedSource() override {
@@ -257,8 +260,14 @@ class PipelinedSource : public FrameSource {
 class RealtimeSource : public FrameSource {
  public:
   RealtimeSource(SequenceReader& reader, FrameProcessor& processor, int max_positions, const ReplayOptions& options)
-      : reader_(reader), processor_(processor), max_positions_(max_positions), stop_on_corrupt_(options.stop_on_corrupt),
-        speed_(options.realtime_speed), read_ahead_(options.realtime_read_ahead), decoder_([this] { RunDecoder(); }), clock_thread_([this] { RunClock(); }),
+      : reader_(reader),
+        processor_(processor),
+        max_positions_(max_positions),
+        stop_on_corrupt_(options.stop_on_corrupt),
+        speed_(options.realtime_speed),
+        read_ahead_(options.realtime_read_ahead),
+        decoder_([this] { RunDecoder(); }),
+        clock_thread_([this] { RunClock(); }),
         extraction_([this] { RunExtraction(); }) {}
 
   ~RealtimeSource() override {
@@ -314,8 +323,8 @@ class RealtimeSource : public FrameSource {
         // stamps far apart or a tiny speed give such waits (a year is as good as forever here).
         const double wait_ms = std::clamp((item.timestamp_s - t0_s) * 1000.0 / speed_, 0.0, kMaxWaitMs);
         const double due_ms = start_ms + wait_ms;
-        const Clock::time_point due = start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double, std::milli>(wait_ms));
+        const Clock::time_point due =
+            start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(wait_ms));
         const double late_ms = NowMs() - due_ms;
         if (late_ms > kLateToleranceMs) {
           // The decoder fell behind (the replay machine, not the pipeline): the frame arrives now.
@@ -344,10 +353,10 @@ class RealtimeSource : public FrameSource {
   int max_positions_;
   bool stop_on_corrupt_;
   double speed_;
-  static constexpr double kLateToleranceMs = 1.0;  // scheduling slack, and the first frame's "due = now"
+  static constexpr double kLateToleranceMs = 1.0;                 // scheduling slack, and the first frame's "due = now"
   static constexpr double kMaxWaitMs = 365.0 * 24 * 3600 * 1000;  // a year: beyond, a wait is a clamp
   int read_ahead_;
-  std::atomic<int> late_arrivals_{0};      // written by the clock thread only
+  std::atomic<int> late_arrivals_{0};  // written by the clock thread only
   std::atomic<double> max_late_ms_{0.0};
   Channel decoded_;
   Channel mailbox_;
@@ -361,7 +370,9 @@ class RealtimeSource : public FrameSource {
 class PushedSource : public PushedFrameSource {
  public:
   PushedSource(FrameProcessor& processor, bool latest_only, int queue_frames)
-      : processor_(processor), latest_only_(latest_only), queue_frames_(queue_frames),
+      : processor_(processor),
+        latest_only_(latest_only),
+        queue_frames_(queue_frames),
         extraction_([this] { RunExtraction(); }) {}
 
   ~PushedSource() override {
@@ -414,12 +425,13 @@ class PushedSource : public PushedFrameSource {
 
 }  // namespace
 
-std::unique_ptr<PushedFrameSource> MakePushedFrameSource(FrameProcessor& processor, bool latest_only, int queue_frames) {
+std::unique_ptr<PushedFrameSource> MakePushedFrameSource(FrameProcessor& processor, bool latest_only,
+                                                         int queue_frames) {
   return std::make_unique<PushedSource>(processor, latest_only, queue_frames);
 }
 
-std::unique_ptr<FrameSource> MakeFrameSource(const ReplayOptions& options, SequenceReader& reader, FrameProcessor& processor,
-                                             int max_positions) {
+std::unique_ptr<FrameSource> MakeFrameSource(const ReplayOptions& options, SequenceReader& reader,
+                                             FrameProcessor& processor, int max_positions) {
   switch (options.mode) {
     case ReplayMode::kPipelined:
       return std::make_unique<PipelinedSource>(reader, processor, max_positions, options.stop_on_corrupt);

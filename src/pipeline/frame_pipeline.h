@@ -24,11 +24,11 @@ struct ReplayItem {
     kDropped,  // realtime: a newer frame arrived before extraction took this one
   };
   Kind kind = Kind::kFrame;
-  int position = 0;           // 0-based position in the sequence (frames visited before it)
+  int position = 0;  // 0-based position in the sequence (frames visited before it)
   double timestamp_s = 0.0;
   std::string error;
   PreparedFrame prepared;
-  double arrival_ms = 0.0;    // on the source's clock (FrameSource::NowMs)
+  double arrival_ms = 0.0;  // on the source's clock (FrameSource::NowMs)
 };
 
 class FrameSource {
@@ -55,13 +55,13 @@ class FrameSource {
 class PushedFrameSource : public FrameSource {
  public:
   virtual bool Push(RgbdFrame frame, int position) = 0;  // false once finished or stopped
-  virtual void Finish() = 0;                              // no more frames
+  virtual void Finish() = 0;                             // no more frames
 };
 std::unique_ptr<PushedFrameSource> MakePushedFrameSource(FrameProcessor& processor, bool latest_only, int queue_frames);
 
 // Reads at most `max_positions` positions of `reader` and Prepares their frames with `processor`
 // (whose Process the caller runs). With stop_on_corrupt the source ends after the first corrupt frame.
-std::unique_ptr<FrameSource> MakeFrameSource(const ReplayOptions& options, SequenceReader& reader, FrameProcessor& processor,
-                                             int max_positions);
+std::unique_ptr<FrameSource> MakeFrameSource(const ReplayOptions& options, SequenceReader& reader,
+                                             FrameProcessor& processor, int max_positions);
 
 }  // namespace mmvo

@@ -91,7 +91,8 @@ void ApplyConfigOverrides(const std::vector<std::string>& assignments, PipelineC
   for (const std::string& a : assignments) {
     const std::string source = "--set " + a;
     const size_t eq = a.find('=');
-    if (eq == std::string::npos || eq == 0) throw ConfigError(source + ": expected KEY=VALUE, e.g. tracker.cme.mode=joint");
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(source + ": expected KEY=VALUE, e.g. tracker.cme.mode=joint");
     if (a.find('\n') != std::string::npos) throw ConfigError(source + ": a value must fit on one line");
     const std::string key = a.substr(0, eq), value = a.substr(eq + 1);
     // The dotted path becomes nested block maps; the value stays YAML text so that lists and

@@ -17,8 +17,8 @@ void ProgressReporter::Update(int done, const std::string& extra) {
   last_decile_ = decile;
   const double fps = ms > 0 ? done / (ms / 1000.0) : 0.0;
   const double eta = fps > 0 && total_ > done ? (total_ - done) / fps : 0.0;
-  std::fprintf(out_, "%s[%s] %d/%d frames  %.1f fps  ETA %.1f s  %s%s", tty_ ? "\r\033[K" : "", label_.c_str(),
-               done, total_, fps, eta, extra.c_str(), tty_ ? "" : "\n");
+  std::fprintf(out_, "%s[%s] %d/%d frames  %.1f fps  ETA %.1f s  %s%s", tty_ ? "\r\033[K" : "", label_.c_str(), done,
+               total_, fps, eta, extra.c_str(), tty_ ? "" : "\n");
   std::fflush(out_);
 }
 

@@ -11,10 +11,10 @@
 #include <optional>
 #include <sstream>
 
-#include "mmvo/core/error.h"
 #include "core/json.h"
-#include "mmvo/core/text_output.h"
+#include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/core/text_output.h"
 #include "mmvo/pipeline/imu_feed.h"
 #include "mmvo/pipeline/progress.h"
 #include "pipeline/depth_check.h"
@@ -35,7 +35,8 @@ constexpr const char* kKeyframesHeader =
 std::string KeyframesText(const std::vector<KeyframePose>& keyframes) {
   std::string text = kKeyframesHeader;
   OriginMarker marker;
-  for (const KeyframePose& k : keyframes) text += marker.Next(k.origin_id) + FormatTumLine({k.timestamp_s, k.T_origin_kf}) + "\n";
+  for (const KeyframePose& k : keyframes)
+    text += marker.Next(k.origin_id) + FormatTumLine({k.timestamp_s, k.T_origin_kf}) + "\n";
   return text;
 }
 
@@ -52,9 +53,12 @@ void WriteJsonIfWanted(std::optional<TextFileOutput>& json, const ReplaySummary&
 
 const char* ToString(ReplayMode mode) {
   switch (mode) {
-    case ReplayMode::kSequential: return "sequential";
-    case ReplayMode::kPipelined: return "pipelined";
-    case ReplayMode::kRealtime: return "realtime";
+    case ReplayMode::kSequential:
+      return "sequential";
+    case ReplayMode::kPipelined:
+      return "pipelined";
+    case ReplayMode::kRealtime:
+      return "realtime";
   }
   return "?";
 }
@@ -67,7 +71,9 @@ ReplayMode ParseReplayMode(const std::string& name) {
 }
 
 std::vector<RolePath> ReplayOptions::Outputs() const {
-  return {{trajectory_path, "--out"}, {frames_path, "--frames-report"}, {json_path, "--json"},
+  return {{trajectory_path, "--out"},
+          {frames_path, "--frames-report"},
+          {json_path, "--json"},
           {keyframes_path, "--keyframes-out"}};
 }
 
@@ -109,8 +115,8 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const R
   ReplayOutputs outputs(options.trajectory_path, options.frames_path,
                         options.tool + " " + reader.Name() + " config=" + options.config_name +
                             " (T_origin_cam; '# origin N' starts a coordinate origin)");
-  ProgressReporter progress(options.tool.rfind("mmvo_", 0) == 0 ? options.tool.substr(5) : options.tool, total,
-                            stderr, options.progress);
+  ProgressReporter progress(options.tool.rfind("mmvo_", 0) == 0 ? options.tool.substr(5) : options.tool, total, stderr,
+                            options.progress);
   Stopwatch wall;  // in realtime mode it includes the camera's read-ahead before its clock starts
   // Only the sequential mode may spend a frame's time on the local map's bundle adjustment.
   tracker.SetConcurrentMapping(options.mode != ReplayMode::kSequential);
@@ -144,9 +150,10 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const R
   }
   summary.late_arrivals = source->LateArrivals();
   if (summary.late_arrivals > 0) {
-    log->warn("realtime: {} frame(s) were decoded only after their arrival time (up to {:.1f} ms late): the "
-              "replay machine, not the pipeline, was behind; they arrived when ready",
-              summary.late_arrivals, source->MaxLateMs());
+    log->warn(
+        "realtime: {} frame(s) were decoded only after their arrival time (up to {:.1f} ms late): the "
+        "replay machine, not the pipeline, was behind; they arrived when ready",
+        summary.late_arrivals, source->MaxLateMs());
   }
   source.reset();
   progress.Finish();
@@ -188,12 +195,13 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   j["latency"] = Json{{"mean_ms", latency.mean_ms}, {"p95_ms", latency.p95_ms}, {"max_ms", latency.max_ms}};
   if (s.HasMap()) {
     const TimingSummary ba = s.ba.Summary("ba_solve");
-    j["map"] = Json{{"matches_mean", MapMatchesMean(s)},
-                    {"matches_min", s.map_matches.empty() ? 0.0 : *std::min_element(s.map_matches.begin(), s.map_matches.end())},
-                    {"ba_runs", ba.count},
-                    {"ba_mean_ms", ba.mean_ms},
-                    {"ba_p95_ms", ba.p95_ms},
-                    {"ba_max_ms", ba.max_ms}};
+    j["map"] = Json{
+        {"matches_mean", MapMatchesMean(s)},
+        {"matches_min", s.map_matches.empty() ? 0.0 : *std::min_element(s.map_matches.begin(), s.map_matches.end())},
+        {"ba_runs", ba.count},
+        {"ba_mean_ms", ba.mean_ms},
+        {"ba_p95_ms", ba.p95_ms},
+        {"ba_max_ms", ba.max_ms}};
   }
   const ImuStatus& imu = s.imu;
   const auto vec = [](const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); };
@@ -228,9 +236,8 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   const TimingSummary t = s.timings.Summary("total");
   os << "sequence " << s.sequence << ", config " << s.config << ", " << s.mode << ": " << s.frames << " frames — "
      << s.tracked_frames << " tracked, " << s.predicted_frames << " predicted, " << s.lost_frames << " lost; "
-     << s.lost_events << " loss-of-tracking events, " << s.origins << " origin(s), " << s.keyframes
-     << " keyframes, " << s.corrupt_frames << " corrupt frames skipped, " << s.dropped_frames
-     << " dropped";
+     << s.lost_events << " loss-of-tracking events, " << s.origins << " origin(s), " << s.keyframes << " keyframes, "
+     << s.corrupt_frames << " corrupt frames skipped, " << s.dropped_frames << " dropped";
   if (s.late_arrivals > 0) os << " (" << s.late_arrivals << " late arrivals)";
   if (s.interrupted) os << " — interrupted";
   os << "\n";
@@ -244,7 +251,8 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   os << buf;
   if (s.HasMap()) {
     const TimingSummary ba = s.ba.Summary("ba_solve");
-    std::snprintf(buf, sizeof(buf), "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
+    std::snprintf(buf, sizeof(buf),
+                  "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
                   MapMatchesMean(s), ba.count, ba.mean_ms, ba.p95_ms);
     os << buf;
   }
@@ -258,7 +266,8 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   if (!s.depth_problem.empty()) os << "depth: " << s.depth_problem << "\n";
   if (s.imu.dropped) os << "imu: dropped: " << s.imu.dropped_reason << "\n";
   if (s.imu.used) {
-    std::snprintf(buf, sizeof(buf), "imu: prior on %d frames, %d predicted by it alone; gyro bias (%.4f, %.4f, %.4f) rad/s%s\n",
+    std::snprintf(buf, sizeof(buf),
+                  "imu: prior on %d frames, %d predicted by it alone; gyro bias (%.4f, %.4f, %.4f) rad/s%s\n",
                   s.imu_prior_frames, s.imu.predicted_frames, s.imu.gyro_bias.x(), s.imu.gyro_bias.y(),
                   s.imu.gyro_bias.z(), s.imu.gravity_known ? ", gravity known" : "");
     os << buf;

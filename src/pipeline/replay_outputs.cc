@@ -13,7 +13,7 @@ namespace {
 // "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline.
 const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map", "ba", "imu", "total"};
 constexpr size_t kMeasuredColumns = 17;  // the columns after index,timestamp,state, before the stages
-}
+}  // namespace
 
 ReplayOutputs::ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path,
                              const std::string& header)
@@ -37,11 +37,11 @@ void ReplayOutputs::Write(const FrameResult& r) {
   // imu_prior: what the IMU gave this frame's motion prior (or predicted pose): none, the rotation
   // (translation from constant velocity) or the full motion.
   const char* imu = r.imu_prior ? (r.imu_full ? "full" : "rotation") : "none";
-  std::string line = StrPrintf("%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d,%s,", r.frame_index, r.timestamp_s,
+  std::string line =
+      StrPrintf("%d,%.6f,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%d,%d,%d,%s,", r.frame_index, r.timestamp_s,
                 ToString(r.state), r.origin_id, r.keyframe_index, r.is_keyframe ? 1 : 0, r.new_keyframe_index,
-                r.new_origin ? 1 : 0,
-                r.loss_event ? 1 : 0, r.num_features, r.num_matches, r.num_correspondences, r.num_inliers,
-                r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches, imu);
+                r.new_origin ? 1 : 0, r.loss_event ? 1 : 0, r.num_features, r.num_matches, r.num_correspondences,
+                r.num_inliers, r.inlier_rmse_px, r.num_lines, r.num_line_matches, r.num_map_matches, imu);
   // composition: the detectors that ran, '+'-separated (the time budget's choice, budget.h).
   for (size_t i = 0; i < r.stages_run.size(); ++i) line += (i ? "+" : "") + r.stages_run[i];
   line += StrPrintf(",%.3f", r.feature_scale);

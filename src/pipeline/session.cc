@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "mmvo/core/error.h"
-#include "mmvo/core/text_output.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/core/text_output.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/io/camera_file.h"
 #include "mmvo/io/dataset.h"
@@ -28,17 +28,18 @@ void CheckReadout(const PinholeCamera& camera, const SequenceReader& reader, con
   std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
   const double period_ms = dt[dt.size() / 2] * 1000.0;
   if (camera.options().readout_ms > period_ms) {
-    throw ConfigError(StrPrintf("%s: camera.readout_ms = %g ms is longer than the frame period of %s (%.1f ms, the "
-                                "median): a rolling shutter reads its rows out within a frame",
-                                source.c_str(), camera.options().readout_ms, reader.Name().c_str(), period_ms));
+    throw ConfigError(
+        StrPrintf("%s: camera.readout_ms = %g ms is longer than the frame period of %s (%.1f ms, the "
+                  "median): a rolling shutter reads its rows out within a frame",
+                  source.c_str(), camera.options().readout_ms, reader.Name().c_str(), period_ms));
   }
 }
 
 }  // namespace
 
 TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::string& config_name_or_path,
-                                    const std::string& camera_flag,
-                                    const std::vector<std::string>& overrides, const SequenceOpener& opener) {
+                                    const std::string& camera_flag, const std::vector<std::string>& overrides,
+                                    const SequenceOpener& opener) {
   auto log = Logger("pipeline");
   TrackingSession s;
   s.config_file = FindConfigFile(config_name_or_path);
@@ -52,7 +53,8 @@ TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::
     recording = opener(s.config.dataset);
     if (camera_flag.empty() && recording->CalibrationFile().empty()) {
       if (!recording->EmbeddedCamera(&embedded)) {
-        throw ConfigError("'" + sequence_dir + "' carries no calibration (no camera info): pass --camera FILE or a name " +
+        throw ConfigError("'" + sequence_dir +
+                          "' carries no calibration (no camera info): pass --camera FILE or a name " +
                           "(tum_fr1, tum_fr2, tum_fr3, indoormcd_front)");
       }
       s.camera = PinholeCamera(embedded);

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -25,8 +25,7 @@ void ImuSimOptions::Visit(OptionVisitor& v) {
   v.Field("rate_hz", &rate_hz, "IMU sample rate [Hz]", Range::Closed(10.0, 2000.0));
   v.Field("lead_in_s", &lead_in_s, "IMU samples before the first frame [s]", Range::Closed(0.0, 60.0));
   v.Field("noise", &noise, "white noise and bias on/off");
-  v.Field("gyro_noise_density", &gyro_noise_density, "gyro white noise [rad/s/sqrt(Hz)]",
-          Range::NonNegative());
+  v.Field("gyro_noise_density", &gyro_noise_density, "gyro white noise [rad/s/sqrt(Hz)]", Range::NonNegative());
   v.Field("accel_noise_density", &accel_noise_density, "accelerometer white noise [m/s^2/sqrt(Hz)]",
           Range::NonNegative());
   v.Field("gyro_bias_x_rad_s", &gyro_bias_x_rad_s, "gyro bias, camera x [rad/s]");
@@ -35,8 +34,7 @@ void ImuSimOptions::Visit(OptionVisitor& v) {
   v.Field("accel_bias_x_m_s2", &accel_bias_x_m_s2, "accelerometer bias, camera x [m/s^2]");
   v.Field("accel_bias_y_m_s2", &accel_bias_y_m_s2, "accelerometer bias, camera y [m/s^2]");
   v.Field("accel_bias_z_m_s2", &accel_bias_z_m_s2, "accelerometer bias, camera z [m/s^2]");
-  v.Field("gyro_random_walk", &gyro_random_walk, "gyro bias random walk [rad/s^2/sqrt(Hz)]",
-          Range::Closed(0.0, 0.01));
+  v.Field("gyro_random_walk", &gyro_random_walk, "gyro bias random walk [rad/s^2/sqrt(Hz)]", Range::Closed(0.0, 0.01));
   v.Field("accel_random_walk", &accel_random_walk, "accelerometer bias random walk [m/s^3/sqrt(Hz)]",
           Range::Closed(0.0, 0.1));
 }

@@ -6,16 +6,15 @@
 #include <opencv2/core/utility.hpp>
 #include <sstream>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 namespace {
 
 constexpr int kTile = 16;  // culling tile size [px]
 // Rotated-grid 2×2 supersample offsets inside a pixel [px].
-constexpr double kSubsamples[4][2] = {
-    {-0.125, -0.375}, {0.375, -0.125}, {0.125, 0.375}, {-0.375, 0.125}};
+constexpr double kSubsamples[4][2] = {{-0.125, -0.375}, {0.375, -0.125}, {0.125, 0.375}, {-0.375, 0.125}};
 
 inline int SurfaceId(const SurfaceHit& h) { return 8 * (h.primitive + 1) + h.face; }
 
@@ -56,8 +55,7 @@ Renderer::Renderer(const Scene& scene, const PinholeCamera& camera, const Render
       b[1] = b[3] = -1e30f;
       for (int v = std::max(0, ty * kTile - 1); v <= std::min(h - 1, (ty + 1) * kTile); ++v) {
         for (int u = std::max(0, tx * kTile - 1); u <= std::min(w - 1, (tx + 1) * kTile); ++u) {
-          const auto x = static_cast<float>(ray_x_[v * w + u]),
-                     y = static_cast<float>(ray_y_[v * w + u]);
+          const auto x = static_cast<float>(ray_x_[v * w + u]), y = static_cast<float>(ray_y_[v * w + u]);
           b[0] = std::min(b[0], x);
           b[1] = std::max(b[1], x);
           b[2] = std::min(b[2], y);
@@ -130,8 +128,8 @@ void Renderer::Render(const Isometry3& T_world_cam, CleanImages* images) const {
 void Renderer::Render(const std::vector<Isometry3>& T_world_cam_rows, CleanImages* images) const {
   const int h = camera_.height();
   if (static_cast<int>(T_world_cam_rows.size()) != h) {
-    throw InvalidInput("Renderer: " + std::to_string(T_world_cam_rows.size()) + " row poses for " +
-                       std::to_string(h) + " image rows");
+    throw InvalidInput("Renderer: " + std::to_string(T_world_cam_rows.size()) + " row poses for " + std::to_string(h) +
+                       " image rows");
   }
   // Culling per band of tile rows: the boxes seen from the band's first or last row's pose.
   std::vector<std::vector<std::vector<int>>> lists(tiles_y_);
@@ -207,8 +205,7 @@ void Renderer::Trace(const std::function<RowView(int)>& row_view, CleanImages* i
       auto* color = out.color.ptr<cv::Vec3f>(v);
       for (int u = 0; u < w; ++u) {
         const int id = s[u];
-        const bool edge = id != up[u] || id != down[u] || (u > 0 && id != s[u - 1]) ||
-                          (u + 1 < w && id != s[u + 1]);
+        const bool edge = id != up[u] || id != down[u] || (u > 0 && id != s[u - 1]) || (u + 1 < w && id != s[u + 1]);
         if (!edge) continue;
         // Depth keeps the centre sample: a depth sensor does not blend surfaces.
         cv::Vec3f sum(0, 0, 0);

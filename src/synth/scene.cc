@@ -36,8 +36,7 @@ bool Scene::Intersect(const Vec3& origin, const Vec3& dir, SurfaceHit* hit) cons
   return Intersect(origin, dir, all.data(), static_cast<int>(all.size()), hit);
 }
 
-bool Scene::Intersect(const Vec3& o, const Vec3& d, const int* candidates, int num_candidates,
-                      SurfaceHit* hit) const {
+bool Scene::Intersect(const Vec3& o, const Vec3& d, const int* candidates, int num_candidates, SurfaceHit* hit) const {
   double inv[3];
   for (int a = 0; a < 3; ++a) inv[a] = d[a] != 0.0 ? 1.0 / d[a] : 0.0;
   // The room is closed: the ray leaves it through the first wall plane it reaches.
@@ -88,8 +87,7 @@ bool Scene::Intersect(const Vec3& o, const Vec3& d, const int* candidates, int n
   hit->face = face;
   hit->point = o + best * d;
   const int axis = face / 2;
-  const double sign =
-      (face % 2 == 1) == (primitive >= 0) ? 1.0 : -1.0;  // room normals face inwards
+  const double sign = (face % 2 == 1) == (primitive >= 0) ? 1.0 : -1.0;  // room normals face inwards
   hit->normal = Vec3::Zero();
   hit->normal[axis] = sign;
   return true;
@@ -103,21 +101,17 @@ cv::Vec3f Scene::Albedo(const SurfaceHit& hit, double footprint_m) const {
   if (hit.primitive < 0) {
     const auto u = static_cast<float>(hit.point[ua]), v = static_cast<float>(hit.point[va]);
     cv::Vec3f c = synth_detail::EvalMaterial(data_->materials[data_->room_material[hit.face]], u, v,
-                                             static_cast<float>(kRoom[ua]),
-                                             static_cast<float>(kRoom[va]), fp);
-    for (const auto& decal : data_->room_decals[hit.face])
-      synth_detail::PaintDecal(decal, u, v, fp, &c);
+                                             static_cast<float>(kRoom[ua]), static_cast<float>(kRoom[va]), fp);
+    for (const auto& decal : data_->room_decals[hit.face]) synth_detail::PaintDecal(decal, u, v, fp, &c);
     return c;
   }
   const SceneBox& b = data_->boxes[hit.primitive];
-  const int m =
-      axis == 2 ? data_->top_material[hit.primitive] : data_->side_material[hit.primitive];
+  const int m = axis == 2 ? data_->top_material[hit.primitive] : data_->side_material[hit.primitive];
   // Box faces use coordinates from the box's corner, so equal boxes still look different (the
   // material seeds differ too) and patterns sized from the face (cabinet doors) line up with it.
   return synth_detail::EvalMaterial(
-      data_->materials[m], static_cast<float>(hit.point[ua] - b.min[ua]),
-      static_cast<float>(hit.point[va] - b.min[va]), static_cast<float>(b.max[ua] - b.min[ua]),
-      static_cast<float>(b.max[va] - b.min[va]), fp);
+      data_->materials[m], static_cast<float>(hit.point[ua] - b.min[ua]), static_cast<float>(hit.point[va] - b.min[va]),
+      static_cast<float>(b.max[ua] - b.min[ua]), static_cast<float>(b.max[va] - b.min[va]), fp);
 }
 
 float Scene::Shading(const Vec3& normal) const {

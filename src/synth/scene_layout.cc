@@ -102,15 +102,14 @@ void RoomBuilder::Shell() {
       AddDecal(face, rail);
     }
   }
-  data_->room_material[4] =
-      [&] {
-        const float scale = Rand(0.4f, 0.6f);
-        const Color accent = Accent();
-        return AddMaterial(Pattern::kTiles, RandHsv(0.04f, 0.14f, 0.15f, 0.35f, 0.5f, 0.65f), accent, scale);
-      }();
+  data_->room_material[4] = [&] {
+    const float scale = Rand(0.4f, 0.6f);
+    const Color accent = Accent();
+    return AddMaterial(Pattern::kTiles, RandHsv(0.04f, 0.14f, 0.15f, 0.35f, 0.5f, 0.65f), accent, scale);
+  }();
   const Color ceiling_accent = Accent();
-  data_->room_material[5] = AddMaterial(
-      Pattern::kCeiling, Color(0.86f, 0.87f, 0.88f) * Rand(0.93f, 1.0f), ceiling_accent, 0.6f);
+  data_->room_material[5] =
+      AddMaterial(Pattern::kCeiling, Color(0.86f, 0.87f, 0.88f) * Rand(0.93f, 1.0f), ceiling_accent, 0.6f);
   for (float x0 : {1.8f, 3.6f}) {
     Decal light;
     light.u0 = x0;
@@ -142,8 +141,7 @@ void RoomBuilder::Shelf() {
   AddBox({0, y0, 0}, {depth, y0 + 0.02, height}, wood);
   AddBox({0, y1 - 0.02, 0}, {depth, y1, height}, wood);
   AddBox({0, y0 + 0.02, 0}, {depth, y1 - 0.02, 0.06}, wood);
-  for (double z : {0.42, 0.82, 1.22, 1.62, 1.98})
-    AddBox({0.012, y0 + 0.02, z}, {depth, y1 - 0.02, z + 0.02}, wood);
+  for (double z : {0.42, 0.82, 1.22, 1.62, 1.98}) AddBox({0.012, y0 + 0.02, z}, {depth, y1 - 0.02, z + 0.02}, wood);
   for (double base : {0.06, 0.44, 0.84, 1.24}) {
     double y = y0 + 0.025;
     while (true) {
@@ -151,11 +149,10 @@ void RoomBuilder::Shelf() {
       const double w = Rand(0.018f, 0.05f);
       if (y + w > y1 - 0.025) break;
       const double h = Rand(0.18f, 0.33f), d = Rand(0.16f, 0.27f);
-      const int book =
-          [&] {
-            const Color accent = Rand() < 0.5f ? Color(0.2f, 0.75f, 0.85f) : Color(0.08f, 0.08f, 0.08f);
-            return AddMaterial(Pattern::kBook, RandHsv(0.0f, 1.0f, 0.55f, 0.9f, 0.3f, 0.85f), accent);
-          }();
+      const int book = [&] {
+        const Color accent = Rand() < 0.5f ? Color(0.2f, 0.75f, 0.85f) : Color(0.08f, 0.08f, 0.08f);
+        return AddMaterial(Pattern::kBook, RandHsv(0.0f, 1.0f, 0.55f, 0.9f, 0.3f, 0.85f), accent);
+      }();
       AddBox({depth - 0.02 - d, y, base}, {depth - 0.02, y + w, base + h}, book);
       y += w + 0.002;
     }
@@ -180,10 +177,8 @@ void RoomBuilder::TableAndChair() {
   }
   const int cover = AddMaterial(Pattern::kBook, Hsv(Rand(), 0.7f, 0.6f), Color(0.9f, 0.8f, 0.2f));
   AddBox({3.8, 4.2, 0.75}, {4.1, 4.45, 0.79}, cover);
-  AddBox({3.82, 4.22, 0.79}, {4.07, 4.42, 0.82},
-         Paint(Pattern::kBook));
-  AddBox({4.5, 4.3, 0.75}, {4.8, 4.6, 0.95},
-         Paint(Pattern::kPainted));
+  AddBox({3.82, 4.22, 0.79}, {4.07, 4.42, 0.82}, Paint(Pattern::kBook));
+  AddBox({4.5, 4.3, 0.75}, {4.8, 4.6, 0.95}, Paint(Pattern::kPainted));
   const int seat = Wood(Pattern::kWood);
   AddBox({5.05, 4.05, 0.43}, {5.5, 4.5, 0.47}, seat);
   AddBox({5.46, 4.05, 0.47}, {5.5, 4.5, 0.95}, seat);
@@ -195,17 +190,12 @@ void RoomBuilder::TableAndChair() {
 void RoomBuilder::Cabinets() {
   const int top = Wood(Pattern::kWood);
   AddBox({1.5, 0, 0}, {2.5, 0.5, 0.9}, Paint(Pattern::kPainted), top);
-  AddBox({1.7, 0.1, 0.9}, {2.0, 0.35, 1.15},
-         Paint(Pattern::kPainted));
+  AddBox({1.7, 0.1, 0.9}, {2.0, 0.35, 1.15}, Paint(Pattern::kPainted));
   AddBox({2.1, 0.08, 0.9}, {2.4, 0.3, 0.96}, Paint(Pattern::kBook));
-  AddBox({4.2, 0, 0}, {5.6, 0.45, 0.8}, Paint(Pattern::kPainted),
-         top);
-  AddBox({5.2, 0.15, 0.8}, {5.35, 0.3, 1.2},
-         AddMaterial(Pattern::kMetal, Color(0.3f, 0.3f, 0.32f), Accent()));
-  AddBox({5.45, 1.5, 0}, {6.0, 2.7, 2.1}, Paint(Pattern::kPainted),
-         top);
-  AddBox({5.55, 1.7, 2.1}, {5.9, 2.3, 2.35},
-         Paint(Pattern::kPainted));
+  AddBox({4.2, 0, 0}, {5.6, 0.45, 0.8}, Paint(Pattern::kPainted), top);
+  AddBox({5.2, 0.15, 0.8}, {5.35, 0.3, 1.2}, AddMaterial(Pattern::kMetal, Color(0.3f, 0.3f, 0.32f), Accent()));
+  AddBox({5.45, 1.5, 0}, {6.0, 2.7, 2.1}, Paint(Pattern::kPainted), top);
+  AddBox({5.55, 1.7, 2.1}, {5.9, 2.3, 2.35}, Paint(Pattern::kPainted));
 }
 
 void RoomBuilder::DoorAndWindow() {
@@ -231,8 +221,7 @@ void RoomBuilder::DoorAndWindow() {
   AddBox({0.93, 4.975, 0}, {1.0, 5.0, 2.12}, trim);
   AddBox({1.9, 4.975, 0}, {1.97, 5.0, 2.12}, trim);
   AddBox({0.93, 4.975, 2.05}, {1.97, 5.0, 2.12}, trim);
-  AddBox({1.76, 4.95, 0.98}, {1.86, 5.0, 1.02},
-         AddMaterial(Pattern::kMetal, Color(0.7f, 0.7f, 0.7f), Accent()));
+  AddBox({1.76, 4.95, 0.98}, {1.86, 5.0, 1.02}, AddMaterial(Pattern::kMetal, Color(0.7f, 0.7f, 0.7f), Accent()));
 
   Decal window;
   window.u0 = 3.0f;
@@ -264,9 +253,8 @@ void RoomBuilder::DoorAndWindow() {
   window.shapes.push_back(bar);
   AddDecal(1, window);
   AddBox({5.85, 2.95, 0.9}, {6.0, 4.45, 0.95}, trim);
-  AddBox(
-      {5.9, 3.1, 0.15}, {5.97, 4.3, 0.75},
-      AddMaterial(Pattern::kWallpaper, Color(0.85f, 0.85f, 0.83f), Color(0.5f, 0.5f, 0.5f), 0.05f));
+  AddBox({5.9, 3.1, 0.15}, {5.97, 4.3, 0.75},
+         AddMaterial(Pattern::kWallpaper, Color(0.85f, 0.85f, 0.83f), Color(0.5f, 0.5f, 0.5f), 0.05f));
 }
 
 void RoomBuilder::Posters() {
@@ -274,11 +262,10 @@ void RoomBuilder::Posters() {
     int face;
     float u0, u1, v0, v1;
   };
-  const Slot slots[] = {{0, 2.5f, 3.5f, 1.0f, 2.2f}, {0, 3.7f, 4.7f, 0.9f, 2.1f},
-                        {1, 0.3f, 1.3f, 1.0f, 2.1f}, {2, 0.2f, 1.3f, 1.0f, 2.2f},
-                        {2, 1.6f, 2.5f, 1.2f, 2.3f}, {2, 2.8f, 3.9f, 0.9f, 2.2f},
-                        {2, 4.3f, 5.5f, 1.1f, 2.2f}, {3, 0.1f, 0.8f, 1.0f, 1.9f},
-                        {3, 2.2f, 3.4f, 0.9f, 2.2f}, {3, 3.8f, 5.6f, 1.1f, 2.3f}};
+  const Slot slots[] = {{0, 2.5f, 3.5f, 1.0f, 2.2f}, {0, 3.7f, 4.7f, 0.9f, 2.1f}, {1, 0.3f, 1.3f, 1.0f, 2.1f},
+                        {2, 0.2f, 1.3f, 1.0f, 2.2f}, {2, 1.6f, 2.5f, 1.2f, 2.3f}, {2, 2.8f, 3.9f, 0.9f, 2.2f},
+                        {2, 4.3f, 5.5f, 1.1f, 2.2f}, {3, 0.1f, 0.8f, 1.0f, 1.9f}, {3, 2.2f, 3.4f, 0.9f, 2.2f},
+                        {3, 3.8f, 5.6f, 1.1f, 2.3f}};
   uint32_t i = 0;
   for (const Slot& s : slots) {
     const float w = (s.u1 - s.u0) * Rand(0.6f, 0.95f), h = (s.v1 - s.v0) * Rand(0.6f, 0.95f);

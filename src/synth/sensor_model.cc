@@ -5,8 +5,8 @@
 #include <opencv2/core/utility.hpp>
 #include <random>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 #include "synth/texture.h"
 
 namespace mmvo {
@@ -44,18 +44,12 @@ void SensorOptions::Visit(OptionVisitor& v) {
   v.Field("min_range_m", &min_range_m, "closer surfaces give no depth [m]", Range::NonNegative());
   v.Field("max_range_m", &max_range_m, "farther surfaces give no depth [m]", Range::Positive());
   v.Field("noise", &noise, "sensor noise, dropout and edge holes on/off");
-  v.Field("depth_sigma_base_m", &depth_sigma_base_m, "sigma(z) = base + quad (z - ref)^2 [m]",
-          Range::NonNegative());
-  v.Field("depth_sigma_quad_per_m", &depth_sigma_quad_per_m, "quadratic term of sigma(z) [1/m]",
-          Range::NonNegative());
-  v.Field("depth_sigma_ref_m", &depth_sigma_ref_m, "distance of the smallest sigma [m]",
-          Range::NonNegative());
-  v.Field("depth_dropout", &depth_dropout, "fraction of pixels randomly without depth",
-          Range::Fraction());
-  v.Field("depth_edge_ratio", &depth_edge_ratio, "relative depth jump that is a discontinuity",
-          Range::Positive());
-  v.Field("depth_edge_hole_px", &depth_edge_hole_px, "width of missing depth at edges [px]",
-          Range::Closed(0, 10));
+  v.Field("depth_sigma_base_m", &depth_sigma_base_m, "sigma(z) = base + quad (z - ref)^2 [m]", Range::NonNegative());
+  v.Field("depth_sigma_quad_per_m", &depth_sigma_quad_per_m, "quadratic term of sigma(z) [1/m]", Range::NonNegative());
+  v.Field("depth_sigma_ref_m", &depth_sigma_ref_m, "distance of the smallest sigma [m]", Range::NonNegative());
+  v.Field("depth_dropout", &depth_dropout, "fraction of pixels randomly without depth", Range::Fraction());
+  v.Field("depth_edge_ratio", &depth_edge_ratio, "relative depth jump that is a discontinuity", Range::Positive());
+  v.Field("depth_edge_hole_px", &depth_edge_hole_px, "width of missing depth at edges [px]", Range::Closed(0, 10));
   v.Field("color_sigma", &color_sigma, "colour noise sigma [8-bit levels]", Range::Closed(0, 50));
 }
 
@@ -146,8 +140,7 @@ void SensorModel::Depth(const cv::Mat& depth_m, uint32_t seed, cv::Mat* raw_out)
   });
 }
 
-void SensorModel::Color(const cv::Mat& color, double gain, uint32_t seed,
-                        cv::Mat* out_image) const {
+void SensorModel::Color(const cv::Mat& color, double gain, uint32_t seed, cv::Mat* out_image) const {
   if (color.type() != CV_32FC3) throw InvalidInput("SensorModel::Color: expected CV_32FC3 colour");
   out_image->create(color.size(), CV_8UC3);
   cv::Mat& out = *out_image;

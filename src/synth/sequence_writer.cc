@@ -57,9 +57,7 @@ std::string Format(const char* fmt, double a) {
 
 std::string StampName(double t_s) { return Format("%.6f", t_s); }
 
-std::string NanosecondName(double t_s) {
-  return std::to_string(static_cast<long long>(std::llround(t_s * 1e9)));
-}
+std::string NanosecondName(double t_s) { return std::to_string(static_cast<long long>(std::llround(t_s * 1e9))); }
 
 // `key:` followed by the options' YAML indented under it.
 std::string NestedYaml(const std::string& key, const std::string& yaml) {
@@ -97,8 +95,8 @@ void WritePng(const fs::path& path, const cv::Mat& image, int compression) {
 
 // Encodes the colour and the depth image at the same time: PNG encoding is single-threaded and
 // costs more than rendering a frame.
-void WritePngPair(const fs::path& color_path, const cv::Mat& color, const fs::path& depth_path,
-                  const cv::Mat& depth, int compression) {
+void WritePngPair(const fs::path& color_path, const cv::Mat& color, const fs::path& depth_path, const cv::Mat& depth,
+                  int compression) {
   std::string errors[2];
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
     for (int i = r.start; i < r.end; ++i) {
@@ -123,9 +121,8 @@ cv::Mat DepthInScale(const RgbdFrame& frame, double depth_scale) {
 
 std::string ImuLine(const ImuSample& s) {
   char buf[256];
-  std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f", s.timestamp_s,
-                s.gyro_rad_s.x(), s.gyro_rad_s.y(), s.gyro_rad_s.z(), s.accel_m_s2.x(),
-                s.accel_m_s2.y(), s.accel_m_s2.z());
+  std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f", s.timestamp_s, s.gyro_rad_s.x(),
+                s.gyro_rad_s.y(), s.gyro_rad_s.z(), s.accel_m_s2.x(), s.accel_m_s2.y(), s.accel_m_s2.z());
   return buf;
 }
 
@@ -138,8 +135,7 @@ void WriteImu(const fs::path& path, const ImuSamples& imu, const std::string& he
 
 void CheckOptions(const SequenceWriteOptions& o) {
   if (!(o.groundtruth_rate_hz >= 0.0)) throw InvalidInput("groundtruth_rate_hz must be >= 0");
-  if (o.png_compression < 0 || o.png_compression > 9)
-    throw InvalidInput("png_compression must be 0-9");
+  if (o.png_compression < 0 || o.png_compression > 9) throw InvalidInput("png_compression must be 0-9");
 }
 
 }  // namespace
@@ -221,8 +217,8 @@ SequenceLayout FolderLayout(const std::string& name) {
           }};
 }
 
-void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir_name,
-                  const SequenceWriteOptions& options, const WriteProgress& progress) {
+void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir_name, const SequenceWriteOptions& options,
+                  const WriteProgress& progress) {
   CheckOptions(options);
   const fs::path dir(dir_name);
   MakeDirs(dir / "rgb");
@@ -238,9 +234,8 @@ void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir_name,
     const std::string color_stamp = StampName(frame.timestamp_s);
     const std::string depth_stamp =
         StampName(std::round((frame.timestamp_s + options.tum_depth_offset_s) * 1e6) * 1e-6);
-    WritePngPair(dir / "rgb" / (color_stamp + ".png"), frame.color,
-                 dir / "depth" / (depth_stamp + ".png"), DepthInScale(frame, kTumDepthScale),
-                 options.png_compression);
+    WritePngPair(dir / "rgb" / (color_stamp + ".png"), frame.color, dir / "depth" / (depth_stamp + ".png"),
+                 DepthInScale(frame, kTumDepthScale), options.png_compression);
     rgb.Line(color_stamp + " rgb/" + color_stamp + ".png");
     depth.Line(depth_stamp + " depth/" + depth_stamp + ".png");
     if (progress) progress(i + 1, n);
@@ -259,8 +254,8 @@ void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir_name,
     acc.Line("# accelerometer data").Line(source).Line("# timestamp ax ay az");
     for (const ImuSample& s : sequence.Imu()) {
       char buf[128];
-      std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f", s.timestamp_s, s.accel_m_s2.x(),
-                    s.accel_m_s2.y(), s.accel_m_s2.z());
+      std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f", s.timestamp_s, s.accel_m_s2.x(), s.accel_m_s2.y(),
+                    s.accel_m_s2.z());
       acc.Line(buf);
     }
     acc.Close();
@@ -270,8 +265,8 @@ void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir_name,
   WriteOptionsYaml(dir / "synthetic.yaml", sequence.options());
 }
 
-void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir_name,
-                    const SequenceWriteOptions& options, const WriteProgress& progress) {
+void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir_name, const SequenceWriteOptions& options,
+                    const WriteProgress& progress) {
   CheckOptions(options);
   const fs::path dir(dir_name);
   const fs::path front = dir / "front";
@@ -282,8 +277,8 @@ void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir_name,
   for (int i = 0; i < n; ++i) {
     sequence.RenderFrame(i, &frame);
     const std::string name = NanosecondName(frame.timestamp_s) + ".png";
-    WritePngPair(front / "rgb" / name, frame.color, front / "depth" / name,
-                 DepthInScale(frame, kIndoorMcdDepthScale), options.png_compression);
+    WritePngPair(front / "rgb" / name, frame.color, front / "depth" / name, DepthInScale(frame, kIndoorMcdDepthScale),
+                 options.png_compression);
     if (progress) progress(i + 1, n);
   }
   TextFile gt(dir / "gt.txt");
@@ -293,8 +288,7 @@ void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir_name,
     gt.Line(FormatTumLine(p));
   }
   gt.Close();
-  if (!sequence.Imu().empty())
-    WriteImu(dir / "imu.txt", sequence.Imu(), "# timestamp_s gx gy gz ax ay az");
+  if (!sequence.Imu().empty()) WriteImu(dir / "imu.txt", sequence.Imu(), "# timestamp_s gx gy gz ax ay az");
   WriteCameraYaml(front / "camera.yaml", sequence.camera(), kIndoorMcdDepthScale);
   WriteOptionsYaml(dir / "synthetic.yaml", sequence.options());
 }

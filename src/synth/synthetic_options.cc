@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 namespace {
@@ -33,10 +33,8 @@ void MotionBlurOptions::Visit(OptionVisitor& v) {
 
 void ExposureJumpOptions::Visit(OptionVisitor& v) {
   v.Field("frames", &frames, "frames (indices or a-b ranges) rendered with the gain");
-  v.Field("period_frames", &period_frames, "period of periodic jumps [frames] (0 = none)",
-          Range::NonNegative());
-  v.Field("duration_frames", &duration_frames, "length of a periodic jump [frames]",
-          Range::AtLeast(1));
+  v.Field("period_frames", &period_frames, "period of periodic jumps [frames] (0 = none)", Range::NonNegative());
+  v.Field("duration_frames", &duration_frames, "length of a periodic jump [frames]", Range::AtLeast(1));
   v.Field("gain", &gain, "brightness factor during a jump", Range::Closed(0.05, 20.0));
 }
 
@@ -66,8 +64,8 @@ void SyntheticOptions::Validate() const {
   auto check_list = [&](const std::vector<std::string>& items, const std::string& key) {
     const std::vector<int> list = ParseFrameList(items, key);
     if (!list.empty() && list.back() >= frames) {
-      throw ConfigError(key + ": frame " + std::to_string(list.back()) +
-                        " is beyond the last frame (" + std::to_string(frames - 1) + ")");
+      throw ConfigError(key + ": frame " + std::to_string(list.back()) + " is beyond the last frame (" +
+                        std::to_string(frames - 1) + ")");
     }
   };
   check_list(black_frames, "synthetic.black_frames");
@@ -80,9 +78,7 @@ void SyntheticOptions::Validate() const {
   }
 }
 
-double SyntheticOptions::FrameTimestamp(int index) const {
-  return start_time_s + std::round(index * 1e6 / fps) * 1e-6;
-}
+double SyntheticOptions::FrameTimestamp(int index) const { return start_time_s + std::round(index * 1e6 / fps) * 1e-6; }
 
 std::vector<int> ParseFrameList(const std::vector<std::string>& items, const std::string& key) {
   std::vector<int> out;
@@ -94,11 +90,9 @@ std::vector<int> ParseFrameList(const std::vector<std::string>& items, const std
     const size_t dash = item.find('-', 1);
     int a = 0, b = 0;
     if (dash == std::string::npos) {
-      if (!ParseIndex(item, &a))
-        fail("is not a frame index (a non-negative integer) or a range a-b");
+      if (!ParseIndex(item, &a)) fail("is not a frame index (a non-negative integer) or a range a-b");
       b = a;
-    } else if (!ParseIndex(Trim(item.substr(0, dash)), &a) ||
-               !ParseIndex(Trim(item.substr(dash + 1)), &b)) {
+    } else if (!ParseIndex(Trim(item.substr(0, dash)), &a) || !ParseIndex(Trim(item.substr(dash + 1)), &b)) {
       fail("is not a frame index (a non-negative integer) or a range a-b");
     } else if (b < a) {
       fail("is a decreasing range");

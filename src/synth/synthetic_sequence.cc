@@ -48,8 +48,7 @@ struct SyntheticSequence::Impl {
         sensor(o.sensor, o.depth_scale),
         trajectory(o.trajectory, o.start_time_s),
         black(FrameMask(ParseFrameList(o.black_frames, "synthetic.black_frames"), o.frames)),
-        jump(FrameMask(ParseFrameList(o.exposure_jumps.frames, "synthetic.exposure_jumps.frames"),
-                       o.frames)) {
+        jump(FrameMask(ParseFrameList(o.exposure_jumps.frames, "synthetic.exposure_jumps.frames"), o.frames)) {
     const ExposureJumpOptions& j = o.exposure_jumps;
     if (j.period_frames > 0) {
       for (int i = 0; i < o.frames; ++i) {
@@ -60,8 +59,8 @@ struct SyntheticSequence::Impl {
       const double t = o.FrameTimestamp(i);
       ground_truth.push_back({t, trajectory.Pose(t)});
     }
-    imu = SimulateImu(trajectory, o.FrameTimestamp(0) - o.imu.lead_in_s, o.FrameTimestamp(o.frames - 1) + 0.1,
-                      o.imu, synth_detail::Hash(static_cast<uint32_t>(o.seed), kImuSalt, 0));
+    imu = SimulateImu(trajectory, o.FrameTimestamp(0) - o.imu.lead_in_s, o.FrameTimestamp(o.frames - 1) + 0.1, o.imu,
+                      synth_detail::Hash(static_cast<uint32_t>(o.seed), kImuSalt, 0));
   }
 
   SyntheticOptions options;
@@ -90,17 +89,15 @@ struct SyntheticSequence::Impl {
   }
 };
 
-SyntheticSequence::SyntheticSequence(const SyntheticOptions& options)
-    : impl_(std::make_unique<Impl>(options)) {
-  Logger("synth")->debug("{}: {} frames at {} Hz, {} IMU samples", Name(), options.frames,
-                         options.fps, impl_->imu.size());
+SyntheticSequence::SyntheticSequence(const SyntheticOptions& options) : impl_(std::make_unique<Impl>(options)) {
+  Logger("synth")->debug("{}: {} frames at {} Hz, {} IMU samples", Name(), options.frames, options.fps,
+                         impl_->imu.size());
 }
 
 SyntheticSequence::~SyntheticSequence() = default;
 
 std::string SyntheticSequence::Name() const {
-  return "synthetic_" + impl_->options.trajectory.type + "_seed" +
-         std::to_string(impl_->options.seed);
+  return "synthetic_" + impl_->options.trajectory.type + "_seed" + std::to_string(impl_->options.seed);
 }
 
 int SyntheticSequence::NumFrames() const { return impl_->options.frames; }
@@ -115,8 +112,8 @@ void SyntheticSequence::RenderFrame(int index, RgbdFrame* frame) {
   Impl& m = *impl_;
   const SyntheticOptions& o = m.options;
   if (index < 0 || index >= o.frames) {
-    throw InvalidInput("SyntheticSequence::RenderFrame: frame " + std::to_string(index) +
-                       " is outside [0, " + std::to_string(o.frames) + ")");
+    throw InvalidInput("SyntheticSequence::RenderFrame: frame " + std::to_string(index) + " is outside [0, " +
+                       std::to_string(o.frames) + ")");
   }
   const double t = o.FrameTimestamp(index);
   m.Render(t, &m.images);
@@ -132,8 +129,8 @@ void SyntheticSequence::RenderFrame(int index, RgbdFrame* frame) {
     m.blurred *= 1.0 / n;
     color = &m.blurred;
   }
-  const uint32_t seed = synth_detail::Hash(static_cast<uint32_t>(o.seed),
-                                           static_cast<uint32_t>(index), kFrameNoiseSalt);
+  const uint32_t seed =
+      synth_detail::Hash(static_cast<uint32_t>(o.seed), static_cast<uint32_t>(index), kFrameNoiseSalt);
   m.sensor.Color(*color, m.jump[index] ? o.exposure_jumps.gain : 1.0, seed, &frame->color);
   m.sensor.Depth(m.images.depth_m, seed, &frame->depth_raw);
   if (m.black[index]) {

@@ -68,8 +68,7 @@ struct Mark {
 // `density`, kept inside its cell so that only that cell needs looking at. These give the corners
 // and blobs point detectors need; the sizes are chosen per surface to span 1-10 cm.
 Mark Marks(float u, float v, float cell, float density, float fp, uint32_t seed) {
-  static const float kCos[8] = {1.0f, 0.9239f,  0.7071f,  0.3827f,
-                                0.0f, -0.3827f, -0.7071f, -0.9239f};
+  static const float kCos[8] = {1.0f, 0.9239f, 0.7071f, 0.3827f, 0.0f, -0.3827f, -0.7071f, -0.9239f};
   static const float kSin[8] = {0.0f, 0.3827f, 0.7071f, 0.9239f, 1.0f, 0.9239f, 0.7071f, 0.3827f};
   const float gx = FastFloor(u / cell), gy = FastFloor(v / cell);
   const uint32_t h = LatticeHash(static_cast<uint32_t>(static_cast<int32_t>(gx)),
@@ -132,8 +131,7 @@ Color Plaster(const Material& m, float u, float v, float fp, bool stripes) {
     c = Mix(c, m.accent * (1.0f + 0.2f * n), 0.55f * (fade * Coverage(sd, fp) + (1 - fade) * 0.4f));
   }
   const Mark big = Marks(u, v, 0.32f, 0.45f, fp, m.seed + 11);
-  if (big.coverage > 0)
-    c = Mix(c, big.tone < 0.5f ? m.accent : DarkOrLight(m.accent, big.tone), 0.85f * big.coverage);
+  if (big.coverage > 0) c = Mix(c, big.tone < 0.5f ? m.accent : DarkOrLight(m.accent, big.tone), 0.85f * big.coverage);
   const Mark small = Marks(u, v, 0.075f, 0.6f, fp, m.seed + 23);
   if (small.coverage > 0) c = Mix(c, DarkOrLight(c, small.tone), 0.9f * small.coverage);
   return c;
@@ -184,8 +182,7 @@ Color Painted(const Material& m, float u, float v, float w, float h, float fp) {
   const float du = u - i * dw;
   const float gap = std::min(du, dw - du) - 0.002f;
   const float inset = 0.04f;
-  const float groove =
-      std::fabs(SdBox(du - 0.5f * dw, v - 0.5f * h, 0.5f * dw - inset, 0.5f * h - inset)) - 0.003f;
+  const float groove = std::fabs(SdBox(du - 0.5f * dw, v - 0.5f * h, 0.5f * dw - inset, 0.5f * h - inset)) - 0.003f;
   const Color dark = m.base * 0.3f;
   c = Mix(c, dark, Coverage(std::min(gap, groove), fp));
   const bool right = doors == 1 || i % 2 == 0;
@@ -244,8 +241,7 @@ Color Hsv(float hue, float saturation, float value) {
   const float h = Frac(hue) * 6.0f;
   const int sector = static_cast<int>(h);
   const float f = h - sector;
-  const float p = value * (1 - saturation), q = value * (1 - saturation * f),
-              t = value * (1 - saturation * (1 - f));
+  const float p = value * (1 - saturation), q = value * (1 - saturation * f), t = value * (1 - saturation * (1 - f));
   float r = value, g = t, b = p;
   switch (sector) {
     case 1:
@@ -279,8 +275,7 @@ Color Hsv(float hue, float saturation, float value) {
   return {b, g, r};
 }
 
-Color EvalMaterial(const Material& m, float u, float v, float width_m, float height_m,
-                   float footprint_m) {
+Color EvalMaterial(const Material& m, float u, float v, float width_m, float height_m, float footprint_m) {
   const float fp = std::max(footprint_m, 1e-4f);
   Color c;
   switch (m.pattern) {
@@ -326,8 +321,7 @@ bool PaintDecal(const Decal& d, float u, float v, float footprint_m, Color* colo
   for (const Shape& s : d.shapes) {
     const float cov = Coverage(ShapeDistance(s, u, v), fp);
     if (cov <= 0.0f) continue;
-    const Color sc =
-        s.kind == Shape::kChecker ? Mix(s.color, s.color2, Checker(s, u, v, fp)) : s.color;
+    const Color sc = s.kind == Shape::kChecker ? Mix(s.color, s.color2, Checker(s, u, v, fp)) : s.color;
     fill = Mix(fill, sc, cov);
   }
   if (d.frame_m > 0.0f) {

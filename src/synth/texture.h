@@ -85,8 +85,7 @@ struct Decal {
 };
 
 // Albedo of a material at (u, v) on a face of size width_m × height_m.
-Color EvalMaterial(const Material& m, float u, float v, float width_m, float height_m,
-                   float footprint_m);
+Color EvalMaterial(const Material& m, float u, float v, float width_m, float height_m, float footprint_m);
 
 // Paints the decal over *color when (u, v) lies on it; returns whether it did.
 bool PaintDecal(const Decal& d, float u, float v, float footprint_m, Color* color);

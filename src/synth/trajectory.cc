@@ -4,12 +4,11 @@
 #include <initializer_list>
 #include <vector>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 namespace {
-
 
 // A value and its first two derivatives with respect to path time.
 struct Jet {
@@ -33,8 +32,7 @@ Jet SineSum(double tau, double offset, double rate, std::initializer_list<SineTe
 }
 
 // Point on a wobbling ellipse: centre + (a r cos(alpha), b r sin(alpha)), with derivatives.
-void Ellipse(const Jet& alpha, const Jet& r, double cx, double cy, double a, double b, Jet* x,
-             Jet* y) {
+void Ellipse(const Jet& alpha, const Jet& r, double cx, double cy, double a, double b, Jet* x, Jet* y) {
   const double c = std::cos(alpha.f), s = std::sin(alpha.f);
   const double w = alpha.d1;
   x->f = cx + a * r.f * c;
@@ -79,21 +77,16 @@ Jet BurstYaw(const RotationBurstOptions& o, double t) {
 }  // namespace
 
 void RotationBurstOptions::Visit(OptionVisitor& v) {
-  v.Field("period_s", &period_s, "time between rotation bursts [s], 0 = none",
-          Range::NonNegative());
-  v.Field("first_s", &first_s, "start of the first burst after the first frame [s]",
-          Range::NonNegative());
+  v.Field("period_s", &period_s, "time between rotation bursts [s], 0 = none", Range::NonNegative());
+  v.Field("first_s", &first_s, "start of the first burst after the first frame [s]", Range::NonNegative());
   v.Field("duration_s", &duration_s, "length of one burst [s]", Range::Closed(0.05, 5.0));
-  v.Field("peak_deg_s", &peak_deg_s, "peak yaw rate in a burst [deg/s]",
-          Range::Closed(0.0, 2000.0));
+  v.Field("peak_deg_s", &peak_deg_s, "peak yaw rate in a burst [deg/s]", Range::Closed(0.0, 2000.0));
 }
 
 void TrajectoryOptions::Visit(OptionVisitor& v) {
   v.Field("type", &type, "trajectory shape", {"handheld", "planar"});
-  v.Field("speed_scale", &speed_scale, "speed multiplier along the path",
-          Range::Closed(0.01, 10.0));
-  v.Field("time_offset_s", &time_offset_s, "path time at the first frame [s]",
-          Range::NonNegative());
+  v.Field("speed_scale", &speed_scale, "speed multiplier along the path", Range::Closed(0.01, 10.0));
+  v.Field("time_offset_s", &time_offset_s, "path time at the first frame [s]", Range::NonNegative());
   v.Nested("rotation_bursts", &rotation_bursts);
 }
 
@@ -149,8 +142,8 @@ TrajectoryState SyntheticTrajectory::State(double t_s) const {
   const Mat3 Rx = Eigen::AngleAxisd(roll.f, Vec3::UnitX()).toRotationMatrix();
   const Mat3 R_world_cam = Rz * Ry * Rx * BodyToCamera();
   // Z-Y-X Euler rates to the world-frame angular velocity.
-  const Vec3 omega_world = yaw.d1 * Vec3::UnitZ() + pitch.d1 * (Rz * Vec3::UnitY()) +
-                           roll.d1 * (Rz * Ry * Vec3::UnitX());
+  const Vec3 omega_world =
+      yaw.d1 * Vec3::UnitZ() + pitch.d1 * (Rz * Vec3::UnitY()) + roll.d1 * (Rz * Ry * Vec3::UnitX());
 
   TrajectoryState s;
   s.T_world_cam.linear() = R_world_cam;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -32,7 +32,8 @@ void BudgetOptions::Validate() const {
   CheckRanges(VisitOf(&copy), "tracker.budget");
   if (probe_frames >= probe_period_frames) {
     throw ConfigError("tracker.budget.probe_frames (" + std::to_string(probe_frames) +
-                      ") must be below tracker.budget.probe_period_frames (" + std::to_string(probe_period_frames) + ")");
+                      ") must be below tracker.budget.probe_period_frames (" + std::to_string(probe_period_frames) +
+                      ")");
   }
 }
 
@@ -50,7 +51,7 @@ double NominalMs(const std::string& name) {
   return kUnknownMs;
 }
 constexpr double kNominalParallel = 0.65;  // extraction wall time / summed stage times, 2 cores, parallel on
-constexpr int kWarmupPlans = 3;             // plans before the controller drops anything
+constexpr int kWarmupPlans = 3;            // plans before the controller drops anything
 
 }  // namespace
 
@@ -65,8 +66,8 @@ BudgetController::BudgetController(const BudgetOptions& options, double budget_m
   for (size_t i = 0; i < features.detectors.size(); ++i) {
     Stage s;
     s.name = features.detectors[i];
-    s.always = i == 0 || std::find(protected_detectors.begin(), protected_detectors.end(), s.name) !=
-                             protected_detectors.end();
+    s.always = i == 0 ||
+               std::find(protected_detectors.begin(), protected_detectors.end(), s.name) != protected_detectors.end();
     s.nominal_ms = NominalMs(s.name) * area;
     stages_.push_back(s);
   }
@@ -87,8 +88,10 @@ BudgetController::BudgetController(const BudgetOptions& options, double budget_m
 
 void BudgetController::SetMeasuredClock(bool measured) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (options_.clock == "auto") measured_ = measured;
-  else measured_ = options_.clock == "measured";
+  if (options_.clock == "auto")
+    measured_ = measured;
+  else
+    measured_ = options_.clock == "measured";
 }
 
 // Detection costs the same at any feature count; description and selection scale with it.
@@ -112,8 +115,10 @@ BudgetPlan BudgetController::Plan(double timestamp_s) {
   if (has_t_ && timestamp_s > last_t_) {
     const double dt_ms = 1000.0 * (timestamp_s - last_t_);
     // A gap (dropped or missing frames) longer than 3 periods says nothing about the rate.
-    if (period_ms_ == 0.0) period_ms_ = dt_ms;
-    else if (dt_ms < 3.0 * period_ms_) period_ms_ += options_.smoothing * (dt_ms - period_ms_);
+    if (period_ms_ == 0.0)
+      period_ms_ = dt_ms;
+    else if (dt_ms < 3.0 * period_ms_)
+      period_ms_ += options_.smoothing * (dt_ms - period_ms_);
   }
   last_t_ = timestamp_s;
   has_t_ = true;

@@ -57,16 +57,16 @@ class BudgetController {
   struct Stage {
     std::string name;
     bool line = false;
-    bool always = false;        // first point detector or a local-map detector
-    double nominal_ms = 3.0;    // at full scale, this image size
-    double cost_ms = 0.0;       // running mean at full scale (measured clock)
+    bool always = false;      // first point detector or a local-map detector
+    double nominal_ms = 3.0;  // at full scale, this image size
+    double cost_ms = 0.0;     // running mean at full scale (measured clock)
     bool has_cost = false;
     // Running mean of its share of the frame's inliers (lines: weighted line correspondences over
     // the frame's point inliers). A share, not a count: inliers fall as a keyframe ages, and the
     // share of a stage that stopped running stays comparable with the shares of those still running.
     double share = 0.0;
     bool has_useful = false;
-    int dropped_at = -1;        // plan number it was dropped at (-1: running)
+    int dropped_at = -1;  // plan number it was dropped at (-1: running)
   };
   double StageCost(const Stage& s, double scale) const;
   double Predict(const std::vector<bool>& run, double scale) const;
@@ -82,17 +82,17 @@ class BudgetController {
   int plans_ = 0;
   double last_t_ = 0.0;
   bool has_t_ = false;
-  double period_ms_ = 0.0;      // running mean of the frame period
-  double tracking_ms_ = 8.0;    // running mean of the tracking part (nominal until measured)
+  double period_ms_ = 0.0;    // running mean of the frame period
+  double tracking_ms_ = 8.0;  // running mean of the tracking part (nominal until measured)
   bool has_tracking_ = false;
-  double parallel_factor_ = 1.0;  // extraction wall time / sum of stage costs
+  double parallel_factor_ = 1.0;   // extraction wall time / sum of stage costs
   double nominal_parallel_ = 1.0;  // its nominal value (1 with features.parallel off)
   double latency_ms_ = 0.0;
   bool has_latency_ = false;
   double scale_ = 1.0;
-  double all_inliers_ = 0.0;    // running estimate of a frame's inliers had every point stage run
+  double all_inliers_ = 0.0;  // running estimate of a frame's inliers had every point stage run
   bool has_all_ = false;
-  bool recover_ = true;         // the last frame was weak (or none yet): run everything
+  bool recover_ = true;  // the last frame was weak (or none yet): run everything
 };
 
 }  // namespace mmvo

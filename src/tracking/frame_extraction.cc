@@ -1,8 +1,7 @@
 #include "tracking/frame_extraction.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "mmvo/core/error.h"
@@ -47,8 +46,8 @@ PreparedFrame FrameExtraction::Prepare(const RgbdFrame& frame, BudgetController*
   if ((!frame.depth_raw.empty() && frame.color.size() != frame.depth_raw.size()) ||
       frame.color.cols != camera_.width() || frame.color.rows != camera_.height()) {
     throw InvalidInput("Tracker::Track: frame " + std::to_string(frame.index) + " is " +
-                       std::to_string(frame.color.cols) + "x" + std::to_string(frame.color.rows) +
-                       ", the camera is " + std::to_string(camera_.width()) + "x" + std::to_string(camera_.height()));
+                       std::to_string(frame.color.cols) + "x" + std::to_string(frame.color.rows) + ", the camera is " +
+                       std::to_string(camera_.width()) + "x" + std::to_string(camera_.height()));
   }
   PreparedFrame p;
   p.frame = frame;

@@ -8,7 +8,8 @@
 namespace mmvo {
 
 ImuFramePrior FramePrior(const InertialEstimator* imu, bool covered, const ImuOptions& options,
-                         const Isometry3& T_origin_cv, double t_keyframe, const Isometry3& T_origin_kf, double t_frame) {
+                         const Isometry3& T_origin_cv, double t_keyframe, const Isometry3& T_origin_kf,
+                         double t_frame) {
   ImuFramePrior p;
   p.T_origin_pred = T_origin_cv;
   if (!covered) return p;
@@ -49,9 +50,10 @@ Isometry3 OutputAlignment(const InertialEstimator* imu, const ImuOptions& option
     log->info("frame {}: origin {} written gravity-aligned (z up); camera tilt {:.1f} deg", frame_index, origin_id,
               RadToDeg(std::acos(std::clamp(R.row(2).dot(Vec3(0, -1, 0)), -1.0, 1.0))));
   } else {
-    log->warn("frame {}: origin {} cannot be gravity-aligned: no accelerometer samples in the {:.2f} s before "
-              "it{}; written in the anchor camera's frame",
-              frame_index, origin_id, options.align_window_s, imu ? "" : " (tracker.imu.enabled is false)");
+    log->warn(
+        "frame {}: origin {} cannot be gravity-aligned: no accelerometer samples in the {:.2f} s before "
+        "it{}; written in the anchor camera's frame",
+        frame_index, origin_id, options.align_window_s, imu ? "" : " (tracker.imu.enabled is false)");
   }
   return T_output_origin;
 }

@@ -1,9 +1,9 @@
 #include "tracking/keyframe.h"
 
-#include "mmvo/features/line_matcher.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "mmvo/features/line_matcher.h"
 
 namespace mmvo {
 
@@ -40,8 +40,8 @@ double EdgeDepth(const RgbdFrame& frame, double x, double y, double nx, double n
   return best;
 }
 
-Segment3 BackProjectSegment(const cv::line_descriptor::KeyLine& kl, const RgbdFrame& frame,
-                            const PinholeCamera& camera, const DepthOptions& o) {
+Segment3 BackProjectSegment(const cv::line_descriptor::KeyLine& kl, const RgbdFrame& frame, const PinholeCamera& camera,
+                            const DepthOptions& o) {
   const Vec2 a(kl.startPointX, kl.startPointY), b(kl.endPointX, kl.endPointY);
   const double length = (b - a).norm();
   Segment3 seg;

@@ -30,8 +30,8 @@ struct Keyframe {
   // Per point set and keypoint: the point in the keyframe's camera frame [m]; z = 0 when the depth
   // there is missing or unreliable.
   std::vector<std::vector<Vec3>> points_kf;
-  std::vector<std::vector<Segment3>> lines_kf;  // per line set and keyline (BackProjectLines)
-  std::vector<std::unique_ptr<DescriptorMatcher>> matchers;  // one per point set, source = this keyframe
+  std::vector<std::vector<Segment3>> lines_kf;                    // per line set and keyline (BackProjectLines)
+  std::vector<std::unique_ptr<DescriptorMatcher>> matchers;       // one per point set, source = this keyframe
   std::vector<std::unique_ptr<DescriptorMatcher>> line_matchers;  // one per line set
   int num_valid_points = 0;
 };
@@ -62,7 +62,7 @@ struct KeyframeCandidate {
   double timestamp_s = 0.0;
   Isometry3 T_origin_cam = Isometry3::Identity();
   FrameFeatures features;
-  std::vector<std::vector<Vec3>> points;   // BackProjectFeatures of the frame
+  std::vector<std::vector<Vec3>> points;     // BackProjectFeatures of the frame
   std::vector<std::vector<Segment3>> lines;  // BackProjectLines of the frame
   int num_valid_points = 0;
   int correspondences = -1;                // with the keyframe it was tracked against (-1: none)

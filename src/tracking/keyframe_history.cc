@@ -7,8 +7,9 @@ namespace mmvo {
 KeyframeHistory::KeyframeHistory(const TrackerOptions& options)
     : options_(options), selector_(CreateKeyframeSelector(options.keyframe)) {}
 
-std::shared_ptr<const Keyframe> KeyframeHistory::SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous,
-                                                             int origin_id, const Isometry3& T_output_origin) {
+std::shared_ptr<const Keyframe> KeyframeHistory::SetKeyframe(const KeyframeCandidate& c,
+                                                             int correspondences_to_previous, int origin_id,
+                                                             const Isometry3& T_output_origin) {
   std::shared_ptr<const Keyframe> previous = std::move(keyframe_);
   keyframe_ = MakeKeyframe(c, options_.matcher, options_.line_matcher);
   selector_->OnNewKeyframe(c.frame_index, correspondences_to_previous);

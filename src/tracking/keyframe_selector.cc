@@ -6,8 +6,8 @@
 #include <functional>
 #include <map>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -44,8 +44,8 @@ class SimpleKeyframeSelector final : public KeyframeSelector {
     if (obs.num_inliers < options_.min_inliers) {
       d.reason = "inliers " + std::to_string(obs.num_inliers) + " < " + std::to_string(options_.min_inliers);
     } else if (obs.num_inliers < options_.min_inlier_ratio * reference_inliers_) {
-      d.reason = "inliers " + std::to_string(obs.num_inliers) + " < " +
-                 std::to_string(options_.min_inlier_ratio) + " x " + std::to_string(reference_inliers_);
+      d.reason = "inliers " + std::to_string(obs.num_inliers) + " < " + std::to_string(options_.min_inlier_ratio) +
+                 " x " + std::to_string(reference_inliers_);
     } else if (options_.max_frames > 0 && frames_ >= options_.max_frames) {
       d.reason = "max_frames reached";
     } else {
@@ -111,7 +111,8 @@ class TwoStageKeyframeSelector final : public KeyframeSelector {
     // The window: the last window_share of the frames since the keyframe, at least window_min,
     // rounded down as in the thesis's example (keyframe 21 frames ago -> the last 5 frames).
     const int since = obs.frame_index - keyframe_index_;
-    const int window = std::max(options_.window_min, static_cast<int>(std::floor(options_.window_share * since + 1e-9)));
+    const int window =
+        std::max(options_.window_min, static_cast<int>(std::floor(options_.window_share * since + 1e-9)));
     const int first = obs.frame_index - window + 1;
     const Candidate* best = nullptr;
     for (const auto& c : candidates_) {
@@ -153,8 +154,7 @@ class TwoStageKeyframeSelector final : public KeyframeSelector {
 const std::map<std::string, Factory>& Registry() {
   static const std::map<std::string, Factory> registry{
       {"simple", [](const KeyframeOptions& o) { return std::make_unique<SimpleKeyframeSelector>(o.simple); }},
-      {"two_stage",
-       [](const KeyframeOptions& o) { return std::make_unique<TwoStageKeyframeSelector>(o.two_stage); }},
+      {"two_stage", [](const KeyframeOptions& o) { return std::make_unique<TwoStageKeyframeSelector>(o.two_stage); }},
   };
   return registry;
 }

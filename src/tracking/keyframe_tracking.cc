@@ -16,8 +16,8 @@ struct Correspondences {
 };
 
 Correspondences Assemble(const Keyframe& keyframe, const FrameFeatures& features, const RgbdFrame& frame,
-                         const std::vector<ScoredMatch>& scored, const FrameMatches& matches,
-                         const TrackerOptions& o, std::map<std::string, int>* useful) {
+                         const std::vector<ScoredMatch>& scored, const FrameMatches& matches, const TrackerOptions& o,
+                         std::map<std::string, int>* useful) {
   Correspondences c;
   CmeInput& in = c.cme;
   for (const auto& sm : scored) {
@@ -119,7 +119,8 @@ KeyframeEstimate TrackAgainstKeyframe(const KeyframeTrackingInput& in, const Tra
   e.num_inliers = pnp.num_inliers;
   for (const auto& set : features.points) e.useful_by_detector[set.detector] = 0;
   for (int i : pnp.inliers) {
-    if (i >= 0 && i < static_cast<int>(c.point_sets.size())) ++e.useful_by_detector[features.points[c.point_sets[i]].detector];
+    if (i >= 0 && i < static_cast<int>(c.point_sets.size()))
+      ++e.useful_by_detector[features.points[c.point_sets[i]].detector];
   }
   e.ok = ok;
   if (!ok) e.failure = pnp.failure;

@@ -4,11 +4,11 @@
 // refinement when tracker.cme.enabled).
 #pragma once
 
+#include <spdlog/logger.h>
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include <spdlog/logger.h>
 
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"
@@ -31,17 +31,17 @@ struct KeyframeTrackingInput {
 };
 
 struct KeyframeEstimate {
-  bool ok = false;                                  // T_cam_kf is a visual estimate
-  std::string failure;                              // why not, when !ok
+  bool ok = false;      // T_cam_kf is a visual estimate
+  std::string failure;  // why not, when !ok
   Isometry3 T_cam_kf = Isometry3::Identity();
   PoseCovariance covariance = PoseCovariance::Zero();  // CME's (left perturbation of T_cam_kf), else zero
-  std::vector<LineCorrespondence> lines;            // keyframe frame (with keep_lines)
-  int num_matches = 0;                              // point matches
+  std::vector<LineCorrespondence> lines;               // keyframe frame (with keep_lines)
+  int num_matches = 0;                                 // point matches
   int num_line_matches = 0;
-  int num_correspondences = 0;                      // point matches with keyframe depth
-  int num_line_correspondences = 0;                 // line matches with a 3D keyframe segment
-  int num_inliers = 0;                              // PnP-RANSAC's
-  double inlier_rmse_px = 0.0;                      // CME's point RMSE when it refined, else PnP's
+  int num_correspondences = 0;       // point matches with keyframe depth
+  int num_line_correspondences = 0;  // line matches with a 3D keyframe segment
+  int num_inliers = 0;               // PnP-RANSAC's
+  double inlier_rmse_px = 0.0;       // CME's point RMSE when it refined, else PnP's
   // What each detector's features gave: PnP inliers per point detector, line correspondences per
   // line detector; and per point set, then line set, whether the keyframe had features of it.
   std::map<std::string, int> useful_by_detector;

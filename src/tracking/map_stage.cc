@@ -35,9 +35,10 @@ MapTrackResult TrackAgainstMap(LocalMapper* mapper, const MapTrackInput& in, spd
              report.num_candidates, report.inliers.size(),
              1000.0 * (report.T_origin_cam.translation() - in.T_origin_cam.translation()).norm());
   if (m.rotation_prior.enabled && log->should_log(spdlog::level::debug)) {
-    log->debug("frame {}: map refinement {:.3f} deg from the IMU rotation prior", in.frame_index,
-               RadToDeg(LogSO3(report.T_origin_cam.linear().transpose() *
-                               m.rotation_prior.R_target_source.transpose()).norm()));
+    log->debug(
+        "frame {}: map refinement {:.3f} deg from the IMU rotation prior", in.frame_index,
+        RadToDeg(
+            LogSO3(report.T_origin_cam.linear().transpose() * m.rotation_prior.R_target_source.transpose()).norm()));
   }
   out.refined = true;
   out.T_origin_cam = report.T_origin_cam;
@@ -64,8 +65,8 @@ MapInsertion AddKeyframeToMap(LocalMapper* mapper, const KeyframeCandidate& c, i
   MapInsertion times;
   times.ba_ms = mapper->AddKeyframe(kf, &report);
   times.insert_ms = sw.ElapsedMs() - times.ba_ms;
-  log->debug("frame {}: keyframe {} into the map: {} associated, {} new, {} fused, {} culled; {} landmarks", frame_index,
-             c.frame_index, report.associated, report.created, report.fused, report.culled,
+  log->debug("frame {}: keyframe {} into the map: {} associated, {} new, {} fused, {} culled; {} landmarks",
+             frame_index, c.frame_index, report.associated, report.created, report.fused, report.culled,
              mapper->map().landmarks().size());
   return times;
 }

@@ -3,9 +3,9 @@
 // handed to the map (whose window bundle adjustment runs inline or on its own thread).
 #pragma once
 
-#include <vector>
-
 #include <spdlog/logger.h>
+
+#include <vector>
 
 #include "mmvo/estimation/rotation_prior.h"
 #include "mmvo/map/local_mapper.h"
@@ -17,19 +17,19 @@ namespace mmvo {
 struct MapTrackInput {
   const FrameFeatures* features = nullptr;
   const std::vector<std::vector<Vec3>>* points_cam = nullptr;  // the frame's depth back-projection
-  const KeyframeEstimate* estimate = nullptr;   // the frame -> keyframe estimate (covariance, lines)
-  Isometry3 T_origin_cam = Isometry3::Identity();  // ... as the frame's pose
-  int keyframe_index = -1;                      // the keyframe it was tracked against
-  Isometry3 T_origin_kf = Isometry3::Identity();   // that keyframe's pose now
-  RotationPrior rotation_prior;                 // the IMU's prior on R_cam_origin (or none)
-  int frame_index = -1;                         // for the log
+  const KeyframeEstimate* estimate = nullptr;                  // the frame -> keyframe estimate (covariance, lines)
+  Isometry3 T_origin_cam = Isometry3::Identity();              // ... as the frame's pose
+  int keyframe_index = -1;                                     // the keyframe it was tracked against
+  Isometry3 T_origin_kf = Isometry3::Identity();               // that keyframe's pose now
+  RotationPrior rotation_prior;                                // the IMU's prior on R_cam_origin (or none)
+  int frame_index = -1;                                        // for the log
 };
 
 struct MapTrackResult {
-  bool refined = false;                          // the map refinement gave the pose
+  bool refined = false;                            // the map refinement gave the pose
   Isometry3 T_origin_cam = Isometry3::Identity();  // refined, else the input pose
-  int num_in_view = 0;                           // landmarks predicted visible
-  std::vector<LandmarkMatch> inliers;            // landmark inliers of the refined pose
+  int num_in_view = 0;                             // landmarks predicted visible
+  std::vector<LandmarkMatch> inliers;              // landmark inliers of the refined pose
   double ms = 0.0;
 };
 

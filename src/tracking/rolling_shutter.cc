@@ -11,8 +11,7 @@ namespace {
 
 // Where the camera at the frame's timestamp sees what the row at `px` saw; false when the moved
 // point leaves the front of the camera.
-bool ToTimestamp(const PinholeCamera& camera, const CameraRates& rates, const Vec2& px, double depth_m,
-                 Vec2* moved) {
+bool ToTimestamp(const PinholeCamera& camera, const CameraRates& rates, const Vec2& px, double depth_m, Vec2* moved) {
   const double dt = camera.RowTimeOffset(px.y());
   const Mat3 R = ExpSO3(dt * rates.angular_rad_s);
   Vec3 p;

@@ -30,7 +30,8 @@ FrameResult StartResult(PreparedFrame* p) {
     r.features_by_detector[set.detector] += static_cast<int>(set.keypoints.size());
     r.num_size_fallbacks += static_cast<int>(std::count(set.size_fallback.begin(), set.size_fallback.end(), 1));
   }
-  for (const auto& set : p->features.lines) r.features_by_detector[set.detector] += static_cast<int>(set.keylines.size());
+  for (const auto& set : p->features.lines)
+    r.features_by_detector[set.detector] += static_cast<int>(set.keylines.size());
   return r;
 }
 
@@ -69,8 +70,8 @@ void CompensateShutter(const TrackerState& s, const RgbdFrame& frame, FrameFeatu
   CameraRates rates;
   s.motion.BodyVelocity(&rates.angular_rad_s, &rates.linear_m_s);
   const RollingShutterReport rs = CompensateRollingShutter(s.camera, rates, frame, s.options.depth, features);
-  s.log->trace("frame {}: rolling shutter: {} observations moved, mean {:.2f} px, max {:.2f} px", frame.index,
-               rs.moved, rs.mean_shift_px, rs.max_shift_px);
+  s.log->trace("frame {}: rolling shutter: {} observations moved, mean {:.2f} px, max {:.2f} px", frame.index, rs.moved,
+               rs.mean_shift_px, rs.max_shift_px);
 }
 
 // Frame -> keyframe, retried against the newest tracked frame when the keyframe no longer overlaps
@@ -142,8 +143,14 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
   current.points = BackProjectFeatures(*features, frame, s->camera, s->options.depth,
                                        s->options.scoring.fef2.map_fallback_sizes, &current.num_valid_points);
   if (s->mapper && s->keyframes.keyframe()) {
-    const MapTrackInput in{features, &current.points, &a.estimate, pose->T_origin_cam,
-                           s->keyframes.keyframe()->frame_index, s->CurrentKeyframePose(), a.prior.rotation, frame.index};
+    const MapTrackInput in{features,
+                           &current.points,
+                           &a.estimate,
+                           pose->T_origin_cam,
+                           s->keyframes.keyframe()->frame_index,
+                           s->CurrentKeyframePose(),
+                           a.prior.rotation,
+                           frame.index};
     MapTrackResult m = TrackAgainstMap(s->mapper.get(), in, s->log.get());
     r->num_map_in_view = m.num_in_view;
     map_ms = m.ms;
@@ -157,7 +164,8 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
   current.T_origin_cam = pose->T_origin_cam;
   current.correspondences = a.estimate.num_correspondences;
   int num_lines3 = 0;
-  if (s->options.cme.enabled) current.lines = BackProjectLines(*features, frame, s->camera, s->options.depth, &num_lines3);
+  if (s->options.cme.enabled)
+    current.lines = BackProjectLines(*features, frame, s->camera, s->options.depth, &num_lines3);
   current.features = std::move(*features);
   const bool can_anchor = current.num_valid_points >= s->options.loss.min_keyframe_points;
   if (!s->keyframes.keyframe()) {
@@ -168,8 +176,12 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
     return map_ms;
   }
   if (can_anchor) s->keyframes.SetLastTracked(current);
-  const KeyframeObservation obs{frame.index, a.estimate.num_correspondences, a.estimate.num_inliers,
-                                s->keyframes.keyframe()->num_valid_points, true, can_anchor};
+  const KeyframeObservation obs{frame.index,
+                                a.estimate.num_correspondences,
+                                a.estimate.num_inliers,
+                                s->keyframes.keyframe()->num_valid_points,
+                                true,
+                                can_anchor};
   if (const auto choice = s->keyframes.Select(obs, current)) {
     const KeyframeCandidate& chosen = choice->is_current ? current : choice->earlier;
     *inserted += s->SetKeyframe(chosen, chosen.correspondences, frame.index);
@@ -253,7 +265,8 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
     map_ms = MapAndKeyframeStep(&s, frame, &features, attempt, &pose, &inserted, &r);
   }
   // Map insertion and inline bundle adjustment are stages of their own, not keyframe selection.
-  r.stage_ms["keyframe"] = sw.ElapsedMs() - map_ms - (inserted.insert_ms + inserted.ba_ms - before.insert_ms - before.ba_ms);
+  r.stage_ms["keyframe"] =
+      sw.ElapsedMs() - map_ms - (inserted.insert_ms + inserted.ba_ms - before.insert_ms - before.ba_ms);
   if (s.mapper) {
     r.stage_ms["map"] = map_ms + inserted.insert_ms;
     if (inserted.ba_ms > 0.0) r.stage_ms["ba"] = inserted.ba_ms;

@@ -1,10 +1,11 @@
+#include "mmvo/tracking/tracker_options.h"
+
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/error.h"
-#include "mmvo/tracking/tracker_options.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -14,8 +15,7 @@ void DepthOptions::Visit(OptionVisitor& v) {
   v.Field("max_relative_spread", &max_relative_spread, "3x3 depth spread / depth limit", Range::Positive());
   v.Field("line_samples", &line_samples, "depth samples along a line segment", Range::Closed(2, 100));
   v.Field("line_min_samples", &line_min_samples, "samples with depth a 3D segment needs", Range::AtLeast(2));
-  v.Field("line_edge_offset_px", &line_edge_offset_px, "side offset tried at depth edges [px]",
-          Range::NonNegative());
+  v.Field("line_edge_offset_px", &line_edge_offset_px, "side offset tried at depth edges [px]", Range::NonNegative());
   v.Field("line_max_offset_m", &line_max_offset_m, "sample distance from the 3D line, constant part [m]",
           Range::NonNegative());
   v.Field("line_max_offset_ratio", &line_max_offset_ratio, "sample distance from the 3D line per metre depth",
@@ -33,10 +33,8 @@ void DepthOptions::Validate() const {
 }
 
 void TrackingLossOptions::Visit(OptionVisitor& v) {
-  v.Field("max_predicted_s", &max_predicted_s, "predicted-only time before loss of tracking [s]",
-          Range::NonNegative());
-  v.Field("min_keyframe_points", &min_keyframe_points, "depth-valid features to anchor a keyframe",
-          Range::AtLeast(4));
+  v.Field("max_predicted_s", &max_predicted_s, "predicted-only time before loss of tracking [s]", Range::NonNegative());
+  v.Field("min_keyframe_points", &min_keyframe_points, "depth-valid features to anchor a keyframe", Range::AtLeast(4));
   v.Field("retry_last_tracked", &retry_last_tracked, "retry a failed pose against the newest tracked frame");
 }
 
@@ -59,8 +57,8 @@ void TrackerOptions::Visit(OptionVisitor& v) {
   v.Nested("loss", &loss);
   v.Nested("map", &map);
   v.Nested("imu", &imu);
-  v.Field("budget_ms", &budget_ms, "time per frame for the dynamic feature composition [ms]; 0 off, -1 the frame period",
-          Range::AtLeast(-1.0));
+  v.Field("budget_ms", &budget_ms,
+          "time per frame for the dynamic feature composition [ms]; 0 off, -1 the frame period", Range::AtLeast(-1.0));
   v.Nested("budget", &budget);
 }
 

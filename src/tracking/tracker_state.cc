@@ -25,9 +25,13 @@ MapInsertion& operator+=(MapInsertion& a, const MapInsertion& b) {
 }
 
 TrackerState::TrackerState(const TrackerOptions& o, const PinholeCamera& c, const std::atomic<int>* extracting)
-    : options(o), camera(c), scorer(CreateScorer(o.scoring, c.width(), c.height())), keyframes(o),
+    : options(o),
+      camera(c),
+      scorer(CreateScorer(o.scoring, c.width(), c.height())),
+      keyframes(o),
       mapper(MakeMapper(o, c, extracting)),
-      inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr), log(Logger("tracker")) {}
+      inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr),
+      log(Logger("tracker")) {}
 
 TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const FrameFeatures& features,
                                                   bool imu_covered) const {
@@ -36,8 +40,8 @@ TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const 
   a.T_origin_kf = CurrentKeyframePose();
   a.prior = FramePrior(inertial.get(), imu_covered, options.imu, motion.Predict(frame.timestamp_s), kf.timestamp_s,
                        a.T_origin_kf, frame.timestamp_s);
-  const KeyframeTrackingInput in{&kf, a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation,
-                                 mapper != nullptr};
+  const KeyframeTrackingInput in{
+      &kf, a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation, mapper != nullptr};
   a.estimate = TrackAgainstKeyframe(in, options, camera, scorer.get(), log.get());
   return a;
 }

@@ -5,10 +5,10 @@
 // their inputs; Tracker::Track composes them over this state.
 #pragma once
 
+#include <spdlog/logger.h>
+
 #include <atomic>
 #include <memory>
-
-#include <spdlog/logger.h>
 
 #include "mmvo/core/camera.h"
 #include "mmvo/features/match_scorer.h"

@@ -44,7 +44,8 @@ TrackRun TrackAll(SyntheticSequence& seq, const std::string& method, int drop_de
 
 double PathLength(const Trajectory& t) {
   double length = 0.0;
-  for (size_t i = 1; i < t.size(); ++i) length += (t[i].T_world_cam.translation() - t[i - 1].T_world_cam.translation()).norm();
+  for (size_t i = 1; i < t.size(); ++i)
+    length += (t[i].T_world_cam.translation() - t[i - 1].T_world_cam.translation()).norm();
   return length;
 }
 
@@ -67,7 +68,8 @@ TEST_P(BaselineMethod, TracksHandheldSequenceAgainstGroundTruth) {
   EXPECT_EQ(tracked, 60);
   EXPECT_TRUE(run.results.front().new_origin);
   EXPECT_TRUE(run.results.front().T_origin_cam.isApprox(Isometry3::Identity()));
-  for (const char* stage : {"prepare", "odometry", "total"}) EXPECT_EQ(run.results[5].stage_ms.count(stage), 1u) << stage;
+  for (const char* stage : {"prepare", "odometry", "total"})
+    EXPECT_EQ(run.results[5].stage_ms.count(stage), 1u) << stage;
 
   // Frame 0 -> frame k, in frame 0's coordinates, against the ground truth directly: this is the
   // check on compute()'s Rt direction and the chaining order.
@@ -150,8 +152,8 @@ TEST(RgbdBaseline, ReplayWritesMmvoReplayOutputs) {
   const std::string json = test::ReadFile(replay.json_path);
   for (const char* key : {"\"sequence\":", "\"config\":\"opencv_icp\"", "\"frames\":20", "\"sequence_frames\":20",
                           "\"tracked_frames\":", "\"predicted_frames\":", "\"lost_frames\":0", "\"lost_events\":0",
-                          "\"origins\":1", "\"keyframes\":0", "\"corrupt_frames\":0", "\"wall_s\":", "\"stages\":",
-                          "\"total\":{\"mean_ms\":", "\"prepare\":", "\"odometry\":"}) {
+                          "\"origins\":1", "\"keyframes\":0", "\"corrupt_frames\":0",
+                          "\"wall_s\":", "\"stages\":", "\"total\":{\"mean_ms\":", "\"prepare\":", "\"odometry\":"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
 }

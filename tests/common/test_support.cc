@@ -4,15 +4,13 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core/utility.hpp>
 #include <sstream>
 #include <stdexcept>
-
-#include <deque>
 #include <utility>
-
-#include <opencv2/core/utility.hpp>
 
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/synth/synthetic_sequence.h"
@@ -42,8 +40,8 @@ std::string SharedDataDir() {
 
 std::string MakeTempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  const fs::path dir = fs::path(MMVO_BINARY_DIR) / "tmp" /
-                       (tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+  const fs::path dir =
+      fs::path(MMVO_BINARY_DIR) / "tmp" / (tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

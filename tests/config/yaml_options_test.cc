@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "common/test_support.h"
-
 #include "mmvo/core/error.h"
 
 namespace mmvo {

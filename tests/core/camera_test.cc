@@ -1,24 +1,30 @@
 #include "mmvo/core/camera.h"
-#include "mmvo/io/camera_file.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <functional>
-#include <vector>
-
 #include <opencv2/calib3d.hpp>
+#include <vector>
 
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
+#include "mmvo/io/camera_file.h"
 
 namespace mmvo {
 namespace {
 
 CameraOptions Fr1() {
   CameraOptions o;
-  o.fx = 517.3; o.fy = 516.5; o.cx = 318.6; o.cy = 255.3;
-  o.k1 = 0.2624; o.k2 = -0.9531; o.p1 = -0.0054; o.p2 = 0.0026; o.k3 = 1.1633;
+  o.fx = 517.3;
+  o.fy = 516.5;
+  o.cx = 318.6;
+  o.cy = 255.3;
+  o.k1 = 0.2624;
+  o.k2 = -0.9531;
+  o.p1 = -0.0054;
+  o.p2 = 0.0026;
+  o.k3 = 1.1633;
   return o;
 }
 

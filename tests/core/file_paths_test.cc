@@ -28,8 +28,8 @@ TEST(CheckOutputPaths, AnOutputThatIsAnInputByPathSymlinkDotsOrHardLinkIsRefused
   std::filesystem::create_symlink(dir + "/seq/rgb.txt", dir + "/link.txt");
   ASSERT_EQ(::link((dir + "/seq/rgb.txt").c_str(), (dir + "/hard.txt").c_str()), 0);
   const std::vector<RolePath> inputs = {{dir + "/seq/rgb.txt", "the sequence's input file"}};
-  for (const std::string& out : {dir + "/seq/rgb.txt", dir + "/seq/./rgb/../rgb.txt", dir + "/link.txt",
-                                 dir + "/hard.txt"}) {
+  for (const std::string& out :
+       {dir + "/seq/rgb.txt", dir + "/seq/./rgb/../rgb.txt", dir + "/link.txt", dir + "/hard.txt"}) {
     const std::string e = ConfigMessage({{out, "--out"}}, inputs);
     EXPECT_NE(e.find("--out '" + out + "' is the sequence's input file"), std::string::npos) << e;
     EXPECT_NE(e.find("nothing was written"), std::string::npos) << e;

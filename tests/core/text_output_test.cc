@@ -37,7 +37,7 @@ TEST(TextFileOutput, AFailedRunLeavesTheOldFileAndNoTemporary) {
   out.Write("new\n");
   EXPECT_EQ(test::ReadFile(path), "new\n");
   EXPECT_THROW(TextFileOutput{dir}, IoError);  // a directory
-  TextFileOutput dev("/dev/null");               // written directly
+  TextFileOutput dev("/dev/null");             // written directly
   dev.Write("x");
 }
 

@@ -16,8 +16,15 @@ namespace {
 
 CameraOptions Fr1() {
   CameraOptions o;
-  o.fx = 517.3; o.fy = 516.5; o.cx = 318.6; o.cy = 255.3;
-  o.k1 = 0.2624; o.k2 = -0.9531; o.p1 = -0.0054; o.p2 = 0.0026; o.k3 = 1.1633;
+  o.fx = 517.3;
+  o.fy = 516.5;
+  o.cx = 318.6;
+  o.cy = 255.3;
+  o.k1 = 0.2624;
+  o.k2 = -0.9531;
+  o.p1 = -0.0054;
+  o.p2 = 0.0026;
+  o.k3 = 1.1633;
   return o;
 }
 
@@ -116,15 +123,22 @@ Outcome Refine(const CmeOptions& o, const CmeInput& in, const Isometry3& start) 
   out.ok = RefinePoseCme(o, in, cam, &T, &out.report);
   out.rot_deg = RotErrDeg(T);
   out.trans_m = TransErrM(T);
-  std::cout << "  rot " << out.rot_deg << " deg, trans " << out.trans_m * 1000 << " mm, iters "
-            << out.report.iterations << ", cost " << out.report.initial_cost << " -> " << out.report.final_cost
-            << ", inliers " << out.report.num_inlier_points << "p/" << out.report.num_inlier_lines << "l, rmse "
+  std::cout << "  rot " << out.rot_deg << " deg, trans " << out.trans_m * 1000 << " mm, iters " << out.report.iterations
+            << ", cost " << out.report.initial_cost << " -> " << out.report.final_cost << ", inliers "
+            << out.report.num_inlier_points << "p/" << out.report.num_inlier_lines << "l, rmse "
             << out.report.point_rmse_px << "/" << out.report.line_rmse_px << " px\n";
   return out;
 }
 
-CmeInput PointsOnly(CmeInput in) { in.lines.clear(); return in; }
-CmeInput LinesOnly(CmeInput in) { in.points_source.clear(); in.pixels_target.clear(); return in; }
+CmeInput PointsOnly(CmeInput in) {
+  in.lines.clear();
+  return in;
+}
+CmeInput LinesOnly(CmeInput in) {
+  in.points_source.clear();
+  in.pixels_target.clear();
+  return in;
+}
 
 TEST(Cme, PointsOnlyImprovesPerturbedPose) {
   const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.0, 0.5, 1);
@@ -217,8 +231,8 @@ TEST(Cme, RotationPriorSetsTheRotationWhereThePointsAreWeak) {
   EXPECT_LT(prior.rot_deg, 0.05);
   EXPECT_LT(prior.trans_m, plain.trans_m);
   // A prior 0.5 deg off the truth, 1e-4 deg sigma: the result takes its rotation.
-  const Mat3 R_off = Eigen::AngleAxisd(0.5 * M_PI / 180.0, Vec3(0.2, 0.9, 0.1).normalized()).toRotationMatrix() *
-                     kTruth.linear();
+  const Mat3 R_off =
+      Eigen::AngleAxisd(0.5 * M_PI / 180.0, Vec3(0.2, 0.9, 0.1).normalized()).toRotationMatrix() * kTruth.linear();
   with.rotation_prior.R_target_source = R_off;
   with.rotation_prior.sqrt_information = Mat3::Identity() / (1e-4 * M_PI / 180.0);
   const PinholeCamera cam(Fr1());
@@ -238,8 +252,8 @@ TEST(Cme, TooFewCorrespondencesFailWithReason) {
   CmeReport r;
   EXPECT_FALSE(RefinePoseCme(CmeOptions{}, s.input, cam, &T, &r));
   EXPECT_FALSE(r.success);
-  EXPECT_NE(r.failure.find("too few correspondences: 3 points (min_points 6) and 2 usable lines"),
-            std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("too few correspondences: 3 points (min_points 6) and 2 usable lines"), std::string::npos)
+      << r.failure;
   EXPECT_TRUE(T.isApprox(start, 0.0));
   EXPECT_FALSE(RefinePoseCme(CmeOptions{}, CmeInput{}, cam, &T, &r));
   EXPECT_NE(r.failure.find("0 points"), std::string::npos);
@@ -530,8 +544,8 @@ TEST(Cme, BothArrangementsBeatPnpAloneUnderDepthNoise) {
     const Isometry3 prior = Perturbed(2.0, 0.04);
     Isometry3 T;
     PnpReport pnp;
-    ASSERT_TRUE(EstimatePosePnpRansac(PnpRansacOptions{}, s.input.points_source, s.input.pixels_target, cam,
-                                      prior, &T, &pnp));
+    ASSERT_TRUE(
+        EstimatePosePnpRansac(PnpRansacOptions{}, s.input.points_source, s.input.pixels_target, cam, prior, &T, &pnp));
     rot[0] += RotErrDeg(T) / draws;
     trans[0] += TransErrM(T) / draws;
     const char* modes[2] = {"sequential", "joint"};
@@ -570,8 +584,8 @@ TEST(Cme, TimingFor300PointsAnd100Lines) {
     iterations += r.iterations;
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / runs;
-  std::cout << "  RefinePoseCme, 300 points + 100 lines: " << ms << " ms per refinement, "
-            << double(iterations) / runs << " iterations\n";
+  std::cout << "  RefinePoseCme, 300 points + 100 lines: " << ms << " ms per refinement, " << double(iterations) / runs
+            << " iterations\n";
   // Printed, not asserted: speed is the benchmarks' to measure (docs/BENCHMARKS.md); a timed
   // assertion fails under sanitizers and on a loaded machine without saying anything about the code.
   for (const char* mode : {"sequential", "joint"}) {

@@ -1,10 +1,10 @@
 #include "mmvo/estimation/pnp_ransac.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
 
 #include <cstdio>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <random>
 
 #include "mmvo/core/error.h"
@@ -14,8 +14,15 @@ namespace {
 
 CameraOptions Fr1Like() {
   CameraOptions o;
-  o.fx = 517.3; o.fy = 516.5; o.cx = 318.6; o.cy = 255.3;
-  o.k1 = 0.2624; o.k2 = -0.9531; o.p1 = -0.0054; o.p2 = 0.0026; o.k3 = 1.1633;
+  o.fx = 517.3;
+  o.fy = 516.5;
+  o.cx = 318.6;
+  o.cy = 255.3;
+  o.k1 = 0.2624;
+  o.k2 = -0.9531;
+  o.p1 = -0.0054;
+  o.p2 = 0.0026;
+  o.k3 = 1.1633;
   return o;
 }
 
@@ -33,8 +40,8 @@ Problem MakeProblem(const PinholeCamera& cam, int n, double outlier_share, doubl
   std::uniform_real_distribution<double> ux(-1.5, 1.5), uz(1.0, 5.0), upx(0, 640), upy(0, 480);
   std::normal_distribution<double> noise(0.0, noise_px);
   Problem p;
-  p.T_target_source = MakeIsometry(Quat(Eigen::AngleAxisd(0.12, Vec3(0.3, 1.0, -0.2).normalized())),
-                                   Vec3(0.08, -0.05, 0.12));
+  p.T_target_source =
+      MakeIsometry(Quat(Eigen::AngleAxisd(0.12, Vec3(0.3, 1.0, -0.2).normalized())), Vec3(0.08, -0.05, 0.12));
   while (static_cast<int>(p.points.size()) < n) {
     const double z = uz(rng);  // one draw per statement, z first: the same scene with every compiler
     const double y = ux(rng) * 0.8;
@@ -65,8 +72,8 @@ TEST(PnpRansac, RecoversPoseWithHalfOutliers) {
   PnpReport report;
   ASSERT_TRUE(EstimatePosePnpRansac(o, p.points, p.pixels, cam, Isometry3::Identity(), &T, &report)) << report.failure;
   const Isometry3 E = p.T_target_source.inverse() * T;
-  EXPECT_LT(E.translation().norm(), 0.005);              // 5 mm
-  EXPECT_LT(RotationAngle(E) * 180.0 / M_PI, 0.1);       // 0.1 degree
+  EXPECT_LT(E.translation().norm(), 0.005);         // 5 mm
+  EXPECT_LT(RotationAngle(E) * 180.0 / M_PI, 0.1);  // 0.1 degree
   int true_inliers = 0, wrong = 0;
   for (int i : report.inliers) (p.outlier[i] ? wrong : true_inliers)++;
   const int total_inliers = static_cast<int>(std::count(p.outlier.begin(), p.outlier.end(), false));
@@ -167,7 +174,8 @@ TEST(PnpRansac, OptionsValidateNameTheKey) {
     o.Validate();
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("tracker.pnp.max_reprojection_px: must be > 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tracker.pnp.max_reprojection_px: must be > 0"), std::string::npos)
+        << e.what();
   }
 }
 

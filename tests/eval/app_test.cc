@@ -28,8 +28,7 @@ class MmvoEvalApp : public ::testing::Test {
     dir_ = test::MakeTempDir("mmvo_eval_app");
     Trajectory gt, est;
     for (int k = 0; k <= 300; ++k) gt.push_back({0.01 * k, test::Trans(0.003 * k, 0.001 * k, 0)});
-    for (int f = 0; f <= 90; ++f)
-      est.push_back({f / 30.0 + 0.001, test::Trans(0.0105 * f, f / 300.0, 0)});
+    for (int f = 0; f <= 90; ++f) est.push_back({f / 30.0 + 0.001, test::Trans(0.0105 * f, f / 300.0, 0)});
     test::WriteFile(dir_ + "/gt.txt", test::TumText(gt));
     test::WriteFile(dir_ + "/est.txt", test::TumText(est, {{0, 0}, {45, 1}}));
   }
@@ -47,13 +46,10 @@ class MmvoEvalApp : public ::testing::Test {
   std::string binary_, dir_;
 };
 
-bool Has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST_F(MmvoEvalApp, SucceedsAndWritesJsonAndPlot) {
-  const RunResult r = Exec(dir_ + "/gt.txt " + dir_ +
-                           "/est.txt --delta 30f --rpe-convention tum-script --align sim3 " +
+  const RunResult r = Exec(dir_ + "/gt.txt " + dir_ + "/est.txt --delta 30f --rpe-convention tum-script --align sim3 " +
                            "--json " + dir_ + "/r.json --plot " + dir_ + "/r.png");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(Has(r.out, "Trajectory evaluation")) << r.out;
@@ -81,8 +77,7 @@ TEST_F(MmvoEvalApp, ErrorsExitWithCodeTwoAndSayWhat) {
       {gt + " " + est + " --rpe-convention tum", "--rpe-convention: unknown RPE convention 'tum'"},
       {gt + " " + est + " --align affine", "--align: unknown alignment 'affine'"},
       {gt + " " + est + " --max-diff -1", "--max-diff: must be a number in [1e-06, 10], got '-1'"},
-      {gt + " " + est + " --gt-header-lines two",
-       "--gt-header-lines: 'two' is not a non-negative integer"},
+      {gt + " " + est + " --gt-header-lines two", "--gt-header-lines: 'two' is not a non-negative integer"},
       {gt + " " + est + " --frobnicate 1", "not expected: 1 --frobnicate"},
       {gt + " " + est + " --json", "--json: 1 required TEXT missing"},
       {gt, "EST is required"},

@@ -13,12 +13,8 @@ namespace mmvo::test {
 
 inline double Deg(double deg) { return deg * M_PI / 180.0; }
 
-inline Mat3 RotZ(double deg) {
-  return Eigen::AngleAxisd(Deg(deg), Vec3::UnitZ()).toRotationMatrix();
-}
-inline Mat3 RotX(double deg) {
-  return Eigen::AngleAxisd(Deg(deg), Vec3::UnitX()).toRotationMatrix();
-}
+inline Mat3 RotZ(double deg) { return Eigen::AngleAxisd(Deg(deg), Vec3::UnitZ()).toRotationMatrix(); }
+inline Mat3 RotX(double deg) { return Eigen::AngleAxisd(Deg(deg), Vec3::UnitX()).toRotationMatrix(); }
 
 inline Isometry3 Se3(const Mat3& R, const Vec3& t) {
   Isometry3 T = Isometry3::Identity();
@@ -27,13 +23,10 @@ inline Isometry3 Se3(const Mat3& R, const Vec3& t) {
   return T;
 }
 
-inline Isometry3 Trans(double x, double y, double z) {
-  return Se3(Mat3::Identity(), Vec3(x, y, z));
-}
+inline Isometry3 Trans(double x, double y, double z) { return Se3(Mat3::Identity(), Vec3(x, y, z)); }
 
 // Poses T[k] stamped t0 + k * dt.
-inline Trajectory OnClock(const std::vector<Isometry3>& T, double t0 = 100.0,
-                          double dt = 1.0 / 30.0) {
+inline Trajectory OnClock(const std::vector<Isometry3>& T, double t0 = 100.0, double dt = 1.0 / 30.0) {
   Trajectory out;
   for (size_t k = 0; k < T.size(); ++k) out.push_back({t0 + k * dt, T[k]});
   return out;
@@ -46,8 +39,7 @@ inline std::vector<Vec3> Positions(const Trajectory& traj) {
 }
 
 // TUM text of `traj`; `markers` maps a pose index to an "# origin <id>" line written before it.
-inline std::string TumText(const Trajectory& traj,
-                           const std::vector<std::pair<int, int>>& markers = {}) {
+inline std::string TumText(const Trajectory& traj, const std::vector<std::pair<int, int>>& markers = {}) {
   std::string text = "# timestamp tx ty tz qx qy qz qw\n";
   size_t m = 0;
   for (size_t k = 0; k < traj.size(); ++k) {

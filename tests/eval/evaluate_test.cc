@@ -1,5 +1,4 @@
 #include "mmvo/eval/evaluate.h"
-#include "mmvo/eval/report.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +10,7 @@
 #include "eval/eval_test_util.h"
 #include "mmvo/core/error.h"
 #include "mmvo/eval/association.h"
+#include "mmvo/eval/report.h"
 #include "mmvo/io/trajectory_io.h"
 
 namespace mmvo {
@@ -27,8 +27,7 @@ Trajectory CurveGt() {
   Trajectory gt;
   for (int k = 0; k <= 300; ++k) {
     const double t = 0.01 * k;
-    gt.push_back({t, Se3(RotZ(20.0 * t) * RotX(10.0 * t),
-                         Vec3(0.5 * std::sin(t), 0.3 * std::cos(t), 0.1 * t))});
+    gt.push_back({t, Se3(RotZ(20.0 * t) * RotX(10.0 * t), Vec3(0.5 * std::sin(t), 0.3 * std::cos(t), 0.1 * t))});
   }
   return gt;
 }
@@ -72,8 +71,7 @@ TEST(Evaluate, OriginsAreAlignedSeparatelyAndPairsNeverCross) {
   std::vector<double> frames;  // 100 frames; 91..99 lie after the end of ground truth
   for (int f = 0; f < 100; ++f) frames.push_back(f / 30.0);
   for (const std::string convention : {"evo", "tum-script"}) {
-    const EvaluationResult r =
-        EvaluateTrajectory(gt, TwoOrigins(gt), Options("10f", convention), &frames);
+    const EvaluationResult r = EvaluateTrajectory(gt, TwoOrigins(gt), Options("10f", convention), &frames);
     EXPECT_EQ(r.estimated_poses, 81);
     EXPECT_EQ(r.associated_poses, 81);
     EXPECT_LT(r.ate_m.max, kTol);
@@ -101,8 +99,7 @@ TEST(Evaluate, OriginsAreAlignedSeparatelyAndPairsNeverCross) {
 
 TEST(Evaluate, Sim3ScalePerOrigin) {
   const Trajectory gt = CurveGt();
-  const EvaluationResult r =
-      EvaluateTrajectory(gt, TwoOrigins(gt, 0.5), Options("1s", "evo", "sim3"));
+  const EvaluationResult r = EvaluateTrajectory(gt, TwoOrigins(gt, 0.5), Options("1s", "evo", "sim3"));
   ASSERT_EQ(r.origins.size(), 2u);
   EXPECT_NEAR(r.origins[0].scale, 1.0, 1e-9);
   EXPECT_NEAR(r.origins[1].scale, 2.0, 1e-9);
@@ -126,8 +123,7 @@ TEST(Evaluate, DeltaInSecondsMatchesFramesOnA30HzClock) {
   EXPECT_EQ(seconds.rpe.pairs.size(), 61u);
   EXPECT_NEAR(frames.rpe.trans_m.rmse, 0.03, kTol);
   EXPECT_NEAR(seconds.rpe.trans_m.rmse, 0.03, kTol);
-  EXPECT_NEAR(EvaluateTrajectory(gt, SingleOrigin(est), Options("0.5s")).rpe.trans_m.mean, 0.015,
-              kTol);
+  EXPECT_NEAR(EvaluateTrajectory(gt, SingleOrigin(est), Options("0.5s")).rpe.trans_m.mean, 0.015, kTol);
 }
 
 TEST(Evaluate, PerturbedRealGroundTruth) {
@@ -155,8 +151,7 @@ TEST(Evaluate, PerturbedRealGroundTruth) {
     est.push_back(p);
   }
   for (const std::string convention : {"evo", "tum-script"}) {
-    const EvaluationResult r =
-        EvaluateTrajectory(gt, SingleOrigin(est), Options("10f", convention));
+    const EvaluationResult r = EvaluateTrajectory(gt, SingleOrigin(est), Options("10f", convention));
     ASSERT_EQ(r.associated_poses, static_cast<int>(est.size()));
     ASSERT_EQ(r.rpe.pairs.size(), est.size() - 10);
     std::vector<double> expected;
@@ -187,8 +182,7 @@ TEST(Evaluate, PerturbedRealGroundTruth) {
     std::printf(
         "real GT + noise (%s): ATE rmse %.5f m (RMS centred noise %.5f), RPE 10f rmse %.5f m "
         "(expected %.5f), %zu pairs\n",
-        convention.c_str(), r.ate_m.rmse, centred, r.rpe.trans_m.rmse, want.rmse,
-        r.rpe.pairs.size());
+        convention.c_str(), r.ate_m.rmse, centred, r.rpe.trans_m.rmse, want.rmse, r.rpe.pairs.size());
   }
 }
 
@@ -201,9 +195,7 @@ TEST(Evaluate, NoAssociatedPoseIsAnError) {
     FAIL();
   } catch (const InvalidInput& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("no estimate pose has a ground-truth stamp within 0.02 s"),
-              std::string::npos)
-        << msg;
+    EXPECT_NE(msg.find("no estimate pose has a ground-truth stamp within 0.02 s"), std::string::npos) << msg;
     EXPECT_NE(msg.find("100.000"), std::string::npos) << msg;
   }
 }
@@ -258,8 +250,7 @@ TEST(EvaluateFiles, ReadsHeaderedGroundTruthMarkersAndSequence) {
   const EstimateTrajectory two = TwoOrigins(gt);
   test::WriteFile(dir + "/est.txt", test::TumText(two.poses, {{0, 0}, {20, 1}}));
   std::string rgb = "# timestamp filename\n";
-  for (int f = 0; f < 100; ++f)
-    rgb += std::to_string(f / 30.0) + " rgb/" + std::to_string(f) + ".png\n";
+  for (int f = 0; f < 100; ++f) rgb += std::to_string(f / 30.0) + " rgb/" + std::to_string(f) + ".png\n";
   test::WriteFile(dir + "/seq/rgb.txt", rgb);
 
   EvalOptions o = Options("10f");

@@ -17,10 +17,8 @@ EvaluationResult Loop() {
   Trajectory gt, est;
   for (int k = 0; k < 120; ++k) {
     const double a = k * 0.05;
-    gt.push_back({k / 30.0,
-                  test::Se3(test::RotZ(a * 57.3), Vec3(std::cos(a), 0.5 * std::sin(a), 0.02 * a))});
-    est.push_back(
-        {k / 30.0, test::Trans(std::cos(a) + 0.01 * std::sin(7 * a), 0.5 * std::sin(a), 0.0)});
+    gt.push_back({k / 30.0, test::Se3(test::RotZ(a * 57.3), Vec3(std::cos(a), 0.5 * std::sin(a), 0.02 * a))});
+    est.push_back({k / 30.0, test::Trans(std::cos(a) + 0.01 * std::sin(7 * a), 0.5 * std::sin(a), 0.0)});
   }
   EstimateTrajectory e = SingleOrigin(est);
   e.origins = {{0, 0, 70}, {1, 70, 120}};

@@ -27,17 +27,14 @@ EvaluationResult Straight(bool with_frames, bool two_origins) {
   return EvaluateTrajectory(gt, e, o, with_frames ? &frames : nullptr);
 }
 
-bool Has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(Report, JsonHasTheDocumentedKeys) {
   const std::string json = EvaluationJson(Straight(true, false));
   for (const char* key :
-       {"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rpe_trans_rmse_m",
-        "rpe_trans_mean_m", "rpe_trans_median_m", "rpe_trans_max_m", "rpe_rot_rmse_deg",
-        "rpe_rot_mean_deg", "rpe_pairs", "rpe_delta", "rpe_convention", "alignment",
-        "associated_poses", "estimated_poses", "completeness", "origins"}) {
+       {"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rpe_trans_rmse_m", "rpe_trans_mean_m",
+        "rpe_trans_median_m", "rpe_trans_max_m", "rpe_rot_rmse_deg", "rpe_rot_mean_deg", "rpe_pairs", "rpe_delta",
+        "rpe_convention", "alignment", "associated_poses", "estimated_poses", "completeness", "origins"}) {
     EXPECT_TRUE(Has(json, std::string("\"") + key + "\":")) << key << " missing in " << json;
   }
   // Numbers are written to full double precision (they read back to the same value).
@@ -69,9 +66,7 @@ TEST(Report, SummaryListsTheNumbers) {
   EXPECT_TRUE(Has(s, "RPE 1f")) << s;
   EXPECT_TRUE(Has(s, "10 pairs (evo convention)")) << s;  // 5 + 5, none across the origins
   EXPECT_TRUE(Has(s, "rmse 0.0100")) << s;
-  EXPECT_TRUE(
-      Has(s, "completeness   1.0000  (12 poses of 12 frames with ground truth; 16 frames listed)"))
-      << s;
+  EXPECT_TRUE(Has(s, "completeness   1.0000  (12 poses of 12 frames with ground truth; 16 frames listed)")) << s;
   EXPECT_TRUE(Has(s, "origin 3")) << s;
   EXPECT_TRUE(Has(s, "share 0.5000")) << s;
   EXPECT_TRUE(Has(FormatEvaluationSummary(Straight(false, false)), "completeness   n/a")) << s;

@@ -80,10 +80,8 @@ TEST(RelativePoseError, RotationOnlyErrorMovesTheTumTranslation) {
   // Q_rel = (I, (1,0,0)), P_rel = (Rz(90), (1,0,0)): evo E = (Rz(90), 0) -> 0 m;
   // tum E = (Rz(90), (1,0,0) - Rz(90)(1,0,0)) = (.., (1,-1,0)) -> sqrt(2) m.
   const Isometry3 I = Isometry3::Identity();
-  const RpeResult evo =
-      Rpe({I, Se3(RotZ(90.0), Vec3(1, 0, 0))}, {I, Trans(1, 0, 0)}, RpeConvention::kEvo);
-  const RpeResult tum =
-      Rpe({I, Se3(RotZ(90.0), Vec3(1, 0, 0))}, {I, Trans(1, 0, 0)}, RpeConvention::kTumScript);
+  const RpeResult evo = Rpe({I, Se3(RotZ(90.0), Vec3(1, 0, 0))}, {I, Trans(1, 0, 0)}, RpeConvention::kEvo);
+  const RpeResult tum = Rpe({I, Se3(RotZ(90.0), Vec3(1, 0, 0))}, {I, Trans(1, 0, 0)}, RpeConvention::kTumScript);
   EXPECT_NEAR(evo.trans_m.rmse, 0.0, kTol);
   EXPECT_NEAR(tum.trans_m.rmse, std::sqrt(2.0), kTol);
   EXPECT_NEAR(evo.rot_deg.mean, 90.0, kTol);
@@ -217,8 +215,7 @@ TEST(RpePairs, SecondsTolerateJitterAndStopAtTheEnd) {
 }
 
 TEST(Rpe, MismatchedListsAreRejected) {
-  EXPECT_THROW(ComputeRpe(OnClock({Trans(0, 0, 0)}), {}, kOneFrame, RpeConvention::kEvo),
-               InvalidInput);
+  EXPECT_THROW(ComputeRpe(OnClock({Trans(0, 0, 0)}), {}, kOneFrame, RpeConvention::kEvo), InvalidInput);
 }
 
 }  // namespace

@@ -23,8 +23,7 @@ TEST(FeaturesBenchmark, OrbExtractionAndMatching) {
     second = extractor.Extract(views.second, &ms);
     for (const auto& [stage, t] : ms) sum[stage] += t;
   }
-  std::printf("ORB-%d extraction (cv threads %d), mean of %d runs:\n", second.NumPoints(),
-              cv::getNumThreads(), kRuns);
+  std::printf("ORB-%d extraction (cv threads %d), mean of %d runs:\n", second.NumPoints(), cv::getNumThreads(), kRuns);
   for (const auto& [stage, t] : sum) std::printf("  %-16s %7.3f ms\n", stage.c_str(), t / kRuns);
 
   for (const char* method : {"brute_force", "flann_lsh"}) {
@@ -57,8 +56,7 @@ TEST(FeaturesBenchmark, OrbExtractionAndMatching) {
     size_t n = 0;
     const Stopwatch watch;
     for (int i = 0; i < kRuns; ++i) n = matcher->Match(second.points[0].descriptors).size();
-    std::printf("flann_lsh multi_probe_level %d: Match %.3f ms (%zu matches)\n", level,
-                watch.ElapsedMs() / kRuns, n);
+    std::printf("flann_lsh multi_probe_level %d: Match %.3f ms (%zu matches)\n", level, watch.ElapsedMs() / kRuns, n);
   }
 }
 

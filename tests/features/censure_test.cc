@@ -33,8 +33,8 @@ struct Repeatability {
   double Rate() const { return considered ? static_cast<double>(repeated) / considered : 0.0; }
 };
 
-Repeatability Measure(const std::vector<cv::KeyPoint>& a, const std::vector<cv::KeyPoint>& b,
-                      const Mapping& map, const cv::Size& size) {
+Repeatability Measure(const std::vector<cv::KeyPoint>& a, const std::vector<cv::KeyPoint>& b, const Mapping& map,
+                      const cv::Size& size) {
   Repeatability r;
   for (const cv::KeyPoint& ka : a) {
     const auto m = map(ka.pt);
@@ -80,16 +80,15 @@ TEST(CensureRepeatability, RotationsAndScaleChangesOfATexturedPlane) {
   // scale 0.7 0.601 (0.770), 0.85 0.705 (0.846), 1.2 0.781 (0.835), 1.4 0.768 (0.788). Scale 0.7 is
   // the weakest because the smallest blobs (n = 2) of A shrink below the smallest extremum scale.
   // The bounds leave ~0.15 below the measurements.
-  const std::vector<Case> cases{
-      {"rotation 15 deg", 15, 1.0, 0.65}, {"rotation 30 deg", 30, 1.0, 0.6},
-      {"rotation 45 deg", 45, 1.0, 0.65}, {"scale 0.7", 0, 0.7, 0.4},
-      {"scale 0.85", 0, 0.85, 0.55},      {"scale 1.2", 0, 1.2, 0.6},
-      {"scale 1.4", 0, 1.4, 0.6}};
+  const std::vector<Case> cases{{"rotation 15 deg", 15, 1.0, 0.65}, {"rotation 30 deg", 30, 1.0, 0.6},
+                                {"rotation 45 deg", 45, 1.0, 0.65}, {"scale 0.7", 0, 0.7, 0.4},
+                                {"scale 0.85", 0, 0.85, 0.55},      {"scale 1.2", 0, 1.2, 0.6},
+                                {"scale 1.4", 0, 1.4, 0.6}};
   for (const Case& c : cases) {
     const Repeatability censure = UnderHomography("censure", c.angle_deg, c.scale);
     const Repeatability orb = UnderHomography("orb", c.angle_deg, c.scale);
-    std::printf("%-16s censure %.3f (%d of %d)   orb %.3f (%d of %d)\n", c.name, censure.Rate(),
-                censure.repeated, censure.considered, orb.Rate(), orb.repeated, orb.considered);
+    std::printf("%-16s censure %.3f (%d of %d)   orb %.3f (%d of %d)\n", c.name, censure.Rate(), censure.repeated,
+                censure.considered, orb.Rate(), orb.repeated, orb.considered);
     EXPECT_GE(censure.considered, 150) << c.name;
     EXPECT_GE(censure.Rate(), c.min_censure) << c.name;
   }
@@ -129,8 +128,8 @@ TEST(CensureRepeatability, TwoRenderedViewsOfTheSyntheticRoom) {
   sequence.RenderFrame(0, &a);
   sequence.RenderFrame(15, &b);  // 0.5 s later along the hand-held path
   const PinholeCamera& camera = sequence.camera();
-  const Isometry3 T_b_a = sequence.trajectory().Pose(b.timestamp_s).inverse() *
-                          sequence.trajectory().Pose(a.timestamp_s);
+  const Isometry3 T_b_a =
+      sequence.trajectory().Pose(b.timestamp_s).inverse() * sequence.trajectory().Pose(a.timestamp_s);
   const Mapping map = [&](const cv::Point2f& p) -> std::optional<Mapped> {
     const double z_a = a.DepthAt(cvRound(p.x), cvRound(p.y));
     if (z_a <= 0) return std::nullopt;
@@ -145,13 +144,10 @@ TEST(CensureRepeatability, TwoRenderedViewsOfTheSyntheticRoom) {
   cv::Mat gray_a, gray_b;
   cv::cvtColor(a.color, gray_a, cv::COLOR_BGR2GRAY);
   cv::cvtColor(b.color, gray_b, cv::COLOR_BGR2GRAY);
-  const Repeatability censure =
-      Measure(Detect("censure", gray_a), Detect("censure", gray_b), map, gray_b.size());
-  const Repeatability orb =
-      Measure(Detect("orb", gray_a), Detect("orb", gray_b), map, gray_b.size());
-  std::printf("rendered room, frames 0 -> 15: censure %.3f (%d of %d)   orb %.3f (%d of %d)\n",
-              censure.Rate(), censure.repeated, censure.considered, orb.Rate(), orb.repeated,
-              orb.considered);
+  const Repeatability censure = Measure(Detect("censure", gray_a), Detect("censure", gray_b), map, gray_b.size());
+  const Repeatability orb = Measure(Detect("orb", gray_a), Detect("orb", gray_b), map, gray_b.size());
+  std::printf("rendered room, frames 0 -> 15: censure %.3f (%d of %d)   orb %.3f (%d of %d)\n", censure.Rate(),
+              censure.repeated, censure.considered, orb.Rate(), orb.repeated, orb.considered);
   // Measured: censure 0.818 (310 of 379), orb 0.862 (268 of 311).
   EXPECT_GE(censure.considered, 200);
   EXPECT_GE(censure.Rate(), 0.65);

@@ -185,9 +185,10 @@ TEST(FeatureOptions, EmptyOrDuplicateDetectorsAreErrors) {
 
 TEST(FeatureOptions, LoadsFromYamlAndChecksRanges) {
   FeatureOptions o;
-  ApplyYamlText("features:\n  detectors: [orb]\n  orb:\n    max_features: 800\n    scale_factor: 1.3\n"
-                "    score_type: fast\n",
-                "pipeline.yaml", VisitOf(&o), "features");
+  ApplyYamlText(
+      "features:\n  detectors: [orb]\n  orb:\n    max_features: 800\n    scale_factor: 1.3\n"
+      "    score_type: fast\n",
+      "pipeline.yaml", VisitOf(&o), "features");
   o.Validate();
   EXPECT_EQ(o.orb.max_features, 800);
   EXPECT_DOUBLE_EQ(o.orb.scale_factor, 1.3);
@@ -240,7 +241,7 @@ TEST(RbriefDescriptor, RejectsKeypointsItCannotDescribe) {
 TEST(RbriefDescriptor, DropsBorderKeypointsAndKeepsRowsAligned) {
   const FrameImages gray(test::MakeTexturedImage(), 1.2, 8);
   auto rbrief = CreateDescriptor("rbrief", FeatureOptions{});
-  std::vector<cv::KeyPoint> kps{cv::KeyPoint(3.f, 3.f, 31.f, 0.f, 1.f, 0),        // inside the border
+  std::vector<cv::KeyPoint> kps{cv::KeyPoint(3.f, 3.f, 31.f, 0.f, 1.f, 0),  // inside the border
                                 cv::KeyPoint(320.f, 240.f, 31.f, 45.f, 1.f, 0),
                                 cv::KeyPoint(200.f, 100.f, 37.2f, 90.f, 1.f, 1)};
   cv::Mat d;

@@ -124,9 +124,8 @@ TEST_P(GridOnDetector, NoCellExceedsItsShareAndTextureIsCovered) {
   // Cells with texture: those that contain any candidate of the detector at octave 0.
   std::set<int> textured;
   for (const cv::KeyPoint& k : candidates) textured.insert(GridCell(k.pt, img.size(), grid));
-  std::printf("%s: %zu keypoints in %zu cells (%zu with candidates); fullest cell %d (cap %d)\n",
-              GetParam().c_str(), f.keypoints.size(), cells.size(), textured.size(), worst,
-              worst_cap);
+  std::printf("%s: %zu keypoints in %zu cells (%zu with candidates); fullest cell %d (cap %d)\n", GetParam().c_str(),
+              f.keypoints.size(), cells.size(), textured.size(), worst, worst_cap);
   // The corner spans 20 x 15 = 300 cells; the features cover most cells that had candidates.
   EXPECT_GE(cells.size(), 0.6 * textured.size());
   for (const cv::KeyPoint& k : f.keypoints) {

@@ -1,18 +1,17 @@
 // The threads of the concurrent extraction jobs (features/job_pool.h).
-#include <gtest/gtest.h>
+#include "features/job_pool.h"
 
-#include <opencv2/core/utility.hpp>
+#include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include "features/job_pool.h"
 
 namespace mmvo::internal {
 namespace {
@@ -105,9 +104,12 @@ TEST(JobPool, RethrowsTheLowestFailingIndexAfterEveryJobRan) {
 bool OpenCvStripesMeet(milliseconds patience) {
   Meeting meeting(2, patience);
   std::atomic<int> met{0};
-  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) met += meeting.Arrive() ? 1 : 0;
-  }, 2);
+  cv::parallel_for_(
+      cv::Range(0, 2),
+      [&](const cv::Range& r) {
+        for (int i = r.start; i < r.end; ++i) met += meeting.Arrive() ? 1 : 0;
+      },
+      2);
   return met.load() == 2;
 }
 

@@ -1,7 +1,7 @@
 // The model that orders the concurrent extraction jobs (features/job_schedule.h).
-#include <gtest/gtest.h>
-
 #include "features/job_schedule.h"
+
+#include <gtest/gtest.h>
 
 namespace mmvo::internal {
 namespace {
@@ -46,9 +46,7 @@ TEST(JobSchedule, NothingMeasuredKeepsIndexOrderAndManyJobsGoLongestFirst) {
   EXPECT_EQ(ShortestOrder(ms, points, 1.0, 2), (std::vector<size_t>{1, 3, 5, 4, 2, 0, 6}));
 }
 
-TEST(JobSchedule, NoPointJobMeansNoTail) {
-  EXPECT_DOUBLE_EQ(Makespan({0}, {2.0}, {0}, 5.0, 2), 2.0);
-}
+TEST(JobSchedule, NoPointJobMeansNoTail) { EXPECT_DOUBLE_EQ(Makespan({0}, {2.0}, {0}, 5.0, 2), 2.0); }
 
 }  // namespace
 }  // namespace mmvo::internal

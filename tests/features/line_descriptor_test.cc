@@ -148,8 +148,9 @@ TEST(LbdOptions, ReadFromYamlAndChecked) {
     ApplyYamlText("features:\n  lbd:\n    variant: float\n", "pipeline.yaml", VisitOf(&bad), "features");
     ADD_FAILURE() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_TRUE(Contains(e.what(), "pipeline.yaml: features.lbd.variant: unknown value 'float'; valid values: "
-                                   "bands, opencv"))
+    EXPECT_TRUE(Contains(e.what(),
+                         "pipeline.yaml: features.lbd.variant: unknown value 'float'; valid values: "
+                         "bands, opencv"))
         << e.what();
   }
   FeatureOptions bad;

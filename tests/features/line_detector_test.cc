@@ -1,5 +1,7 @@
 // The `lsd` line detector: geometry against drawn and rendered straight edges, KeyLine contents,
 // options and errors, and its wiring into FeatureExtractor.
+#include "mmvo/features/line_detector.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
 #include "mmvo/features/extractor.h"
-#include "mmvo/features/line_detector.h"
 
 namespace mmvo {
 namespace {
@@ -46,7 +47,8 @@ void CheckKeyLines(const LineFeatures& lines, cv::Size size) {
     EXPECT_NEAR(k.pt.x, 0.5f * (k.startPointX + k.endPointX), 1e-3);
     EXPECT_NEAR(k.pt.y, 0.5f * (k.startPointY + k.endPointY), 1e-3);
     EXPECT_EQ(k.numOfPixels, std::max(std::abs(cvRound(k.endPointX) - cvRound(k.startPointX)),
-                                      std::abs(cvRound(k.endPointY) - cvRound(k.startPointY))) + 1);
+                                      std::abs(cvRound(k.endPointY) - cvRound(k.startPointY))) +
+                                 1);
     EXPECT_GT(lines.widths_px[i], 0.f);
     EXPECT_TRUE(std::isfinite(lines.widths_px[i]));
     if (i > 0) {
@@ -115,14 +117,15 @@ TEST_P(LsdVariant, FindsDrawnEdgesWithinOnePixelAndOneDegree) {
     const LineFeatures lines = Detect(GetParam(), scene->gray);
     CheckKeyLines(lines, scene->gray.size());
     const EdgeStats s = Compare(*scene, lines);
-    std::printf("lsd %-8s %s: %zu segments, %d on edges (max perpendicular %.3f px, max angle %.3f deg), "
-                "%d off edges, %d/%zu edges covered > 50%%\n",
-                GetParam().c_str(), scene == &sharp ? "sharp" : "soft ", lines.keylines.size(), s.on_edge,
-                s.max_perp_px, s.max_angle_deg, s.off_edge, s.covered, scene->edges.size());
+    std::printf(
+        "lsd %-8s %s: %zu segments, %d on edges (max perpendicular %.3f px, max angle %.3f deg), "
+        "%d off edges, %d/%zu edges covered > 50%%\n",
+        GetParam().c_str(), scene == &sharp ? "sharp" : "soft ", lines.keylines.size(), s.on_edge, s.max_perp_px,
+        s.max_angle_deg, s.off_edge, s.covered, scene->edges.size());
     EXPECT_LE(s.max_perp_px, 1.0);
     EXPECT_LE(s.max_angle_deg, 1.0);
-    EXPECT_EQ(s.off_edge, 0);  // nothing else in the scene is straight
-    EXPECT_GE(s.covered, 46);  // of 48 polygon sides
+    EXPECT_EQ(s.off_edge, 0);               // nothing else in the scene is straight
+    EXPECT_GE(s.covered, 46);               // of 48 polygon sides
     EXPECT_EQ(s.brighter_left, s.on_edge);  // LSD's orientation convention
   }
 }
@@ -207,9 +210,10 @@ TEST(LsdDetector, HalfResolutionWidthsAgreeWithFaithfulOnes) {
 
 TEST(LsdOptions, ReadFromYamlAndChecked) {
   FeatureOptions o;
-  ApplyYamlText("features:\n  line_detectors: [lsd]\n  lsd:\n    variant: faithful\n    refine: none\n"
-                "    max_lines: 0\n",
-                "pipeline.yaml", VisitOf(&o), "features");
+  ApplyYamlText(
+      "features:\n  line_detectors: [lsd]\n  lsd:\n    variant: faithful\n    refine: none\n"
+      "    max_lines: 0\n",
+      "pipeline.yaml", VisitOf(&o), "features");
   o.Validate();
   EXPECT_EQ(o.lsd.variant, "faithful");
   EXPECT_EQ(o.lsd.refine, "none");
@@ -220,8 +224,9 @@ TEST(LsdOptions, ReadFromYamlAndChecked) {
     ApplyYamlText("features:\n  lsd:\n    variant: fld\n", "pipeline.yaml", VisitOf(&bad), "features");
     ADD_FAILURE() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_TRUE(Contains(e.what(), "pipeline.yaml: features.lsd.variant: unknown value 'fld'; valid values: "
-                                   "grow, half_res, faithful"))
+    EXPECT_TRUE(Contains(e.what(),
+                         "pipeline.yaml: features.lsd.variant: unknown value 'fld'; valid values: "
+                         "grow, half_res, faithful"))
         << e.what();
   }
   FeatureOptions bad;

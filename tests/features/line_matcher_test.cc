@@ -1,10 +1,11 @@
 // Line matching: the multi-index hashing matcher against the brute-force one, the selection rule,
 // CreateLineMatcher's option checks.
+#include "mmvo/features/line_matcher.h"
+
 #include <gtest/gtest.h>
 
 #include "features/line_views.h"
 #include "mmvo/core/error.h"
-#include "mmvo/features/line_matcher.h"
 
 namespace mmvo {
 namespace {

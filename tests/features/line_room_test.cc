@@ -67,7 +67,8 @@ std::vector<test::TrueEdge> VisibleEdges(const Scene& scene, const PinholeCamera
           const int u = static_cast<int>(std::lround(px[i].x())), v = static_cast<int>(std::lround(px[i].y()));
           double nearest = 1e9;
           for (int dv = -1; dv <= 1; ++dv) {
-            for (int du = -1; du <= 1; ++du) nearest = std::min(nearest, static_cast<double>(depth_m.at<float>(v + dv, u + du)));
+            for (int du = -1; du <= 1; ++du)
+              nearest = std::min(nearest, static_cast<double>(depth_m.at<float>(v + dv, u + du)));
           }
           ok = std::abs(nearest - c.z()) < 0.01 * c.z() + 0.005;
         }
@@ -141,10 +142,16 @@ TEST_P(LsdRoom, SegmentsOnFurnitureEdgesLieOnTheirProjections) {
     }
     for (double c : coverage) covered += c > 0.5;
   }
-  auto pct = [](std::vector<double> v, double p) { std::sort(v.begin(), v.end()); return v.empty() ? 0.0 : v[static_cast<size_t>(p * (v.size() - 1))]; };
-  std::printf("lsd %-8s room: %d visible 3D edges >= 40 px, %d covered > 50%%; %d segments on them, "
-              "perpendicular median %.3f p90 %.3f max %.3f px, angle median %.3f p90 %.3f max %.3f deg; %d within 1 px and 1 deg\n",
-              GetParam().c_str(), visible_edges, covered, on_edges, pct(perp, 0.5), pct(perp, 0.9), max_perp, pct(angle, 0.5), pct(angle, 0.9), max_angle, within);
+  auto pct = [](std::vector<double> v, double p) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[static_cast<size_t>(p * (v.size() - 1))];
+  };
+  std::printf(
+      "lsd %-8s room: %d visible 3D edges >= 40 px, %d covered > 50%%; %d segments on them, "
+      "perpendicular median %.3f p90 %.3f max %.3f px, angle median %.3f p90 %.3f max %.3f deg; %d within 1 px and 1 "
+      "deg\n",
+      GetParam().c_str(), visible_edges, covered, on_edges, pct(perp, 0.5), pct(perp, 0.9), max_perp, pct(angle, 0.5),
+      pct(angle, 0.9), max_angle, within);
   // The painted cabinets have 2 mm door gaps and grooves at their edges and the books bands, so
   // the image edge next to a box edge can sit a pixel or two off the geometric one; a detector
   // that locks onto those (any of the variants does) makes the tail. The drawn-edge test in

@@ -6,11 +6,10 @@
 // (pixel centres at integers).
 #pragma once
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "mmvo/features/types.h"
@@ -72,7 +71,8 @@ inline EdgeScene MakeEdgeScene(uint64_t seed = 7, double noise_sigma = 3.0, int 
       int grey = rng.uniform(0, 256);
       while (std::abs(grey - base) < min_contrast) grey = rng.uniform(0, 256);
       cv::fillPoly(big, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(grey), cv::LINE_8, kShift);
-      for (size_t i = 0; i < corners.size(); ++i) scene.edges.push_back({corners[i], corners[(i + 1) % corners.size()]});
+      for (size_t i = 0; i < corners.size(); ++i)
+        scene.edges.push_back({corners[i], corners[(i + 1) % corners.size()]});
     }
   }
   cv::Mat clean;
@@ -110,8 +110,8 @@ inline cv::Point2d EndOf(const cv::line_descriptor::KeyLine& k) { return {k.endP
 
 // The true edge a segment lies on: both endpoints within `gate_px` of its line, direction within
 // `gate_deg`, and the segment's projection overlapping the edge. -1 when there is none.
-inline int EdgeOf(const std::vector<TrueEdge>& edges, const cv::line_descriptor::KeyLine& k,
-                  double gate_px = 3.0, double gate_deg = 5.0) {
+inline int EdgeOf(const std::vector<TrueEdge>& edges, const cv::line_descriptor::KeyLine& k, double gate_px = 3.0,
+                  double gate_deg = 5.0) {
   int best = -1;
   double best_d = gate_px;
   const cv::Point2d p = StartOf(k), q = EndOf(k);

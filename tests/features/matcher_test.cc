@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/features2d.hpp>
 #include <map>
+#include <opencv2/features2d.hpp>
 #include <set>
 
 #include "features/synthetic_views.h"
@@ -69,8 +69,8 @@ TEST_P(BothMatchers, MatchesTheWarpedViewPrecisely) {
   const auto matches = MatchViews(Method(GetParam()));
   const int correct = test::CountCorrect(matches, v.first.keypoints, v.second.keypoints, v.pair.H_second_first);
   const double precision = matches.empty() ? 0.0 : static_cast<double>(correct) / matches.size();
-  std::printf("%s: %zu matches, %d correct (3 px), precision %.3f\n", GetParam().c_str(), matches.size(),
-              correct, precision);
+  std::printf("%s: %zu matches, %d correct (3 px), precision %.3f\n", GetParam().c_str(), matches.size(), correct,
+              precision);
   // Measured: brute_force 287 of 295 (0.973), flann_lsh 289 of 298 (0.970).
   EXPECT_GE(precision, 0.93);
   EXPECT_GE(correct, 240);
@@ -99,8 +99,8 @@ TEST_P(BothMatchers, MaxDistanceBoundsTheDistances) {
   for (const FeatureMatch& m : tight) {
     EXPECT_LE(m.distance, 30.f);
     // The reported distance is the true Hamming distance of the two rows.
-    EXPECT_EQ(m.distance, cv::norm(v.first.descriptors.row(m.source), v.second.descriptors.row(m.target),
-                                   cv::NORM_HAMMING));
+    EXPECT_EQ(m.distance,
+              cv::norm(v.first.descriptors.row(m.source), v.second.descriptors.row(m.target), cv::NORM_HAMMING));
   }
 }
 
@@ -276,8 +276,8 @@ TEST(BruteForceMatcher, EveryRowWidthAndTargetCountGivesTheExactNearest) {
               d2 = d;
             }
           }
-          const std::string where = "width " + std::to_string(width) + ", " + std::to_string(targets) +
-                                    " targets, " + std::to_string(sources) + " sources, target " + std::to_string(t);
+          const std::string where = "width " + std::to_string(width) + ", " + std::to_string(targets) + " targets, " +
+                                    std::to_string(sources) + " sources, target " + std::to_string(t);
           if (d1 < d2) {
             ASSERT_TRUE(got.count(t)) << where;
             EXPECT_EQ(got[t].source, best) << where;
@@ -323,15 +323,14 @@ TEST(MatcherOptions, RangesNameTheKey) {
   }
   MatcherOptions y;
   try {
-    ApplyYamlText("matcher:\n  method: flann_lsh\n  flann_lsh:\n    key_size: 40\n", "p.yaml", VisitOf(&y),
-                  "matcher");
+    ApplyYamlText("matcher:\n  method: flann_lsh\n  flann_lsh:\n    key_size: 40\n", "p.yaml", VisitOf(&y), "matcher");
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_TRUE(Contains(e.what(), "p.yaml")) << e.what();
     EXPECT_TRUE(Contains(e.what(), "matcher.flann_lsh.key_size")) << e.what();
   }
-  ApplyYamlText("matcher:\n  method: flann_lsh\n  ratio: 0.7\n  flann_lsh: {table_number: 6}\n", "p.yaml",
-                VisitOf(&y), "matcher");
+  ApplyYamlText("matcher:\n  method: flann_lsh\n  ratio: 0.7\n  flann_lsh: {table_number: 6}\n", "p.yaml", VisitOf(&y),
+                "matcher");
   y.Validate();
   EXPECT_EQ(y.method, "flann_lsh");
   EXPECT_DOUBLE_EQ(y.ratio, 0.7);

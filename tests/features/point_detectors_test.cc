@@ -65,8 +65,8 @@ TEST_P(EachDetector, RbriefMatchesTheWarpedViewPrecisely) {
   const auto matches = matcher->Match(b.descriptors);
   const int correct = test::CountCorrect(matches, a.keypoints, b.keypoints, views.H_second_first);
   const double precision = matches.empty() ? 0.0 : static_cast<double>(correct) / matches.size();
-  std::printf("%s: %zu matches, %d correct (3 px), precision %.3f\n", GetParam().c_str(),
-              matches.size(), correct, precision);
+  std::printf("%s: %zu matches, %d correct (3 px), precision %.3f\n", GetParam().c_str(), matches.size(), correct,
+              precision);
   // Measured: orb 287 of 294 (0.976), gftt 347 of 347 (1.000), censure 312 of 316 (0.987).
   EXPECT_GE(precision, 0.93);
   EXPECT_GE(correct, 240);
@@ -94,8 +94,7 @@ TEST(Gftt, ResponseIsTheMinimumEigenvalue) {
     if (i > 0) {
       EXPECT_LE(k.response, kps[i - 1].response);
     }
-    for (size_t j = 0; j < i; ++j)
-      EXPECT_GE(cv::norm(k.pt - kps[j].pt), 8.0 - 1e-3);  // min_distance_px
+    for (size_t j = 0; j < i; ++j) EXPECT_GE(cv::norm(k.pt - kps[j].pt), 8.0 - 1e-3);  // min_distance_px
   }
 }
 
@@ -144,8 +143,7 @@ TEST(Rbrief, SharedPyramidGivesCvOrbsDescriptors) {
   const PointFeatures ours = extractor.Extract(gray).points[0];
   std::vector<cv::KeyPoint> kps = ours.keypoints;
   cv::Mat theirs;
-  cv::ORB::create(500, 1.2f, 8, 19, 0, 2, cv::ORB::HARRIS_SCORE, 31, 20)
-      ->compute(gray, kps, theirs);
+  cv::ORB::create(500, 1.2f, 8, 19, 0, 2, cv::ORB::HARRIS_SCORE, 31, 20)->compute(gray, kps, theirs);
   // cv::ORB groups by octave (stable); ours keeps the extractor's order: compare by position.
   std::map<std::tuple<float, float, int>, int> row;
   for (size_t i = 0; i < ours.keypoints.size(); ++i) {
@@ -157,8 +155,7 @@ TEST(Rbrief, SharedPyramidGivesCvOrbsDescriptors) {
     const auto it = row.find({kps[i].pt.x, kps[i].pt.y, kps[i].octave});
     if (it == row.end()) continue;
     ++compared;
-    equal += cv::norm(theirs.row(static_cast<int>(i)), ours.descriptors.row(it->second),
-                      cv::NORM_HAMMING) == 0;
+    equal += cv::norm(theirs.row(static_cast<int>(i)), ours.descriptors.row(it->second), cv::NORM_HAMMING) == 0;
   }
   std::printf("rbrief: %d of %d descriptors bit-identical to cv::ORB::compute\n", equal, compared);
   EXPECT_GE(compared, 480);
@@ -195,8 +192,8 @@ TEST(FeatureExtractor, ParallelEqualsSequentialInConfigurationOrder) {
     ASSERT_EQ(a.lines[0].keylines.size(), b.lines[0].keylines.size());
     EXPECT_GT(b.lines[0].keylines.size(), 0u);
     EXPECT_EQ(cv::norm(a.lines[0].descriptors, b.lines[0].descriptors, cv::NORM_HAMMING), 0.0);
-    for (const char* stage : {"images", "detect.orb", "detect.gftt", "detect.censure", "detect.lsd",
-                              "describe.rbrief", "describe.lbd", "extraction"}) {
+    for (const char* stage : {"images", "detect.orb", "detect.gftt", "detect.censure", "detect.lsd", "describe.rbrief",
+                              "describe.lbd", "extraction"}) {
       EXPECT_GT(ms.count(stage) ? ms.at(stage) : 0.0, 0.0) << stage;
     }
   }
@@ -248,13 +245,11 @@ TEST(CensureFilters, BoxAndDiamondSumsAreExact) {
       for (int x = b; x + b < img.cols; x += 4) {
         int expected = 0;
         for (int dy = -b; dy <= b; ++dy) {
-          for (int dx = -(b - std::abs(dy)); dx <= b - std::abs(dy); ++dx)
-            expected += img.at<uint8_t>(y + dy, x + dx);
+          for (int dx = -(b - std::abs(dy)); dx <= b - std::abs(dy); ++dx) expected += img.at<uint8_t>(y + dy, x + dx);
         }
         ASSERT_EQ(ig.DiamondSum(x, y, b), expected) << "b " << b << " at " << x << "," << y;
         if (y >= b && y + b < img.rows) {
-          const int box =
-              static_cast<int>(cv::sum(img(cv::Rect(x - b, y - b, 2 * b + 1, 2 * b + 1)))[0]);
+          const int box = static_cast<int>(cv::sum(img(cv::Rect(x - b, y - b, 2 * b + 1, 2 * b + 1)))[0]);
           ASSERT_EQ(ig.BoxSum(x, y, b), box);
         }
       }
@@ -285,8 +280,7 @@ TEST(CensureFilters, ResponseIsContrastAtMatchingScaleAndZeroOnFlat) {
       EXPECT_NEAR(r[best].at<float>(scales.back().margin, scales.back().margin), 0.f, 1e-4f);
       best_scale.push_back(scales[best].n);
     }
-    std::printf("%s: best n for disc radius 3, 6, 10: %d %d %d\n", shape, best_scale[0],
-                best_scale[1], best_scale[2]);
+    std::printf("%s: best n for disc radius 3, 6, 10: %d %d %d\n", shape, best_scale[0], best_scale[1], best_scale[2]);
     EXPECT_LT(best_scale[0], best_scale[1]) << shape;
     EXPECT_LT(best_scale[1], best_scale[2]) << shape;
   }
@@ -298,8 +292,7 @@ TEST(Censure, LineSuppressionRejectsEdgesNotBlobs) {
   cv::Mat img(240, 320, CV_8UC1, cv::Scalar(60));
   cv::line(img, {40, 60}, {280, 60}, cv::Scalar(200), 3);
   cv::line(img, {60, 90}, {60, 220}, cv::Scalar(200), 3);
-  for (int i = 0; i < 4; ++i)
-    cv::rectangle(img, cv::Rect(110 + 45 * i, 130, 9, 9), cv::Scalar(220), cv::FILLED);
+  for (int i = 0; i < 4; ++i) cv::rectangle(img, cv::Rect(110 + 45 * i, 130, 9, 9), cv::Scalar(220), cv::FILLED);
   cv::GaussianBlur(img, img, cv::Size(3, 3), 0.8);
   // Noise makes local maxima along the bars (a perfectly uniform bar has none, the NMS being
   // strict).
@@ -320,8 +313,7 @@ TEST(Censure, LineSuppressionRejectsEdgesNotBlobs) {
       on_bars += (std::abs(k.pt.y - 60) < 6 && k.pt.x > 52 && k.pt.x < 268) ||
                  (std::abs(k.pt.x - 60) < 6 && k.pt.y > 102 && k.pt.y < 208);
       const int i = cvRound((k.pt.x - 114) / 45);
-      if (i >= 0 && i < 4 && cv::norm(k.pt - cv::Point2f(114.f + 45 * i, 134.f)) < 3)
-        squares.insert(i);
+      if (i >= 0 && i < 4 && cv::norm(k.pt - cv::Point2f(114.f + 45 * i, 134.f)) < 3) squares.insert(i);
     }
     *blobs = static_cast<int>(squares.size());
     return on_bars;
@@ -329,8 +321,8 @@ TEST(Censure, LineSuppressionRejectsEdgesNotBlobs) {
   int blobs_off = 0, blobs_on = 0;
   const int bars_without = count_on_bars(1e9, &blobs_off);
   const int bars_with = count_on_bars(10.0, &blobs_on);
-  std::printf("censure on bars: %d without line suppression, %d with; blobs %d / %d\n",
-              bars_without, bars_with, blobs_off, blobs_on);
+  std::printf("censure on bars: %d without line suppression, %d with; blobs %d / %d\n", bars_without, bars_with,
+              blobs_off, blobs_on);
   EXPECT_GE(bars_without, 10);
   EXPECT_EQ(bars_with, 0);
   EXPECT_EQ(blobs_on, 4);

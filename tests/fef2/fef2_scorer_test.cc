@@ -34,8 +34,7 @@ TEST(Fef2Selection, KeepsHalfButAtLeastTheMinimum) {
 
 TEST(Fef2Selection, BestFirstAndTiesKeepTheirOrder) {
   std::vector<ScoredMatch> in;
-  for (int i = 0; i < 150; ++i)
-    in.push_back({0, FeatureMatch{i, i, 0.f}, static_cast<double>(i % 50)});
+  for (int i = 0; i < 150; ++i) in.push_back({0, FeatureMatch{i, i, 0.f}, static_cast<double>(i % 50)});
   const auto out = SelectBest(in, Fef2Options{});
   ASSERT_EQ(out.size(), 100u);
   EXPECT_EQ(out[0].match.source, 49);  // score 49, first of its ties
@@ -82,11 +81,11 @@ struct Pair {
 
 Pair HandPair() {
   Pair p;
-  p.source.lines.push_back(Lines({Kl(100, 100, 300, 100), Kl(100, 300, 300, 300),
-                                  Kl(500, 50, 510, 50), Kl(400, 400, 550, 400)}));
-  p.source.points.push_back(Points(
-      "orb", {Kp(120, 100, 5), Kp(160, 101, 4), Kp(200, 99, 3), Kp(240, 100, 2), Kp(120, 300, 5),
-              Kp(160, 300, 4), Kp(200, 300, 3), Kp(50, 450, 8), Kp(600, 200, 1)}));
+  p.source.lines.push_back(
+      Lines({Kl(100, 100, 300, 100), Kl(100, 300, 300, 300), Kl(500, 50, 510, 50), Kl(400, 400, 550, 400)}));
+  p.source.points.push_back(
+      Points("orb", {Kp(120, 100, 5), Kp(160, 101, 4), Kp(200, 99, 3), Kp(240, 100, 2), Kp(120, 300, 5),
+                     Kp(160, 300, 4), Kp(200, 300, 3), Kp(50, 450, 8), Kp(600, 200, 1)}));
   p.source.points.push_back(Points("gftt", {Kp(121, 101, 2), Kp(400, 250, 1)}));
   p.source.points.push_back(Points("censure", {Kp(161, 100, 1)}));
   p.target = p.source;
@@ -110,8 +109,7 @@ Pair HandPair() {
 }
 
 TEST(Fef2Scorer, EndToEndThroughTheRegistry) {
-  EXPECT_NE(std::find(RegisteredScorers().begin(), RegisteredScorers().end(), "fef2"),
-            RegisteredScorers().end());
+  EXPECT_NE(std::find(RegisteredScorers().begin(), RegisteredScorers().end(), "fef2"), RegisteredScorers().end());
   ScoringOptions so;
   so.method = "fef2";
   auto scorer = CreateScorer(so, 640, 480);
@@ -123,8 +121,7 @@ TEST(Fef2Scorer, EndToEndThroughTheRegistry) {
   EXPECT_EQ(r.rejected, 1);
   EXPECT_EQ(r.selected, 11);  // fewer than keep_min: all survivors
   ASSERT_EQ(out.size(), 11u);
-  for (const auto& sm : out)
-    EXPECT_FALSE(sm.set == 0 && sm.match.source == 3) << "the outlier survived";
+  for (const auto& sm : out) EXPECT_FALSE(sm.set == 0 && sm.match.source == 3) << "the outlier survived";
 
   const auto& d = static_cast<const Fef2Scorer&>(*scorer).last_details();
   EXPECT_EQ(d.source_clusters, 3);
@@ -137,8 +134,7 @@ TEST(Fef2Scorer, EndToEndThroughTheRegistry) {
   const auto iacc = ComputeIaccScores(p.target, 640, 480, Fef2Options{});
   for (size_t i = 0; i < out.size(); ++i) {
     const auto& sm = out[i];
-    const bool outside =
-        (sm.set == 0 && sm.match.source >= 7) || (sm.set == 1 && sm.match.source == 1);
+    const bool outside = (sm.set == 0 && sm.match.source >= 7) || (sm.set == 1 && sm.match.source == 1);
     EXPECT_NEAR(sm.score, (outside ? 1.0 : 2.0) * iacc[sm.set][sm.match.target], 1e-9) << i;
     if (i > 0) {
       EXPECT_GE(out[i - 1].score, sm.score);
@@ -269,8 +265,7 @@ TEST(Fef2Options, ValidationNamesTheKey) {
   EXPECT_NE(message(o).find("tracker.scoring.fef2.keep_share"), std::string::npos) << message(o);
   o = Fef2Options{};
   o.baseline_drop_shortest = 1.5;
-  EXPECT_NE(message(o).find("tracker.scoring.fef2.baseline_drop_shortest"), std::string::npos)
-      << message(o);
+  EXPECT_NE(message(o).find("tracker.scoring.fef2.baseline_drop_shortest"), std::string::npos) << message(o);
   EXPECT_EQ(message(Fef2Options{}), "no error");
 
   ScoringOptions so;
@@ -288,8 +283,7 @@ TEST(Fef2Options, YamlErrorsNameFileAndKey) {
     EXPECT_NE(std::string(e.what()).find("scoring.yaml"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("fef2.keep_min"), std::string::npos) << e.what();
   }
-  ApplyYamlText("method: fef2\nfef2:\n  keep_min: 50\n  rank_by: source\n", "scoring.yaml",
-                VisitOf(&so));
+  ApplyYamlText("method: fef2\nfef2:\n  keep_min: 50\n  rank_by: source\n", "scoring.yaml", VisitOf(&so));
   EXPECT_EQ(so.fef2.keep_min, 50);
   EXPECT_EQ(so.fef2.rank_by, "source");
 }
@@ -297,8 +291,8 @@ TEST(Fef2Options, YamlErrorsNameFileAndKey) {
 // 1500 points (3 x 500) and 150 lines per frame, every point matched, every line matched.
 TEST(Fef2Scorer, TimingFor1500PointsAnd150Lines) {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<float> ux(0.f, 639.f), uy(0.f, 479.f), ur(0.01f, 1.f),
-      ulen(20.f, 200.f), uang(0.f, 6.283f), uw(1.f, 3.f);
+  std::uniform_real_distribution<float> ux(0.f, 639.f), uy(0.f, 479.f), ur(0.01f, 1.f), ulen(20.f, 200.f),
+      uang(0.f, 6.283f), uw(1.f, 3.f);
   Pair p;
   const char* names[] = {"orb", "gftt", "censure"};
   for (const char* name : names) {
@@ -330,8 +324,7 @@ TEST(Fef2Scorer, TimingFor1500PointsAnd150Lines) {
   }
   p.matches.points.resize(3);
   for (int s = 0; s < 3; ++s) {
-    for (int i = 0; i < 500; ++i)
-      p.matches.points[s].push_back({i, (i % 25 == 0) ? (i + 250) % 500 : i, 0.f});
+    for (int i = 0; i < 500; ++i) p.matches.points[s].push_back({i, (i % 25 == 0) ? (i + 250) % 500 : i, 0.f});
   }
   p.matches.lines.resize(1);
   for (int i = 0; i < 150; ++i) p.matches.lines[0].push_back({i, i, 0.f});

@@ -134,15 +134,13 @@ TEST_F(GfttSize, FromTheEightNeighboursWhenTheCellHasTooFewAndFlagged) {
   EXPECT_TRUE(r.not_for_mapping[0]);
   // Cell (4, 2) holds one oFAST (< size_min_orb 2) and its neighbours (columns 3..5) none: the
   // cell's own single feature is not pooled with the neighbours -> previous frame.
-  const GfttSizes r2 =
-      ApproximateGfttSizes(orb_, {Kp(86, 46)}, 640, 480, o_, GfttSizePrior{true, 12.0});
+  const GfttSizes r2 = ApproximateGfttSizes(orb_, {Kp(86, 46)}, 640, 480, o_, GfttSizePrior{true, 12.0});
   EXPECT_NEAR(r2.sizes_px[0], 12.0, 1e-5);
   EXPECT_EQ(r2.sources[0], SizeSource::kPreviousFrame);
 }
 
 TEST_F(GfttSize, FromThePreviousFrameWhenNeitherAndFlagged) {
-  const GfttSizes r =
-      ApproximateGfttSizes(orb_, {Kp(300, 300)}, 640, 480, o_, GfttSizePrior{true, 12.0});
+  const GfttSizes r = ApproximateGfttSizes(orb_, {Kp(300, 300)}, 640, 480, o_, GfttSizePrior{true, 12.0});
   EXPECT_NEAR(r.sizes_px[0], 12.0, 1e-5);
   EXPECT_EQ(r.sources[0], SizeSource::kPreviousFrame);
   EXPECT_TRUE(r.not_for_mapping[0]);
@@ -155,8 +153,7 @@ TEST_F(GfttSize, FromThePreviousFrameWhenNeitherAndFlagged) {
 }
 
 TEST_F(GfttSize, FrameWithoutOfastKeepsThePrior) {
-  const GfttSizes r =
-      ApproximateGfttSizes({}, {Kp(55, 55)}, 640, 480, o_, GfttSizePrior{true, 9.0});
+  const GfttSizes r = ApproximateGfttSizes({}, {Kp(55, 55)}, 640, 480, o_, GfttSizePrior{true, 9.0});
   EXPECT_NEAR(r.sizes_px[0], 9.0, 1e-5);
   EXPECT_TRUE(r.next.valid);
   EXPECT_NEAR(r.next.mean_size_px, 9.0, 1e-12);

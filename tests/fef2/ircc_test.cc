@@ -15,10 +15,8 @@ using test::Points;
 
 TEST(IrccBaselines, ShortestQuarterOfTheFramesSegmentsNeverBecomeBaselines) {
   FrameFeatures f;  // lengths: set 0 = 10, 50, 30, 80; set 1 = 20, 70, 40, 60
-  f.lines.push_back(
-      Lines({Kl(0, 0, 10, 0), Kl(0, 10, 50, 10), Kl(0, 20, 30, 20), Kl(0, 30, 80, 30)}));
-  f.lines.push_back(
-      Lines({Kl(0, 40, 0, 60), Kl(0, 50, 70, 50), Kl(0, 60, 40, 60), Kl(0, 70, 60, 70)}));
+  f.lines.push_back(Lines({Kl(0, 0, 10, 0), Kl(0, 10, 50, 10), Kl(0, 20, 30, 20), Kl(0, 30, 80, 30)}));
+  f.lines.push_back(Lines({Kl(0, 40, 0, 60), Kl(0, 50, 70, 50), Kl(0, 60, 40, 60), Kl(0, 70, 60, 70)}));
   const auto b = SelectBaselines(f, 0.25);
   // 8 segments: the 2 shortest (10 in set 0, 20 in set 1) are dropped, across sets.
   const std::vector<std::pair<int, int>> expected{{0, 1}, {0, 2}, {0, 3}, {1, 1}, {1, 2}, {1, 3}};
@@ -28,8 +26,7 @@ TEST(IrccBaselines, ShortestQuarterOfTheFramesSegmentsNeverBecomeBaselines) {
 
 TEST(IrccBaselines, DropCountRoundsDownAndTiesGoByOrder) {
   FrameFeatures f;  // 5 segments: 25 % is 1.25 -> only the shortest one is dropped
-  f.lines.push_back(
-      Lines({Kl(0, 0, 40, 0), Kl(0, 1, 10, 1), Kl(0, 2, 20, 2), Kl(0, 3, 30, 3), Kl(0, 4, 50, 4)}));
+  f.lines.push_back(Lines({Kl(0, 0, 40, 0), Kl(0, 1, 10, 1), Kl(0, 2, 20, 2), Kl(0, 3, 30, 3), Kl(0, 4, 50, 4)}));
   const std::vector<std::pair<int, int>> five{{0, 0}, {0, 2}, {0, 3}, {0, 4}};
   EXPECT_EQ(SelectBaselines(f, 0.25), five);
   FrameFeatures t;  // three equal shortest segments, half dropped (2 of 4): the first two
@@ -61,8 +58,7 @@ TEST(IrccRegion, DiagonalSegment) {
   // (0, 0) -> (30, 40): length 50, direction (0.6, 0.8), normal (-0.8, 0.6); width 10.
   const cv::Point2f a(0, 0), b(30, 40);
   auto at = [](double along, double across) {
-    return cv::Point2f(static_cast<float>(0.6 * along - 0.8 * across),
-                       static_cast<float>(0.8 * along + 0.6 * across));
+    return cv::Point2f(static_cast<float>(0.6 * along - 0.8 * across), static_cast<float>(0.8 * along + 0.6 * across));
   };
   EXPECT_TRUE(InClusterRegion(a, b, 10.f, at(-4.99, 4.99)));
   EXPECT_TRUE(InClusterRegion(a, b, 10.f, at(54.99, -4.99)));
@@ -74,10 +70,8 @@ TEST(IrccRegion, DiagonalSegment) {
 
 TEST(IrccClusters, RegionIsFiveTimesTheDetectedWidthAndPointsMayShareClusters) {
   FrameFeatures f;
-  f.lines.push_back(
-      Lines({Kl(100, 100, 200, 100), Kl(150, 50, 150, 150)}, 2.f));  // regions 10 px wide
-  f.points.push_back(
-      Points("orb", {Kp(150, 102), Kp(120, 104.9f), Kp(150, 60), Kp(300, 300), Kp(120, 105.2f)}));
+  f.lines.push_back(Lines({Kl(100, 100, 200, 100), Kl(150, 50, 150, 150)}, 2.f));  // regions 10 px wide
+  f.points.push_back(Points("orb", {Kp(150, 102), Kp(120, 104.9f), Kp(150, 60), Kp(300, 300), Kp(120, 105.2f)}));
   f.points.push_back(Points("gftt", {Kp(205, 100), Kp(150, 44.9f)}));
   const LineClusters c = BuildLineClusters(f, Fef2Options{});
   ASSERT_EQ(c.clusters.size(), 2u);
@@ -104,8 +98,7 @@ TEST(IrccClusters, MissingWidthsAreInvalidInputNamingTheLineSet) {
     FAIL() << "no throw";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("'lsd'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("1 widths_px for 2 keylines"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("1 widths_px for 2 keylines"), std::string::npos) << e.what();
   }
 }
 
@@ -115,11 +108,10 @@ class Correspondence : public ::testing::Test {
  protected:
   void SetUp() override {
     source_.lines.push_back(Lines({Kl(100, 100, 200, 100)}));
-    source_.points.push_back(
-        Points("orb", {Kp(110, 100), Kp(130, 100), Kp(150, 100), Kp(170, 101)}));
+    source_.points.push_back(Points("orb", {Kp(110, 100), Kp(130, 100), Kp(150, 100), Kp(170, 101)}));
     target_.lines.push_back(Lines({Kl(100, 150, 200, 150), Kl(100, 300, 200, 300)}));
-    target_.points.push_back(Points("orb", {Kp(110, 150), Kp(130, 150), Kp(150, 150), Kp(150, 300),
-                                            Kp(400, 400), Kp(170, 151)}));
+    target_.points.push_back(
+        Points("orb", {Kp(110, 150), Kp(130, 150), Kp(150, 150), Kp(150, 300), Kp(400, 400), Kp(170, 151)}));
   }
   std::vector<int> Run(std::vector<FeatureMatch> points, std::vector<FeatureMatch> lines,
                        const Fef2Options& o = Fef2Options{}) {
@@ -141,7 +133,7 @@ TEST_F(Correspondence, MoreThanHalfOfTheMembersMatchedIntoOneCluster) {
 }
 
 TEST_F(Correspondence, ExactlyHalfIsNotEnough) {
-  source_.points[0].keypoints.pop_back();  // 3 points + baseline = 4 members
+  source_.points[0].keypoints.pop_back();                                // 3 points + baseline = 4 members
   EXPECT_EQ(Run({{0, 0}, {1, 1}, {2, 4}}, {}), (std::vector<int>{-1}));  // 2 / 4
   EXPECT_EQ(Run({{0, 0}, {1, 1}, {2, 2}}, {}), (std::vector<int>{0}));   // 3 / 4
   Fef2Options o;
@@ -150,10 +142,9 @@ TEST_F(Correspondence, ExactlyHalfIsNotEnough) {
 }
 
 TEST_F(Correspondence, TheBaselineCountsThroughTheLineMatches) {
-  source_.points[0].keypoints.pop_back();  // 4 members
-  EXPECT_EQ(Run({{0, 0}, {1, 1}, {2, 4}}, {{0, 0}}),
-            (std::vector<int>{0}));                                    // 2 points + baseline: 3 / 4
-  EXPECT_EQ(Run({{0, 0}, {2, 4}}, {{0, 0}}), (std::vector<int>{-1}));  // 1 point + baseline: 2 / 4
+  source_.points[0].keypoints.pop_back();                                     // 4 members
+  EXPECT_EQ(Run({{0, 0}, {1, 1}, {2, 4}}, {{0, 0}}), (std::vector<int>{0}));  // 2 points + baseline: 3 / 4
+  EXPECT_EQ(Run({{0, 0}, {2, 4}}, {{0, 0}}), (std::vector<int>{-1}));         // 1 point + baseline: 2 / 4
   // The baseline matched into the other cluster does not help cluster 0.
   EXPECT_EQ(Run({{0, 0}, {1, 1}, {2, 4}}, {{0, 1}}), (std::vector<int>{-1}));
 }
@@ -164,8 +155,8 @@ TEST_F(Correspondence, MembersPointingIntoAnotherClusterAreOutliers) {
   ASSERT_EQ(corr, (std::vector<int>{0}));
   const auto v = JudgeMatches(sc_, tc_, corr, matches_);
   ASSERT_EQ(v.size(), 1u);
-  EXPECT_EQ(v[0], (std::vector<IrccVerdict>{IrccVerdict::kAgree, IrccVerdict::kAgree,
-                                            IrccVerdict::kAgree, IrccVerdict::kDisagree}));
+  EXPECT_EQ(v[0], (std::vector<IrccVerdict>{IrccVerdict::kAgree, IrccVerdict::kAgree, IrccVerdict::kAgree,
+                                            IrccVerdict::kDisagree}));
   const Fef2Options o;
   EXPECT_DOUBLE_EQ(IrccScore(v[0][0], 3.5, o), 3.5);
   EXPECT_DOUBLE_EQ(IrccScore(v[0][3], 3.5, o), -3.5);
@@ -200,11 +191,11 @@ TEST(IrccVerdicts, APointInSeveralClustersNeedsOneToAgree) {
   // (180, 103) belongs to both. Target: the lines at y = 200 and y = 300, s' only near the second.
   FrameFeatures source, target;
   source.lines.push_back(Lines({Kl(100, 100, 200, 100), Kl(100, 106, 200, 106)}));
-  source.points.push_back(Points("orb", {Kp(120, 100), Kp(140, 100), Kp(160, 99), Kp(120, 107),
-                                         Kp(140, 108), Kp(160, 108), Kp(180, 103)}));
+  source.points.push_back(
+      Points("orb", {Kp(120, 100), Kp(140, 100), Kp(160, 99), Kp(120, 107), Kp(140, 108), Kp(160, 108), Kp(180, 103)}));
   target.lines.push_back(Lines({Kl(100, 200, 200, 200), Kl(100, 300, 200, 300)}));
-  target.points.push_back(Points("orb", {Kp(120, 200), Kp(140, 200), Kp(160, 199), Kp(120, 301),
-                                         Kp(140, 302), Kp(160, 302), Kp(180, 300)}));
+  target.points.push_back(Points(
+      "orb", {Kp(120, 200), Kp(140, 200), Kp(160, 199), Kp(120, 301), Kp(140, 302), Kp(160, 302), Kp(180, 300)}));
   const Fef2Options o;
   const LineClusters sc = BuildLineClusters(source, o), tc = BuildLineClusters(target, o);
   ASSERT_EQ(sc.of_point[0][6], (std::vector<int>{0, 1}));
@@ -216,8 +207,7 @@ TEST(IrccVerdicts, APointInSeveralClustersNeedsOneToAgree) {
   const std::vector<int> corr = CorrespondClusters(sc, tc, m, o);
   ASSERT_EQ(corr, (std::vector<int>{0, 1}));  // 4 / 5 and 5 / 5
   const auto v = JudgeMatches(sc, tc, corr, m);
-  for (int i = 0; i < 7; ++i)
-    EXPECT_EQ(v[0][i], IrccVerdict::kAgree) << i;  // s agrees through cluster 1
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(v[0][i], IrccVerdict::kAgree) << i;  // s agrees through cluster 1
   // s matched to a target point outside every target cluster: it agrees with neither -> outlier.
   target.points[0].keypoints[0] = Kp(120, 250);
   m.points[0][6].target = 0;
@@ -226,9 +216,7 @@ TEST(IrccVerdicts, APointInSeveralClustersNeedsOneToAgree) {
   EXPECT_EQ(v2[0][6], IrccVerdict::kDisagree);
 }
 
-TEST_F(Correspondence, OutOfRangeMatchIsInvalidInput) {
-  EXPECT_THROW(Run({{0, 17}}, {}), InvalidInput);
-}
+TEST_F(Correspondence, OutOfRangeMatchIsInvalidInput) { EXPECT_THROW(Run({{0, 17}}, {}), InvalidInput); }
 
 }  // namespace
 }  // namespace mmvo

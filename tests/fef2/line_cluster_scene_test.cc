@@ -6,10 +6,9 @@
 // sequences FEF² moves RPE by a few per cent at most).
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include <cstdio>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <set>
 #include <tuple>
 
@@ -154,8 +153,8 @@ TEST(LineClustersOfTheDefaultConfiguration, RejectPlantedContradictionsAndKeepTh
   const int planted = static_cast<int>(s.planted.size());
   ASSERT_GE(planted, 20) << "the scene must plant enough contradictions to measure";
   const auto [planted_dropped, true_dropped] = Rejected(s, config.tracker.scoring);
-  std::printf("%d true matches, %d planted contradictions: %d planted and %d true dropped\n",
-              s.true_matches - planted, planted, planted_dropped, true_dropped);
+  std::printf("%d true matches, %d planted contradictions: %d planted and %d true dropped\n", s.true_matches - planted,
+              planted, planted_dropped, true_dropped);
   EXPECT_GE(planted_dropped, 0.9 * planted) << "the default configuration's line clusters must reject them";
   EXPECT_LE(true_dropped, 0.05 * (s.true_matches - planted));
 

@@ -6,15 +6,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
 #include <opencv2/core.hpp>
+#include <sstream>
 
 #include "io/image_file.h"
 #include "mmvo/core/camera.h"
-#include "mmvo/io/camera_file.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/io/imu_io.h"
 #include "mmvo/io/indoormcd_dataset.h"
 #include "mmvo/io/trajectory_io.h"
@@ -157,9 +156,14 @@ int NanosecondNames(const uint8_t* data, size_t size) {
 
 const std::vector<FuzzTarget>& AllTargets() {
   static const std::vector<FuzzTarget> targets = {
-      {"tum_list", TumList},           {"trajectory", Trajectory},   {"imu", Imu},
-      {"pipeline_config", PipelineConfig}, {"config_override", ConfigOverride}, {"camera_yaml", CameraYaml},
-      {"png", Png},                    {"nanosecond_names", NanosecondNames},
+      {"tum_list", TumList},
+      {"trajectory", Trajectory},
+      {"imu", Imu},
+      {"pipeline_config", PipelineConfig},
+      {"config_override", ConfigOverride},
+      {"camera_yaml", CameraYaml},
+      {"png", Png},
+      {"nanosecond_names", NanosecondNames},
   };
   return targets;
 }

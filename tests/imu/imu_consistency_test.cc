@@ -22,7 +22,8 @@ TEST(ImuConsistency, AGyroThatAgreesWithVisionOrRotatesLittleGivesNoVerdict) {
 
 TEST(ImuConsistency, DegreesDeclaredAsRadiansAreNamed) {
   ImuConsistency c;
-  for (int k = 0; k < 3 && c.Verdict().empty(); ++k) c.AddRotationPair(Rot(0.01, Vec3::UnitY()), Rot(0.573, Vec3::UnitY()));
+  for (int k = 0; k < 3 && c.Verdict().empty(); ++k)
+    c.AddRotationPair(Rot(0.01, Vec3::UnitY()), Rot(0.573, Vec3::UnitY()));
   EXPECT_NE(c.Verdict().find("deg/s declared as rad/s"), std::string::npos) << c.Verdict();
   ImuConsistency r;
   for (int k = 0; k < 4; ++k) r.AddRotationPair(Rot(0.3, Vec3::UnitX()), Rot(0.3 / 57.3, Vec3::UnitX()));

@@ -54,8 +54,8 @@ TEST(ImuStream, RefusesIntervalsItDoesNotCover) {
   ImuOptions o;
   o.max_gap_s = 0.05;
   ImuStream stream{o};
-  for (int k = 0; k <= 50; ++k) stream.Add(Sample(1.0 + 0.01 * k, Vec3::Zero()));   // 1.00 .. 1.50
-  for (int k = 0; k <= 50; ++k) stream.Add(Sample(1.7 + 0.01 * k, Vec3::Zero()));   // gap 1.50 .. 1.70
+  for (int k = 0; k <= 50; ++k) stream.Add(Sample(1.0 + 0.01 * k, Vec3::Zero()));  // 1.00 .. 1.50
+  for (int k = 0; k <= 50; ++k) stream.Add(Sample(1.7 + 0.01 * k, Vec3::Zero()));  // gap 1.50 .. 1.70
   ImuPreintegration pre;
   std::string why;
   EXPECT_TRUE(stream.Integrate(1.1, 1.4, Vec3::Zero(), Vec3::Zero(), &pre, &why)) << why;

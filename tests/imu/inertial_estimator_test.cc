@@ -15,8 +15,10 @@ namespace {
 class EstimatorScene {
  public:
   explicit EstimatorScene(double duration_s, uint32_t seed = 7)
-      : traj_(TrajectoryOptions{}, 0.0), imu_(SimulateImu(traj_, 0.0, duration_s + 0.1, ImuSimOptions{}, seed)),
-        T_cam0_world_(traj_.Pose(0.0).inverse()), rng_(seed) {}
+      : traj_(TrajectoryOptions{}, 0.0),
+        imu_(SimulateImu(traj_, 0.0, duration_s + 0.1, ImuSimOptions{}, seed)),
+        T_cam0_world_(traj_.Pose(0.0).inverse()),
+        rng_(seed) {}
 
   Isometry3 TruePose(double t) const { return T_cam0_world_ * traj_.Pose(t); }
   // A visual pose: 0.5 mm and 0.03 degree of noise per axis.
@@ -64,7 +66,8 @@ TEST(InertialEstimator, EstimatesGyroBiasAndGravityFromVisualPoses) {
         << "axis " << a << ": " << s.gyro_bias.transpose() << " vs " << truth.transpose();
   }
   ASSERT_TRUE(s.gravity_known);
-  const double angle_deg = std::acos(std::clamp(s.gravity_in_origin.dot(scene.GravityInOrigin()), -1.0, 1.0)) * 180 / M_PI;
+  const double angle_deg =
+      std::acos(std::clamp(s.gravity_in_origin.dot(scene.GravityInOrigin()), -1.0, 1.0)) * 180 / M_PI;
   EXPECT_LT(angle_deg, 1.0) << s.gravity_in_origin.transpose();
   EXPECT_GT(s.init_time_s, 0.5);
   EXPECT_LT(s.init_time_s, 2.5);

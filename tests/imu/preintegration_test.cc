@@ -29,8 +29,8 @@ ImuPreintegration IntegrateIdeal(const SyntheticTrajectory& traj, double t0, dou
   for (int k = 0; k < n; ++k) {
     const double a = t0 + (t1 - t0) * k / n, b = t0 + (t1 - t0) * (k + 1) / n;
     const ImuSample sa = IdealImuSample(traj, a), sb = IdealImuSample(traj, b);
-    pre.Integrate(0.5 * (sa.gyro_rad_s + sb.gyro_rad_s) + bg, 0.5 * (sa.accel_m_s2 + sb.accel_m_s2) + ba, b - a,
-                  2.4e-4, 1.5e-3);
+    pre.Integrate(0.5 * (sa.gyro_rad_s + sb.gyro_rad_s) + bg, 0.5 * (sa.accel_m_s2 + sb.accel_m_s2) + ba, b - a, 2.4e-4,
+                  1.5e-3);
   }
   return pre;
 }
@@ -69,8 +69,7 @@ TEST(ImuPreintegration, BiasJacobiansPredictReintegration) {
     for (int k = 0; k < n; ++k) {
       const double a = 2.0 + 0.5 * k / n, b = 2.0 + 0.5 * (k + 1) / n;
       const ImuSample sa = IdealImuSample(traj, a), sb = IdealImuSample(traj, b);
-      exact.Integrate(0.5 * (sa.gyro_rad_s + sb.gyro_rad_s) + bg0, 0.5 * (sa.accel_m_s2 + sb.accel_m_s2) + ba0,
-                      b - a);
+      exact.Integrate(0.5 * (sa.gyro_rad_s + sb.gyro_rad_s) + bg0, 0.5 * (sa.accel_m_s2 + sb.accel_m_s2) + ba0, b - a);
     }
   }
   // The same samples integrated at the linearisation bias and corrected by the Jacobians.

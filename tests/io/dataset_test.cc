@@ -33,9 +33,10 @@ TEST(DatasetOptions, YamlKeysDefaultsAndChecks) {
   EXPECT_EQ(o.format, "auto");
   EXPECT_DOUBLE_EQ(o.max_association_diff_s, 0.02);
   EXPECT_EQ(o.indoormcd_gt_header_lines, 2);
-  ApplyYamlText("format: indoormcd\nmax_association_diff_s: 0.03\nindoormcd_camera: left\n"
-                "on_corrupt_frame: stop\nindoormcd_depth_dir: aligned_depth\n",
-                "d.yaml", VisitOf(&o));
+  ApplyYamlText(
+      "format: indoormcd\nmax_association_diff_s: 0.03\nindoormcd_camera: left\n"
+      "on_corrupt_frame: stop\nindoormcd_depth_dir: aligned_depth\n",
+      "d.yaml", VisitOf(&o));
   o.Validate();
   EXPECT_EQ(o.format, "indoormcd");
   EXPECT_DOUBLE_EQ(o.max_association_diff_s, 0.03);

@@ -2,9 +2,9 @@
 #include "io/image_file.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
 #include "io/sequence_fixture.h"
 #include "mmvo/io/tum_dataset.h"
@@ -44,8 +44,7 @@ std::vector<ReadStatus> ReadAll(const std::string& dir, std::vector<std::string>
   return out;
 }
 
-const std::vector<ReadStatus> kSecondCorrupt{ReadStatus::kOk, ReadStatus::kCorrupt, ReadStatus::kOk,
-                                             ReadStatus::kOk};
+const std::vector<ReadStatus> kSecondCorrupt{ReadStatus::kOk, ReadStatus::kCorrupt, ReadStatus::kOk, ReadStatus::kOk};
 
 TEST(ImageFile, TruncatedColourPngIsCorruptAndReaderGoesOn) {
   const Fixture fx = MakeFixture("img-trunc");
@@ -74,8 +73,8 @@ TEST(ImageFile, EightBitDepthIsCorrupt) {
   test::WriteImage(fx.Depth(10.035), cv::Mat(test::kHeight, test::kWidth, CV_8UC1, cv::Scalar(7)));
   std::vector<std::string> errors;
   EXPECT_EQ(ReadAll(fx.dir, &errors), kSecondCorrupt);
-  EXPECT_TRUE(Contains(errors[1], "depth image " + fx.Depth(10.035) +
-                                      " is not 16-bit single-channel (found 8UC1)")) << errors[1];
+  EXPECT_TRUE(Contains(errors[1], "depth image " + fx.Depth(10.035) + " is not 16-bit single-channel (found 8UC1)"))
+      << errors[1];
 }
 
 TEST(ImageFile, SizeMismatchNamesBothSizes) {
@@ -83,8 +82,9 @@ TEST(ImageFile, SizeMismatchNamesBothSizes) {
   test::WriteImage(fx.Depth(10.035), test::TestDepth(1000, 32, 24));
   std::vector<std::string> errors;
   EXPECT_EQ(ReadAll(fx.dir, &errors), kSecondCorrupt);
-  EXPECT_TRUE(Contains(errors[1], "colour image " + fx.Color(10.033) + " is 64x48 but depth image " +
-                                      fx.Depth(10.035) + " is 32x24")) << errors[1];
+  EXPECT_TRUE(Contains(
+      errors[1], "colour image " + fx.Color(10.033) + " is 64x48 but depth image " + fx.Depth(10.035) + " is 32x24"))
+      << errors[1];
 }
 
 TEST(ImageFile, MissingEmptyAndGarbageFilesAreCorrupt) {

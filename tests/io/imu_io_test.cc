@@ -17,8 +17,9 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(ImuIo, ReadsGyroAndAccel) {
-  const std::string path = Write("imu.txt", "# timestamp_s gx gy gz ax ay az\n"
-                                            "1.000 0.1 -0.2 0.3 0.5 9.81 -0.4\n\n1.004,0.2,0.0,0.1,0.6,9.79,-0.3\n");
+  const std::string path = Write("imu.txt",
+                                 "# timestamp_s gx gy gz ax ay az\n"
+                                 "1.000 0.1 -0.2 0.3 0.5 9.81 -0.4\n\n1.004,0.2,0.0,0.1,0.6,9.79,-0.3\n");
   const ImuSamples s = ReadImuFile(path);
   ASSERT_EQ(s.size(), 2u);
   EXPECT_DOUBLE_EQ(s[0].timestamp_s, 1.0);
@@ -29,9 +30,10 @@ TEST(ImuIo, ReadsGyroAndAccel) {
 }
 
 TEST(ImuIo, ReadsAccelerometerOnly) {
-  const std::string path = Write("accelerometer.txt", "# accelerometer data\n# timestamp ax ay az\n"
-                                                      "1305031101.176190 0.107765 7.914769 -6.274340\n"
-                                                      "1305031101.177330 0.2 7.9 -6.3\n");
+  const std::string path = Write("accelerometer.txt",
+                                 "# accelerometer data\n# timestamp ax ay az\n"
+                                 "1305031101.176190 0.107765 7.914769 -6.274340\n"
+                                 "1305031101.177330 0.2 7.9 -6.3\n");
   const ImuSamples s = ReadAccelerometerFile(path);
   ASSERT_EQ(s.size(), 2u);
   EXPECT_NEAR(s[0].timestamp_s, 1305031101.176190, 1e-6);
@@ -57,10 +59,10 @@ TEST(ImuIo, ErrorsNameFileAndLine) {
 
 TEST(ImuIo, ColumnsUnitsAndNanosecondStamps) {
   // A recording with nanosecond stamps last, deg/s and g, a header line and an ignored column.
-  const std::string path =
-      Write("imu.csv", "ax,ay,az,gx,gy,gz,temperature,stamp_ns\n"
-                       "0,-1,0,90,0,-180,31.5,1700000000123456789\n"
-                       "0,-1,0.5,0,45,0,31.5,1700000000128456789\n");
+  const std::string path = Write("imu.csv",
+                                 "ax,ay,az,gx,gy,gz,temperature,stamp_ns\n"
+                                 "0,-1,0,90,0,-180,31.5,1700000000123456789\n"
+                                 "0,-1,0.5,0,45,0,31.5,1700000000128456789\n");
   ImuFileFormat f;
   f.columns = {"ax", "ay", "az", "gx", "gy", "gz", "skip", "t"};
   f.timestamp_unit = "ns";
@@ -78,24 +80,20 @@ TEST(ImuIo, ColumnsUnitsAndNanosecondStamps) {
   EXPECT_NEAR(s[1].accel_m_s2.z(), 0.5 * 9.80665, 1e-12);
   // A line with a different number of fields names the file and line.
   const std::string extra = Write("imu.txt", "1.0 0 0 0 0 9.8 0 7\n");
-  EXPECT_EQ(MessageOf<IoError>([&] { ReadImuFile(extra); }),
-            extra + ":1: expected 7 fields, found 8");
+  EXPECT_EQ(MessageOf<IoError>([&] { ReadImuFile(extra); }), extra + ":1: expected 7 fields, found 8");
 }
 
 TEST(ImuIo, BadFormatOptionsNameTheKey) {
   ImuFileFormat f;
   f.columns = {"t", "gx", "gy", "gz", "ax", "ay"};
-  EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); }).find("dataset.imu.columns: column 'az'"),
-            std::string::npos);
+  EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); }).find("dataset.imu.columns: column 'az'"), std::string::npos);
   f = ImuFileFormat{};
   f.gyro_columns = {"t", "gx", "gy", "gz", "ax"};
-  EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); })
-                .find("dataset.imu.gyro_columns: column 'ax' does not belong"),
+  EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); }).find("dataset.imu.gyro_columns: column 'ax' does not belong"),
             std::string::npos);
   f = ImuFileFormat{};
   f.columns[2] = "wz";
-  EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); }).find("unknown column 'wz'"),
-            std::string::npos);
+  EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); }).find("unknown column 'wz'"), std::string::npos);
   f = ImuFileFormat{};
   f.gyro_file = "gyro.txt";
   EXPECT_NE(MessageOf<ConfigError>([&] { f.Validate(); }).find("need both gyro_file and accel_file"),

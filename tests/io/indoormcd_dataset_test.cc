@@ -74,8 +74,9 @@ TEST(IndoorMcdDataset, ReadsLayoutWithNanosecondNames) {
 
 TEST(IndoorMcdDataset, ImuCalibrationAndConfiguredNames) {
   const std::string dir = MakeMcd("mcd-imu", "aligned_depth");
-  test::WriteFile(dir + "/imu.txt", "# timestamp_s gx gy gz ax ay az\n0.950 0.1 0.2 0.3 0.0 9.81 0.1\n"
-                                    "0.954 0.4 0.5 0.6 0.1 9.80 0.2\n");
+  test::WriteFile(dir + "/imu.txt",
+                  "# timestamp_s gx gy gz ax ay az\n0.950 0.1 0.2 0.3 0.0 9.81 0.1\n"
+                  "0.954 0.4 0.5 0.6 0.1 9.80 0.2\n");
   test::WriteFile(dir + "/front/camera.yaml", "camera:\n  fx: 601.2\n");
   DatasetOptions o;
   o.indoormcd_depth_dir = "aligned_depth";

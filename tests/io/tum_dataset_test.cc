@@ -1,10 +1,10 @@
 #include "mmvo/io/tum_dataset.h"
 
 #include <gtest/gtest.h>
-
-#include <filesystem>
-#include <algorithm>
 #include <sys/stat.h>
+
+#include <algorithm>
+#include <filesystem>
 
 #include "io/sequence_fixture.h"
 #include "mmvo/core/error.h"
@@ -155,8 +155,9 @@ TEST(TumDataset, GroundTruthAndAccelerometer) {
 TEST(TumDataset, ImuTxtPreferredAndCalibrationFound) {
   const std::string dir = MakeTum("tum-imu");
   test::WriteFile(dir + "/accelerometer.txt", "10.000 0.1 9.8 -0.2\n");
-  test::WriteFile(dir + "/imu.txt", "# timestamp_s gx gy gz ax ay az\n10.0 0.01 0.02 0.03 0 9.81 0\n"
-                                    "10.005 0.04 0.05 0.06 0 9.80 0\n10.010 0.07 0.08 0.09 0 9.79 0\n");
+  test::WriteFile(dir + "/imu.txt",
+                  "# timestamp_s gx gy gz ax ay az\n10.0 0.01 0.02 0.03 0 9.81 0\n"
+                  "10.005 0.04 0.05 0.06 0 9.80 0\n10.010 0.07 0.08 0.09 0 9.79 0\n");
   test::WriteFile(dir + "/camera.yaml", "camera:\n  fx: 500\n");
   const auto reader = OpenTumSequence(dir, DatasetOptions{}, 5000.0);
   ASSERT_EQ(reader->Imu().size(), 3u);

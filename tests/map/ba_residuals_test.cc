@@ -1,12 +1,12 @@
 // The window bundle adjustment's residuals: values against a hand computation, and Ceres'
 // automatic Jacobians against central differences, for poses and landmarks around a keyframe.
+#include "map/ba_residuals.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 #include <memory>
-
-#include "map/ba_residuals.h"
 
 namespace mmvo {
 namespace {

@@ -44,7 +44,9 @@ std::vector<LandmarkMatch> MatchesFor(const View& v, const std::map<int, int>& k
   return out;
 }
 
-bool Sees(const View& v, int point) { return std::find(v.point_of.begin(), v.point_of.end(), point) != v.point_of.end(); }
+bool Sees(const View& v, int point) {
+  return std::find(v.point_of.begin(), v.point_of.end(), point) != v.point_of.end();
+}
 
 TEST(LocalMap, CreatesALandmarkPerDepthValidFeature) {
   const auto camera = test::SceneCamera();
@@ -173,7 +175,8 @@ TEST(LocalMap, KeepsAtMostMaxKeyframesAndTheirLandmarks) {
   map.AddKeyframe(AsKeyframe(v0, 0));
   const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
   std::vector<View> views;
-  for (int k = 1; k <= 3; ++k) views.push_back(MakeView(scene, Translation(0.05 * k, 0.0, 0.0), camera, 10 + k, hidden));
+  for (int k = 1; k <= 3; ++k)
+    views.push_back(MakeView(scene, Translation(0.05 * k, 0.0, 0.0), camera, 10 + k, hidden));
   for (int k = 1; k <= 3; ++k) {
     const KeyframeInsertionReport r = map.AddKeyframe(AsKeyframe(views[k - 1], k, MatchesFor(views[k - 1], known)));
     EXPECT_EQ(r.removed_keyframes, k >= 2 ? 1 : 0);
@@ -206,7 +209,8 @@ TEST(ProjectionSearch, FindsEachLandmarkAtItsFeature) {
   // A pose 1 cm off: within the level-0 radius of 4 px at 3 m (~0.7 px per cm).
   in.T_cam_origin = (v1.T_origin_cam * Translation(0.01, 0.0, 0.0)).inverse();
   ProjectionSearchReport report;
-  const auto matches = SearchByProjection(map.LandmarksOf({0}), in, camera, map.pyramid(), map.options().search, &report);
+  const auto matches =
+      SearchByProjection(map.LandmarksOf({0}), in, camera, map.pyramid(), map.options().search, &report);
   const std::map<int, int> known = LandmarkOfPoint(map, 0, v0);
   int correct = 0;
   for (const LandmarkMatch& m : matches) {

@@ -24,7 +24,7 @@ inline PinholeCamera SceneCamera() {
 }
 
 struct PointScene {
-  std::vector<Vec3> points;        // origin frame [m]
+  std::vector<Vec3> points;          // origin frame [m]
   std::vector<cv::Mat> descriptors;  // 1x32 CV_8U each
 };
 
@@ -55,8 +55,8 @@ struct View {
   Isometry3 T_origin_cam = Isometry3::Identity();
 };
 
-inline View MakeView(const PointScene& s, const Isometry3& T_origin_cam, const PinholeCamera& camera,
-                     unsigned seed, const std::vector<char>& hidden = {}, int flipped_bits = 6) {
+inline View MakeView(const PointScene& s, const Isometry3& T_origin_cam, const PinholeCamera& camera, unsigned seed,
+                     const std::vector<char>& hidden = {}, int flipped_bits = 6) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> bit(0, 255);
   View v;

@@ -3,9 +3,8 @@
 // frame boundaries while frames go on; a new origin starts an empty map; keyframe poses at the end.
 #include <gtest/gtest.h>
 
-#include <numeric>
-
 #include <map>
+#include <numeric>
 
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
@@ -83,9 +82,9 @@ TEST(MapTracker, SequentialReplayIsByteIdenticalRunToRun) {
   EXPECT_GE(a.summary.keyframes, 3);
   EXPECT_GE(a.summary.ba.Summary("ba_solve").count, 2) << "bundle adjustment ran";
   ASSERT_FALSE(a.summary.map_matches.empty());
-  EXPECT_GT(std::accumulate(a.summary.map_matches.begin(), a.summary.map_matches.end(), 0.0) /
-                a.summary.map_matches.size(),
-            100.0)
+  EXPECT_GT(
+      std::accumulate(a.summary.map_matches.begin(), a.summary.map_matches.end(), 0.0) / a.summary.map_matches.size(),
+      100.0)
       << "frames were tracked against the map";
   EXPECT_FALSE(a.trajectory.empty());
   EXPECT_EQ(a.trajectory, b.trajectory);

@@ -3,10 +3,9 @@
 // outliers are reported, and the same problem gives the same result.
 #include "mmvo/map/window_ba.h"
 
-#include <atomic>
-
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
 
 #include "map/map_scenes.h"

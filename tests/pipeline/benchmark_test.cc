@@ -38,7 +38,8 @@ TEST(Benchmark, MeasuresFramesAfterWarmupWithStagesAndFeatureCounts) {
   ASSERT_TRUE(r.features.count("orb"));
   EXPECT_GT(r.features.at("orb").Summary("count").mean_ms, 300.0);
   const std::string json = BenchmarkJson(r);
-  for (const char* key : {"\"frames\":12", "\"stages\":{", "\"total\":{\"mean_ms\":", "\"p95_ms\"", "\"features\":{\"orb\""}) {
+  for (const char* key :
+       {"\"frames\":12", "\"stages\":{", "\"total\":{\"mean_ms\":", "\"p95_ms\"", "\"features\":{\"orb\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
   EXPECT_NE(BenchmarkText(r).find("total"), std::string::npos);
@@ -99,7 +100,8 @@ TEST(Benchmark, StopEndsTheRunAtAFrameBoundaryWithWhatItMeasured) {
 }
 
 TEST(BenchmarkMemory, ParsesProcStatusAndNamesTheSourceOnBadInput) {
-  const MemoryUsage m = ParseProcStatus("Name:\tmmvo\nVmHWM:\t  204800 kB\nVmRSS:\t  102400 kB\nThreads: 3\n", "status");
+  const MemoryUsage m =
+      ParseProcStatus("Name:\tmmvo\nVmHWM:\t  204800 kB\nVmRSS:\t  102400 kB\nThreads: 3\n", "status");
   EXPECT_DOUBLE_EQ(m.rss_mb, 100.0);
   EXPECT_DOUBLE_EQ(m.hwm_mb, 200.0);
   try {

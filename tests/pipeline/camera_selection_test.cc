@@ -21,7 +21,8 @@ TEST(CameraSelection, FlagWinsAndNamesResolve) {
   EXPECT_NE(ResolveCameraFile("/data/rgbd_dataset_freiburg1_xyz", "tum_fr3", nullptr).find("cameras/tum_fr3.yaml"),
             std::string::npos);
   EXPECT_NE(ResolveCameraFile("/data/run", "indoormcd_front", nullptr).find("indoormcd_front.yaml"), std::string::npos);
-  EXPECT_NE(ResolveCameraFile("/data/rgbd_dataset_freiburg2_desk", "", nullptr).find("tum_fr2.yaml"), std::string::npos);
+  EXPECT_NE(ResolveCameraFile("/data/rgbd_dataset_freiburg2_desk", "", nullptr).find("tum_fr2.yaml"),
+            std::string::npos);
 }
 
 TEST(CameraSelection, SaysWhatItNeeds) {

@@ -107,8 +107,9 @@ TEST(LiveTracking, QueuePolicyGivesTheSequentialReplaysPoses) {
   for (const FrameResult& r : results) {
     char line[64];
     std::snprintf(line, sizeof(line), "%.6f %.7f", r.timestamp_s, r.T_origin_cam.translation().x());
-    EXPECT_NE(traj.find(line), std::string::npos) << line << " inliers " << r.num_inliers << " features "
-                                                  << r.num_features << " imu " << r.imu_prior << " kf " << r.keyframe_index;
+    EXPECT_NE(traj.find(line), std::string::npos)
+        << line << " inliers " << r.num_inliers << " features " << r.num_features << " imu " << r.imu_prior << " kf "
+        << r.keyframe_index;
   }
   const std::vector<KeyframePose> keyframes = tracker.KeyframePoses();
   ASSERT_EQ(keyframes.size(), expected_keyframes.size());

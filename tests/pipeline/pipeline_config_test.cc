@@ -86,10 +86,10 @@ std::string OverrideError(const std::vector<std::string>& assignments) {
 
 TEST(PipelineConfigOverrides, DottedKeysWithYamlValues) {
   PipelineConfig c = LoadPipelineConfig("full");
-  ApplyConfigOverrides({"tracker.cme.mode=sequential", "tracker.features.detectors=[orb, gftt]",
-                        "tracker.pnp.max_reprojection_px=2.5", "tracker.scoring.fef2.approximate_gftt_sizes=true",
-                        "name=full_variant"},
-                       &c);
+  ApplyConfigOverrides(
+      {"tracker.cme.mode=sequential", "tracker.features.detectors=[orb, gftt]", "tracker.pnp.max_reprojection_px=2.5",
+       "tracker.scoring.fef2.approximate_gftt_sizes=true", "name=full_variant"},
+      &c);
   EXPECT_EQ(c.tracker.cme.mode, "sequential");
   EXPECT_EQ(c.tracker.features.detectors, (std::vector<std::string>{"orb", "gftt"}));
   EXPECT_EQ(c.tracker.pnp.max_reprojection_px, 2.5);

@@ -1,6 +1,6 @@
 // Regression on the real TUM clips in ../shared/data (label `dataset`): the default configuration
-// (what mmvo_replay runs: full_map), `full` (the thesis system) and the `orb` baseline must track every associated frame, and their error
-// must stay within 15 % of what they measure today (RPE over 1 s and ATE, evo convention, as in
+// (what mmvo_replay runs: full_map), `full` (the thesis system) and the `orb` baseline must track every associated
+// frame, and their error must stay within 15 % of what they measure today (RPE over 1 s and ATE, evo convention, as in
 // docs/BENCHMARKS.md). A bound moves only in the commit that re-measures it.
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ namespace {
 struct Case {
   const char* config;
   const char* folder;
-  double max_rpe_rmse_m;   // Δ = 1 s, m/s
+  double max_rpe_rmse_m;  // Δ = 1 s, m/s
   double max_ate_rmse_m;
 };
 
@@ -44,8 +44,8 @@ void RunCase(const Case& c) {
   EXPECT_LT(r.rpe.trans_m.rmse, c.max_rpe_rmse_m);
   EXPECT_LT(r.ate_m.rmse, c.max_ate_rmse_m);
   ASSERT_TRUE(r.completeness.has_value());
-  std::printf("%s on %s: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m, completeness %.3f, %.1f ms/frame\n", c.config, c.folder,
-              r.rpe.trans_m.rmse, r.ate_m.rmse, r.completeness->ratio, s.timings.Summary("total").mean_ms);
+  std::printf("%s on %s: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m, completeness %.3f, %.1f ms/frame\n", c.config,
+              c.folder, r.rpe.trans_m.rmse, r.ate_m.rmse, r.completeness->ratio, s.timings.Summary("total").mean_ms);
 }
 
 // Measured with this commit's build (bounds 1.15 x, rounded up): the default (full_map) 0.01371 /

@@ -3,8 +3,8 @@
 // far, and the exit status is 128 + the signal. Outputs that cannot be written fail before the run
 // (missing folder, a file where a folder should be, /dev/full) or, when the disk fills during the
 // run (a file-size limit), with an error naming the file.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -61,8 +61,8 @@ int PoseFields(const std::string& line) {
 // Starts `args` (stdout to /dev/null; stderr to `err` unless empty), sends `sig` once `ready()`
 // holds, and returns the exit status (-1: not a normal exit, or no end within `limit`). `*sent`
 // says whether the signal went out before the process ended.
-int RunAndSignalWhen(std::vector<std::string> args, const std::string& err, int sig,
-                     const std::function<bool()>& ready, std::chrono::seconds limit, bool* sent) {
+int RunAndSignalWhen(std::vector<std::string> args, const std::string& err, int sig, const std::function<bool()>& ready,
+                     std::chrono::seconds limit, bool* sent) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
@@ -120,9 +120,21 @@ class ReplayInterruption : public ::testing::Test {
   // Starts mmvo_replay with `extra` arguments, waits until `after_rows` CSV rows are written, sends
   // `sig`, and returns the exit status (-1: not a normal exit).
   int RunAndSignal(const std::vector<std::string>& extra, int sig, int after_rows) const {
-    std::vector<std::string> args = {binary_, *sequence_, "--config", "orb", "--no-progress", "--log-level", "error",
-                                     "--out", out_ + "/traj.txt", "--frames-report", out_ + "/frames.csv",
-                                     "--json", out_ + "/stats.json", "--keyframes-out", out_ + "/kf.txt"};
+    std::vector<std::string> args = {binary_,
+                                     *sequence_,
+                                     "--config",
+                                     "orb",
+                                     "--no-progress",
+                                     "--log-level",
+                                     "error",
+                                     "--out",
+                                     out_ + "/traj.txt",
+                                     "--frames-report",
+                                     out_ + "/frames.csv",
+                                     "--json",
+                                     out_ + "/stats.json",
+                                     "--keyframes-out",
+                                     out_ + "/kf.txt"};
     args.insert(args.end(), extra.begin(), extra.end());
     if (const char* n = std::getenv("MMVO_TEST_OPENCV_THREADS")) {  // as for the tests' own process
       args.push_back("--opencv-threads");
@@ -218,12 +230,13 @@ TEST_F(ReplayInterruption, BenchStopsAtAFrameAndWritesWhatItMeasured) {
     // Files of their own per signal: the parent must not read the first run's progress.
     const std::string json = out_ + "/bench" + std::to_string(sig) + ".json",
                       err = out_ + "/bench" + std::to_string(sig) + ".err";
-    std::vector<std::string> args = {bench, *sequence_, "--config", "orb", "--frames", std::to_string(kFrames),
-                                     "--warmup", "0", "--rss-every", "10", "--json", json, "--log-level", "error"};
+    std::vector<std::string> args = {
+        bench, *sequence_,    "--config", "orb",    "--frames", std::to_string(kFrames), "--warmup",
+        "0",   "--rss-every", "10",       "--json", json,       "--log-level",           "error"};
     bool sent = false;
     // Progress lines (not a terminal): "[bench] 30/150 frames ...", one per tenth of the run.
-    const int code = RunAndSignalWhen(args, err, sig, [&] { return Has(test::ReadFile(err), "[bench] 30/"); },
-                                      std::chrono::seconds(300), &sent);
+    const int code = RunAndSignalWhen(
+        args, err, sig, [&] { return Has(test::ReadFile(err), "[bench] 30/"); }, std::chrono::seconds(300), &sent);
     ASSERT_TRUE(sent) << "the run ended before the signal could be sent";
     EXPECT_EQ(code, 128 + sig) << test::ReadFile(err);
     const std::string text = test::ReadFile(json);
@@ -272,8 +285,8 @@ TEST_F(ReplayInterruption, UnwritableOutputsFailBeforeTheFirstFrame) {
       EXPECT_EQ(poses, 0);
     }
   }
-  const auto [code, err] = Exec(binary_ + " " + *sequence_ + " --config orb --no-progress --out " + out_ +
-                                    "/missing/traj.txt", out_);
+  const auto [code, err] =
+      Exec(binary_ + " " + *sequence_ + " --config orb --no-progress --out " + out_ + "/missing/traj.txt", out_);
   EXPECT_EQ(code, 2);
   EXPECT_TRUE(Has(err, out_ + "/missing/traj.txt")) << err;
   EXPECT_TRUE(Has(err, "No such file or directory")) << err;

@@ -66,7 +66,7 @@ struct ReplayRun {
 };
 
 ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std::string& config, ReplayMode mode,
-           const std::string& tag, double speed = 1.0) {
+                 const std::string& tag, double speed = 1.0) {
   const std::string dir = test::MakeTempDir(tag);
   ReplayRun run{ReplaySummary{}, dir + "/traj.txt", dir + "/frames.csv", dir + "/stats.json"};
   Tracker tracker(LoadPipelineConfig(config).tracker, camera);
@@ -97,7 +97,8 @@ TEST(ReplayModes, PipelinedWritesTheSequentialTrajectoryByteForByte) {
   EXPECT_EQ(pip.summary.mode, "pipelined");
   EXPECT_EQ(pip.summary.dropped_frames, 0);
   const std::string traj = ReadAll(seq.trajectory);
-  EXPECT_EQ(ReadTumTrajectory(seq.trajectory).size(), static_cast<size_t>(seq.summary.tracked_frames + seq.summary.predicted_frames));
+  EXPECT_EQ(ReadTumTrajectory(seq.trajectory).size(),
+            static_cast<size_t>(seq.summary.tracked_frames + seq.summary.predicted_frames));
   EXPECT_EQ(ReadAll(pip.trajectory), traj);
   const auto seq_rows = ReadCsv(seq.frames), pip_rows = ReadCsv(pip.frames);
   ASSERT_EQ(seq_rows.size(), 80u);
@@ -152,16 +153,17 @@ TEST(ReplayModes, RealtimeAccountsForEveryFrameAndReportsLatency) {
   // Frames arrive over (29 / 30 s) / 0.2 = 4.83 s: the replay cannot be faster than its camera.
   EXPECT_GE(wall_s, 4.8);
   const TimingSummary latency = s.latency.Summary("latency");
-  std::printf("realtime 0.2x, orb, 30 frames: %d processed, %d dropped, latency mean %.1f ms, max %.1f ms\n",
-              s.frames, s.dropped_frames, latency.mean_ms, latency.max_ms);
+  std::printf("realtime 0.2x, orb, 30 frames: %d processed, %d dropped, latency mean %.1f ms, max %.1f ms\n", s.frames,
+              s.dropped_frames, latency.mean_ms, latency.max_ms);
   EXPECT_EQ(latency.count, s.frames);
   EXPECT_GT(latency.mean_ms, 0.0);
   EXPECT_GE(latency.max_ms, latency.p95_ms);
 
   const std::string json = ReadAll(rt.json);
-  for (const std::string& key : {std::string("\"mode\":\"realtime\""), "\"dropped_frames\":" + std::to_string(s.dropped_frames),
-                                std::string("\"latency\":{\"mean_ms\":"), std::string("\"p95_ms\":"),
-                                std::string("\"frames\":") + std::to_string(s.frames)}) {
+  for (const std::string& key :
+       {std::string("\"mode\":\"realtime\""), "\"dropped_frames\":" + std::to_string(s.dropped_frames),
+        std::string("\"latency\":{\"mean_ms\":"), std::string("\"p95_ms\":"),
+        std::string("\"frames\":") + std::to_string(s.frames)}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
 
@@ -187,7 +189,8 @@ TEST(ReplayModes, RealtimeAccountsForEveryFrameAndReportsLatency) {
     char stamp[32];
     std::snprintf(stamp, sizeof(stamp), "%.6f", pose.timestamp_s);
     EXPECT_EQ(dropped_stamps.count(stamp), 0u) << "a dropped frame has a pose: " << stamp;
-    EXPECT_TRUE(std::any_of(stamps.begin(), stamps.end(), [&](double t) { return std::abs(t - pose.timestamp_s) < 1e-6; }));
+    EXPECT_TRUE(
+        std::any_of(stamps.begin(), stamps.end(), [&](double t) { return std::abs(t - pose.timestamp_s) < 1e-6; }));
   }
   // Nothing dropped (the usual case at 0.2x): then the frames are the sequence's and so are the poses.
   if (s.dropped_frames == 0) {
@@ -265,8 +268,8 @@ TEST_F(ModesCorruptFrame, PipelinedSkipMatchesSequential) {
   std::string traj[2];
   for (int k = 0; k < 2; ++k) {
     auto reader = OpenSequence(dir_, DatasetOptions{}, 5000.0);
-    const ReplayRun run = Replay(*reader, SyntheticCamera(), "orb", k == 0 ? ReplayMode::kSequential : ReplayMode::kPipelined,
-                           "modes-skip");
+    const ReplayRun run = Replay(*reader, SyntheticCamera(), "orb",
+                                 k == 0 ? ReplayMode::kSequential : ReplayMode::kPipelined, "modes-skip");
     EXPECT_EQ(run.summary.corrupt_frames, 1);
     EXPECT_EQ(run.summary.frames, 39);
     traj[k] = ReadAll(run.trajectory);

@@ -33,8 +33,8 @@ struct ReplayRun {
 };
 
 // `imu`: whether the tracker uses the sequence's IMU (tracker.imu.enabled).
-ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std::string& config,
-                 const std::string& tag, bool imu = true) {
+ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std::string& config, const std::string& tag,
+                 bool imu = true) {
   const std::string dir = test::MakeTempDir(tag);
   ReplayRun run;
   run.trajectory = dir + "/traj.txt";
@@ -63,8 +63,8 @@ TEST(ReplaySynthetic, OrbTracksHandheldSequence) {
   EXPECT_EQ(run.summary.tracked_frames, 150);
   EXPECT_EQ(run.summary.lost_events, 0);
   const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
-  std::printf("orb on synthetic hand-held: RPE(1 s) rmse %.4f m/s, rot %.3f deg, ATE rmse %.4f m\n",
-              r.rpe.trans_m.rmse, r.rpe.rot_deg.rmse, r.ate_m.rmse);
+  std::printf("orb on synthetic hand-held: RPE(1 s) rmse %.4f m/s, rot %.3f deg, ATE rmse %.4f m\n", r.rpe.trans_m.rmse,
+              r.rpe.rot_deg.rmse, r.ate_m.rmse);
   // Bounds 1.15 x what this build measures: RPE 0.0182 m/s, 0.315 deg; ATE 0.0143 m.
   EXPECT_LT(r.rpe.trans_m.rmse, 0.0210);
   EXPECT_LT(r.rpe.rot_deg.rmse, 0.37);
@@ -75,8 +75,8 @@ TEST(ReplaySynthetic, OrbTracksHandheldSequence) {
   EXPECT_NE(traj.find("# origin 0\n"), std::string::npos);
   EXPECT_EQ(ReadTumTrajectory(run.trajectory).size(), 150u);
   const std::string json = ReadAll(run.json);
-  for (const char* key : {"\"frames\":150", "\"tracked_frames\":150", "\"lost_events\":0", "\"stages\":",
-                          "\"total\":{\"mean_ms\":", "\"extraction\":", "\"p95_ms\":", "\"max_ms\":"}) {
+  for (const char* key : {"\"frames\":150", "\"tracked_frames\":150", "\"lost_events\":0",
+                          "\"stages\":", "\"total\":{\"mean_ms\":", "\"extraction\":", "\"p95_ms\":", "\"max_ms\":"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   }
 }
@@ -114,8 +114,8 @@ void RunRobustnessSequence(const RobustCase& c) {
   EXPECT_EQ(run.summary.origins, 1);
   EXPECT_EQ(run.summary.tracked_frames + run.summary.predicted_frames, 300);
   const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
-  std::printf("%s on the robustness sequence: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m\n", c.config,
-              r.rpe.trans_m.rmse, r.ate_m.rmse);
+  std::printf("%s on the robustness sequence: RPE(1 s) rmse %.5f m/s, ATE rmse %.5f m\n", c.config, r.rpe.trans_m.rmse,
+              r.ate_m.rmse);
   EXPECT_LT(r.rpe.trans_m.rmse, c.max_rpe_m);
   EXPECT_LT(r.ate_m.rmse, c.max_ate_m);
 }
@@ -128,7 +128,7 @@ TEST(ReplaySynthetic, FullOnTheRobustnessSequence) { RunRobustnessSequence({"ful
 TEST(ReplaySynthetic, BlackOutWithoutImuStartsNewOriginThenTracksAgain) {
   SyntheticOptions o;
   o.frames = 110;
-  o.black_frames = {"40-64"};          // 25 frames = 0.83 s > tracker.loss.max_predicted_s (0.5 s)
+  o.black_frames = {"40-64"};  // 25 frames = 0.83 s > tracker.loss.max_predicted_s (0.5 s)
   o.black_frames_zero_depth = true;
   SyntheticSequence seq(o);
   const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-blackout", /*imu=*/false);

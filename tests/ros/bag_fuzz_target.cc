@@ -1,12 +1,11 @@
 #include "bag_fuzz_target.h"
 
+#include <rosbag/bag.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <string>
-
-#include <rosbag/bag.h>
 
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"

@@ -2,11 +2,10 @@
 #include "mmvo_ros/bag_sequence.h"
 
 #include <gtest/gtest.h>
-
-#include <filesystem>
-
 #include <rosbag/bag.h>
 #include <std_msgs/String.h>
+
+#include <filesystem>
 
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
@@ -191,7 +190,8 @@ TEST(BagSequence, DamagedIndexOffsetsAndChunkPositionsAreNamedErrors) {
       OpenBagSequence(path, hand.topics, mmvo::DatasetOptions{});
       ADD_FAILURE() << "expected an IoError with '" << what << "'";
     } catch (const mmvo::IoError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + ": damaged rosbag: the record at byte "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path + ": damaged rosbag: the record at byte "), std::string::npos)
+          << e.what();
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
@@ -219,7 +219,7 @@ TEST(BagSequence, DamagedIndexOffsetsAndChunkPositionsAreNamedErrors) {
 TEST(BagSequence, PairsByHeaderStampAndKeepsOrDropsUnpairedColour) {
   HandBag b("pairs.bag");
   b.Pair(100.2, "bgr8", 4, 0.005);
-  b.Pair(100.0);            // recorded out of order: the reader sorts by header stamp
+  b.Pair(100.0);                   // recorded out of order: the reader sorts by header stamp
   b.Pair(100.1, "bgr8", 4, 0.05);  // depth 50 ms away: no partner within 20 ms
   b.Close();
   const auto dropped = OpenBagSequence(b.path, BagTopics{}, mmvo::DatasetOptions{});
@@ -271,7 +271,13 @@ TEST(BagSequence, AnImageLengthPastItsMessageMakesItsFrameCorrupt) {
   b.Close();
   std::string bytes = mmvo::test::ReadFile(b.path);
   // The first colour image: encoding "bgr8", is_bigendian, step 12, then the data length 36.
-  const std::string pattern("\x04\x00\x00\x00" "bgr8" "\x00" "\x0c\x00\x00\x00" "\x24\x00\x00\x00", 17);
+  const std::string pattern(
+      "\x04\x00\x00\x00"
+      "bgr8"
+      "\x00"
+      "\x0c\x00\x00\x00"
+      "\x24\x00\x00\x00",
+      17);
   const size_t at = bytes.find(pattern);
   ASSERT_NE(at, std::string::npos);
   bytes.replace(at + 13, 4, std::string("\xff\xff\xff\x7f", 4));
@@ -333,8 +339,8 @@ TEST(BagSequence, SeparateGyroAndAccelerometerStreamsAreMerged) {
     }
   }
   b.Close();
-  const auto reader =
-      OpenBagSequence(b.path, ParseBagTopics("gyro=/camera/gyro/sample,accel=/camera/accel/sample"), mmvo::DatasetOptions{});
+  const auto reader = OpenBagSequence(b.path, ParseBagTopics("gyro=/camera/gyro/sample,accel=/camera/accel/sample"),
+                                      mmvo::DatasetOptions{});
   ASSERT_EQ(reader->Imu().size(), 11u);
   const mmvo::ImuSample& mid = reader->Imu()[1];  // between accelerometer samples 0 and 2
   EXPECT_TRUE(mid.has_gyro && mid.has_accel);

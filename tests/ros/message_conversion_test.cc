@@ -88,8 +88,8 @@ TEST(DepthFromMessage, MillimetresKeepTheirUnitsAndBigEndianIsSwapped) {
 }
 
 TEST(DepthFromMessage, MetresBecomeRawUnitsAndInvalidDepthIsNoMeasurement) {
-  const float values[6] = {1.5f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                           -2.0f, 20.0f, 0.0f};
+  const float values[6] = {
+      1.5f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -2.0f, 20.0f, 0.0f};
   sensor_msgs::Image m = MakeImage("32FC1", 6, 1, 4);
   std::memcpy(m.data.data(), values, sizeof(values));
   cv::Mat raw;

@@ -3,15 +3,14 @@
 // seconds without one (once the first came), or after TIMEOUT_S. Prints `connected` once the
 // odometry topic has a publisher and, at the end, what it received and the node's last diagnostics.
 //   mmvo_test_odometry_recorder TOPIC OUT.txt EXPECTED TIMEOUT_S [IDLE_S]
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <string>
-
-#include <diagnostic_msgs/DiagnosticArray.h>
-#include <nav_msgs/Odometry.h>
 
 #include "mmvo_ros/message_conversion.h"
 
@@ -78,9 +77,10 @@ int main(int argc, char** argv) {
     rate.sleep();
   }
   std::fclose(out);
-  std::printf("received %d of %d poses; node: frames %s, dropped %s, skipped %s, latency mean %s ms, p95 %s ms, max %s ms\n",
-              received, expected, diagnostics["frames"].c_str(), diagnostics["dropped_frames"].c_str(),
-              diagnostics["skipped_frames"].c_str(), diagnostics["latency_mean_ms"].c_str(),
-              diagnostics["latency_p95_ms"].c_str(), diagnostics["latency_max_ms"].c_str());
+  std::printf(
+      "received %d of %d poses; node: frames %s, dropped %s, skipped %s, latency mean %s ms, p95 %s ms, max %s ms\n",
+      received, expected, diagnostics["frames"].c_str(), diagnostics["dropped_frames"].c_str(),
+      diagnostics["skipped_frames"].c_str(), diagnostics["latency_mean_ms"].c_str(),
+      diagnostics["latency_p95_ms"].c_str(), diagnostics["latency_max_ms"].c_str());
   return received > 0 ? 0 : 1;
 }

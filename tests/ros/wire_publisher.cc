@@ -1,19 +1,18 @@
 // Test helper for the bad-input test: publishes, on mmvo_node's default topics, frames that must
 // be skipped with a named warning — two frames before any camera_info, an unsupported colour
 // encoding, colour and depth of different sizes, images of another size than the camera, a
-// stamp going backwards, depth with no valid pixel, a camera_info that changes or is absurd — and then GOOD rendered frames, which must be
-// tracked. Waits for a subscriber first.
+// stamp going backwards, depth with no valid pixel, a camera_info that changes or is absurd — and then GOOD rendered
+// frames, which must be tracked. Waits for a subscriber first.
 //   mmvo_test_wire_publisher GOOD
-#include <opencv2/core/utility.hpp>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-
-#include <sensor_msgs/CameraInfo.h>
-#include <sensor_msgs/Image.h>
+#include <opencv2/core/utility.hpp>
 
 #include "mmvo/synth/synthetic_sequence.h"
 #include "mmvo_ros/message_conversion.h"
@@ -40,7 +39,8 @@ int main(int argc, char** argv) {
   ros::Publisher depth = nh.advertise<sensor_msgs::Image>("/camera/aligned_depth_to_color/image_raw", 50);
   ros::Publisher info = nh.advertise<sensor_msgs::CameraInfo>("/camera/color/camera_info", 5);
   const ros::WallTime start = ros::WallTime::now();
-  while (ros::ok() && (color.getNumSubscribers() == 0 || depth.getNumSubscribers() == 0 || info.getNumSubscribers() == 0)) {
+  while (ros::ok() &&
+         (color.getNumSubscribers() == 0 || depth.getNumSubscribers() == 0 || info.getNumSubscribers() == 0)) {
     if ((ros::WallTime::now() - start).toSec() > 30) return 1;
     ros::WallDuration(0.05).sleep();
   }

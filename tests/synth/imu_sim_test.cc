@@ -40,8 +40,8 @@ TEST_P(ImuBoth, IntegratedGyroMatchesGroundTruthRotation) {
     const Mat3 R_gt = traj.Pose(t0).linear().transpose() * traj.Pose(t0 + 1.0).linear();
     const double total = LogSO3(R_gt).norm();
     const double error = LogSO3(R.transpose() * R_gt).norm();
-    std::cout << GetParam() << " t0=" << t0 << ": rotation over 1 s " << total / kDeg
-              << " deg, gyro integration error " << error / kDeg << " deg\n";
+    std::cout << GetParam() << " t0=" << t0 << ": rotation over 1 s " << total / kDeg << " deg, gyro integration error "
+              << error / kDeg << " deg\n";
     EXPECT_GT(total, 5 * kDeg);  // the test has something to integrate
     EXPECT_LT(error, 0.02 * kDeg);
   }
@@ -52,11 +52,9 @@ TEST_P(ImuBoth, AccelerometerIsSecondDerivativeMinusGravityInCameraFrame) {
   const double h = 1e-3;
   for (const ImuSample& s : SimulateImu(traj, 1000.0, 1010.0, NoiseFree(50.0), 1)) {
     const double t = s.timestamp_s;
-    const Vec3 a = (traj.Pose(t + h).translation() - 2 * traj.Pose(t).translation() +
-                    traj.Pose(t - h).translation()) /
-                   (h * h);
-    const Vec3 expected =
-        traj.Pose(t).linear().transpose() * (a + Vec3(0, 0, kSyntheticGravity_m_s2));
+    const Vec3 a =
+        (traj.Pose(t + h).translation() - 2 * traj.Pose(t).translation() + traj.Pose(t - h).translation()) / (h * h);
+    const Vec3 expected = traj.Pose(t).linear().transpose() * (a + Vec3(0, 0, kSyntheticGravity_m_s2));
     ASSERT_LT((s.accel_m_s2 - expected).norm(), 1e-4) << "t=" << t;
     ASSERT_TRUE(s.has_gyro && s.has_accel);
   }
@@ -131,8 +129,7 @@ TEST(ImuSim, BiasRandomWalkGrowsWithTheSquareRootOfTime) {
             << o.accel_random_walk * std::sqrt(T) << ")\n";
   // 120 draws: the sample deviation is within about 20 % of the true one.
   EXPECT_NEAR(sigma_g, o.gyro_random_walk * std::sqrt(T), 0.2 * o.gyro_random_walk * std::sqrt(T));
-  EXPECT_NEAR(sigma_a, o.accel_random_walk * std::sqrt(T),
-              0.2 * o.accel_random_walk * std::sqrt(T));
+  EXPECT_NEAR(sigma_a, o.accel_random_walk * std::sqrt(T), 0.2 * o.accel_random_walk * std::sqrt(T));
   // Without a walk the white-noise samples are the ones a sequence had before walks existed.
   ImuSimOptions plain;
   const ImuSamples a = SimulateImu(traj, 1000.0, 1001.0, plain, 5);

@@ -23,8 +23,7 @@ ToolRun RunTool(const std::string& args) {
   return {};
 #else
   const std::string dir = test::MakeTempDir("synth-app-log");
-  const std::string cmd =
-      std::string(MMVO_SYNTH_EXE) + " " + args + " >" + dir + "/out 2>" + dir + "/err";
+  const std::string cmd = std::string(MMVO_SYNTH_EXE) + " " + args + " >" + dir + "/out 2>" + dir + "/err";
   const int status = std::system(cmd.c_str());
   std::ifstream in(dir + "/err");
   std::stringstream ss;
@@ -64,8 +63,7 @@ TEST_F(MmvoSynth, BadFlagsExitWithTwoAndSayWhy) {
 
 TEST_F(MmvoSynth, WritesIndoorMcdWithBlackFrames) {
   const std::string out = test::MakeTempDir("synth-app-mcd");
-  const ToolRun r =
-      RunTool("--out " + out + " --layout indoormcd --frames 3 --black-frames 1 --seed 4");
+  const ToolRun r = RunTool("--out " + out + " --layout indoormcd --frames 3 --black-frames 1 --seed 4");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("wrote 3 frames"), std::string::npos) << r.err;
   // 15 Hz: frames at 1000.000000, 1000.066667, 1000.133333 s.
@@ -85,11 +83,9 @@ TEST_F(MmvoSynth, WritesIndoorMcdWithBlackFrames) {
 
 TEST_F(MmvoSynth, ConfigFileThenFlags) {
   const std::string out = test::MakeTempDir("synth-app-tum");
-  test::WriteFile(
-      out + "/synth-app.yaml",
-      "synthetic:\n  frames: 5\n  trajectory: {type: planar}\n  imu: {enabled: false}\n");
-  const ToolRun r =
-      RunTool("--out " + out + "/seq --config " + out + "/synth-app.yaml --frames 2 --quiet");
+  test::WriteFile(out + "/synth-app.yaml",
+                  "synthetic:\n  frames: 5\n  trajectory: {type: planar}\n  imu: {enabled: false}\n");
+  const ToolRun r = RunTool("--out " + out + "/seq --config " + out + "/synth-app.yaml --frames 2 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   std::ifstream rgb(out + "/seq/rgb.txt");

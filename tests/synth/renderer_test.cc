@@ -11,8 +11,8 @@
 
 #include "common/test_support.h"
 #include "mmvo/core/error.h"
-#include "mmvo/io/camera_file.h"
 #include "mmvo/core/timing.h"
+#include "mmvo/io/camera_file.h"
 #include "mmvo/synth/sensor_model.h"
 #include "mmvo/synth/synthetic_sequence.h"
 #include "mmvo/synth/trajectory.h"
@@ -35,16 +35,14 @@ Isometry3 LookAt(const Vec3& eye, const Vec3& target) {
 bool OnEdge(const cv::Mat& surface, int u, int v) {
   const int id = surface.at<int>(v, u);
   for (const auto& d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
-    const int uu = std::clamp(u + d.x, 0, surface.cols - 1),
-              vv = std::clamp(v + d.y, 0, surface.rows - 1);
+    const int uu = std::clamp(u + d.x, 0, surface.cols - 1), vv = std::clamp(v + d.y, 0, surface.rows - 1);
     if (surface.at<int>(vv, uu) != id) return true;
   }
   return false;
 }
 
 // Checks pixels whose ray hits the wall x = 0 against an independent ray-plane intersection.
-void CheckWallPixels(const Scene& scene, const PinholeCamera& cam, const Isometry3& T,
-                     int* checked) {
+void CheckWallPixels(const Scene& scene, const PinholeCamera& cam, const Isometry3& T, int* checked) {
   const Renderer renderer(scene, cam);
   const CleanImages img = renderer.Render(T);
   SensorOptions exact;
@@ -66,15 +64,13 @@ void CheckWallPixels(const Scene& scene, const PinholeCamera& cam, const Isometr
       EXPECT_NEAR(px.y(), v, 1e-6);
       const double z = (T.inverse() * p_world).z();
       EXPECT_NEAR(img.depth_m.at<float>(v, u), z, 2e-6 * z) << u << "," << v;
-      EXPECT_LE(std::fabs(raw.at<uint16_t>(v, u) / cam.depth_scale() - z),
-                0.5 / cam.depth_scale() + 1e-6);
+      EXPECT_LE(std::fabs(raw.at<uint16_t>(v, u) / cam.depth_scale() - z), 0.5 / cam.depth_scale() + 1e-6);
       // The colour there is the scene's colour of that very point.
       SurfaceHit hit;
       hit.face = 0;
       hit.point = p_world;
       hit.normal = Vec3(1, 0, 0);
-      const double footprint =
-          z / (ray_cam.norm() * cam.options().fx) / std::max(std::fabs(d.normalized().x()), 0.2);
+      const double footprint = z / (ray_cam.norm() * cam.options().fx) / std::max(std::fabs(d.normalized().x()), 0.2);
       const cv::Vec3f want = scene.Radiance(hit, footprint);
       color_error += cv::norm(img.color.at<cv::Vec3f>(v, u) - want);
       shifted_error += cv::norm(img.color.at<cv::Vec3f>(v, u + 3) - want);
@@ -93,8 +89,7 @@ TEST(Renderer, WallPointsRenderWhereTheCameraProjectsThem) {
   const Isometry3 T = LookAt(Vec3(3.0, 3.0, 1.4), Vec3(0.0, 3.6, 1.2));
   CheckWallPixels(scene, SyntheticCamera(), T, &checked);
   // Same with a distorted camera (the IndoorMCD front calibration).
-  CheckWallPixels(scene, LoadCamera(test::SourceDir() + "/config/cameras/indoormcd_front.yaml"), T,
-                  &checked);
+  CheckWallPixels(scene, LoadCamera(test::SourceDir() + "/config/cameras/indoormcd_front.yaml"), T, &checked);
   std::cout << "checked " << checked << " wall pixels\n";
 }
 
@@ -114,8 +109,7 @@ TEST(Renderer, TileCullingGivesTheSameSurfacesAsTestingEveryBox) {
       for (int v = 0; v < cam.height(); v += 5) {
         for (int u = 0; u < cam.width(); u += 7) {
           SurfaceHit hit;
-          ASSERT_TRUE(scene.Intersect(T.translation(),
-                                      T.linear() * cam.BackProject(Vec2(u, v), 1.0), &hit));
+          ASSERT_TRUE(scene.Intersect(T.translation(), T.linear() * cam.BackProject(Vec2(u, v), 1.0), &hit));
           ASSERT_EQ(img.surface.at<int>(v, u), 8 * (hit.primitive + 1) + hit.face)
               << type << " t=" << t << " px " << u << "," << v;
         }
@@ -146,8 +140,7 @@ TEST(Renderer, AntialiasingChangesOnlyEdgePixels) {
 }
 
 // ORB features of one view and how many of the 4×4 image cells hold at least 3 of them.
-void CountOrb(const Renderer& renderer, const SensorModel& sensor, const Isometry3& T,
-              int* features, int* covered) {
+void CountOrb(const Renderer& renderer, const SensorModel& sensor, const Isometry3& T, int* features, int* covered) {
   static const cv::Ptr<cv::ORB> orb = cv::ORB::create(500);
   cv::Mat gray;
   cv::cvtColor(sensor.Color(renderer.Render(T).color, 1.0, 1), gray, cv::COLOR_BGR2GRAY);
@@ -169,8 +162,7 @@ TEST(Renderer, OrbFindsManyWellSpreadFeaturesEverywhere) {
   auto check = [&](const Isometry3& T, const std::string& what) {
     int features = 0, covered = 0;
     CountOrb(renderer, sensor, T, &features, &covered);
-    std::cout << what << ": " << features << " ORB features, " << covered
-              << "/16 image cells with >= 3\n";
+    std::cout << what << ": " << features << " ORB features, " << covered << "/16 image cells with >= 3\n";
     EXPECT_GE(features, 300) << what;
     EXPECT_GE(covered, 8) << what;
     fewest = std::min(fewest, features);
@@ -181,8 +173,7 @@ TEST(Renderer, OrbFindsManyWellSpreadFeaturesEverywhere) {
     TrajectoryOptions to;
     to.type = type;
     const SyntheticTrajectory traj(to, 0.0);
-    for (double t = 0.0; t < 80.0; t += 8.0)
-      check(traj.Pose(t), type + std::string(" t=") + std::to_string(t));
+    for (double t = 0.0; t < 80.0; t += 8.0) check(traj.Pose(t), type + std::string(" t=") + std::to_string(t));
   }
   // Anywhere in the room, 0.5 m from walls and furniture, looking anywhere between 60° down and up.
   std::mt19937 rng(5);
@@ -195,14 +186,12 @@ TEST(Renderer, OrbFindsManyWellSpreadFeaturesEverywhere) {
     const Vec3 eye(unit(rng) * Scene::kRoomX, ey, ez);
     if (!scene.IsFree(eye, 0.5, 0.5)) continue;
     const double yaw = 6.2832 * unit(rng), pitch = (unit(rng) - 0.5) * 2.0944;
-    const Vec3 dir(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch),
-                   std::sin(pitch));
+    const Vec3 dir(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
     std::ostringstream what;
     what << "random view from (" << eye.transpose() << ") yaw " << yaw << " pitch " << pitch;
     check(LookAt(eye, eye + dir), what.str());
   }
-  std::cout << views << " views: fewest features " << fewest << ", fewest covered cells "
-            << fewest_cells << "\n";
+  std::cout << views << " views: fewest features " << fewest << ", fewest covered cells " << fewest_cells << "\n";
 }
 
 TEST(Renderer, RenderTime) {
@@ -223,9 +212,8 @@ TEST(Renderer, RenderTime) {
     total_ms.push_back(watch.ElapsedMs());
   }
   std::cout << "640x480 render: median " << Percentile(render_ms, 50) << " ms, min "
-            << *std::min_element(render_ms.begin(), render_ms.end())
-            << " ms; with sensor model: median " << Percentile(total_ms, 50) << " ms ("
-            << cv::getNumThreads() << " threads)\n";
+            << *std::min_element(render_ms.begin(), render_ms.end()) << " ms; with sensor model: median "
+            << Percentile(total_ms, 50) << " ms (" << cv::getNumThreads() << " threads)\n";
   // Printed, not asserted (speed is the benchmarks' to measure; sanitizer builds are 5x slower).
   EXPECT_GT(Percentile(total_ms, 50), 0.0);
 }

@@ -61,8 +61,7 @@ TEST(SensorModel, DepthNoiseFollowsSigmaOfZ) {
     }
     const double n = raw.total(), mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
     const double want = o.DepthSigma(z);
-    std::cout << "z " << z << " m: sigma " << sigma * 1000 << " mm (model " << want * 1000
-              << " mm)\n";
+    std::cout << "z " << z << " m: sigma " << sigma * 1000 << " mm (model " << want * 1000 << " mm)\n";
     EXPECT_NEAR(sigma, want, 0.2 * want);
     EXPECT_LT(std::fabs(mean), 0.05 * want + 1e-4);
   }
@@ -144,8 +143,7 @@ TEST(SensorModel, InvalidOptionsNameTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("depth_dropout"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(SensorModel(SensorOptions{}, 5000.0).Depth(cv::Mat(4, 4, CV_16UC1), 1),
-               InvalidInput);
+  EXPECT_THROW(SensorModel(SensorOptions{}, 5000.0).Depth(cv::Mat(4, 4, CV_16UC1), 1), InvalidInput);
 }
 
 }  // namespace

@@ -80,8 +80,7 @@ TEST(SequenceWriter, TumLayout) {
   EXPECT_NEAR(gt.front().timestamp_s, 999.95, 1e-9);
   EXPECT_NEAR(gt.back().timestamp_s, 1000.15, 1e-9);
   ASSERT_EQ(gt.size(), 21u);  // 100 Hz
-  for (const StampedPose& p : gt)
-    ExpectPoseNear(p.T_world_cam, seq.trajectory().Pose(p.timestamp_s));
+  for (const StampedPose& p : gt) ExpectPoseNear(p.T_world_cam, seq.trajectory().Pose(p.timestamp_s));
 
   const std::vector<DataLine> acc = DataLines(dir + "/accelerometer.txt");
   const std::vector<DataLine> imu = DataLines(dir + "/imu.txt");
@@ -143,8 +142,7 @@ TEST(SequenceWriter, IndoorMcdLayout) {
   ro.skip_header_lines = 2;
   const Trajectory gt = ReadTumTrajectory(dir + "/gt.txt", ro);
   ASSERT_EQ(gt.size(), 24u);  // 999.95 ... 1000.18 at 100 Hz
-  for (const StampedPose& p : gt)
-    ExpectPoseNear(p.T_world_cam, seq.trajectory().Pose(p.timestamp_s));
+  for (const StampedPose& p : gt) ExpectPoseNear(p.T_world_cam, seq.trajectory().Pose(p.timestamp_s));
 
   EXPECT_EQ(Lines(dir + "/imu.txt")[0], "# timestamp_s gx gy gz ax ay az");
   const std::vector<DataLine> imu = DataLines(dir + "/imu.txt");

@@ -18,8 +18,7 @@ std::string ErrorOf(const std::function<void()>& fn) {
 }
 
 TEST(SyntheticOptions, ParsesFrameListsWithRanges) {
-  EXPECT_EQ(ParseFrameList({"50-52", "120", " 7 ", "51", "3 - 4"}, "k"),
-            (std::vector<int>{3, 4, 7, 50, 51, 52, 120}));
+  EXPECT_EQ(ParseFrameList({"50-52", "120", " 7 ", "51", "3 - 4"}, "k"), (std::vector<int>{3, 4, 7, 50, 51, 52, 120}));
   EXPECT_TRUE(ParseFrameList({}, "k").empty());
 }
 
@@ -37,16 +36,12 @@ TEST(SyntheticOptions, ValidateChecksListsAgainstTheFrameCount) {
   o.frames = 100;
   o.black_frames = {"10", "98-100"};
   std::string what = ErrorOf([&] { o.Validate(); });
-  EXPECT_NE(what.find("synthetic.black_frames: frame 100 is beyond the last frame (99)"),
-            std::string::npos)
-      << what;
+  EXPECT_NE(what.find("synthetic.black_frames: frame 100 is beyond the last frame (99)"), std::string::npos) << what;
   o.black_frames = {"10", "x"};
-  EXPECT_NE(ErrorOf([&] { o.Validate(); }).find("synthetic.black_frames: item 2 'x'"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { o.Validate(); }).find("synthetic.black_frames: item 2 'x'"), std::string::npos);
   o.black_frames = {};
   o.exposure_jumps.frames = {"200"};
-  EXPECT_NE(ErrorOf([&] { o.Validate(); }).find("synthetic.exposure_jumps.frames"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { o.Validate(); }).find("synthetic.exposure_jumps.frames"), std::string::npos);
   o.exposure_jumps.frames = {};
   o.motion_blur.enabled = true;
   o.motion_blur.exposure_s = 0.05;  // longer than 1/30 s
@@ -87,11 +82,9 @@ TEST(SyntheticOptions, LoadsFromYamlAndRejectsUnknownKeys) {
   EXPECT_EQ(o.imu.rate_hz, 400.0);
   EXPECT_NO_THROW(o.Validate());
 
-  const std::string what = ErrorOf([&] {
-    ApplyYamlText("synthetic:\n  sensor: {noize: true}\n", "synth.yaml", VisitOf(&o), "synthetic");
-  });
-  EXPECT_NE(what.find("synth.yaml: unknown key 'synthetic.sensor.noize'"), std::string::npos)
-      << what;
+  const std::string what =
+      ErrorOf([&] { ApplyYamlText("synthetic:\n  sensor: {noize: true}\n", "synth.yaml", VisitOf(&o), "synthetic"); });
+  EXPECT_NE(what.find("synth.yaml: unknown key 'synthetic.sensor.noize'"), std::string::npos) << what;
   EXPECT_NE(ErrorOf([&] {
               ApplyYamlText("synthetic:\n  fps: 0\n", "s.yaml", VisitOf(&o), "synthetic");
             }).find("synthetic.fps"),

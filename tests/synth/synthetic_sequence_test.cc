@@ -139,8 +139,8 @@ TEST(SyntheticSequence, MotionBlurSoftensTheImage) {
   RgbdFrame a, b;
   sharp.RenderFrame(1, &a);
   blurred.RenderFrame(1, &b);
-  std::cout << "sharpness (Laplacian sigma): " << Sharpness(a.color) << " sharp, "
-            << Sharpness(b.color) << " blurred\n";
+  std::cout << "sharpness (Laplacian sigma): " << Sharpness(a.color) << " sharp, " << Sharpness(b.color)
+            << " blurred\n";
   EXPECT_LT(Sharpness(b.color), 0.8 * Sharpness(a.color));
   EXPECT_EQ(cv::norm(a.depth_raw, b.depth_raw, cv::NORM_INF), 0.0);  // depth is not blurred
   // Blurred around the same pose: the images still agree on average.

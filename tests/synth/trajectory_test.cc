@@ -31,8 +31,7 @@ TEST_P(BothTrajectories, DerivativesMatchFiniteDifferencesOfThePose) {
       const Vec3 p0 = traj.Pose(t - h).translation(), p1 = s.T_world_cam.translation(),
                  p2 = traj.Pose(t + h).translation();
       EXPECT_LT((s.velocity_world_m_s - (p2 - p0) / (2 * h)).norm(), 1e-6) << "t=" << t;
-      EXPECT_LT((s.acceleration_world_m_s2 - (p2 - 2 * p1 + p0) / (h * h)).norm(), 2e-3)
-          << "t=" << t;
+      EXPECT_LT((s.acceleration_world_m_s2 - (p2 - 2 * p1 + p0) / (h * h)).norm(), 2e-3) << "t=" << t;
       // Body rate in the camera frame: R(t)^T R(t + h) = Exp(omega h) for small h.
       const Mat3 dR = traj.Pose(t - h).linear().transpose() * traj.Pose(t + h).linear();
       EXPECT_LT((s.angular_velocity_cam_rad_s - LogSO3(dR) / (2 * h)).norm(), 1e-6) << "t=" << t;
@@ -53,8 +52,7 @@ TEST_P(BothTrajectories, StaysInsideTheRoomAndClearOfFurniture) {
     ASSERT_GT(p.z(), 0.3) << "t=" << t;
     ASSERT_LT(p.z(), Scene::kRoomZ - 0.8) << "t=" << t;
   }
-  std::cout << GetParam() << ": closest to a wall " << min_wall << " m, to furniture " << min_box
-            << " m\n";
+  std::cout << GetParam() << ": closest to a wall " << min_wall << " m, to furniture " << min_box << " m\n";
   EXPECT_GT(min_wall, 1.0);
   EXPECT_GT(min_box, 0.3);
 }
@@ -73,8 +71,8 @@ TEST(Trajectory, HandheldMovesLikeAHandHeldCamera) {
     z_min = std::min(z_min, s.T_world_cam.translation().z());
     z_max = std::max(z_max, s.T_world_cam.translation().z());
   }
-  std::cout << "handheld: mean speed " << sum / n << " m/s, max " << max_speed << " m/s, max rate "
-            << max_rate / kDeg << " deg/s, height " << z_min << "-" << z_max << " m\n";
+  std::cout << "handheld: mean speed " << sum / n << " m/s, max " << max_speed << " m/s, max rate " << max_rate / kDeg
+            << " deg/s, height " << z_min << "-" << z_max << " m\n";
   EXPECT_GT(sum / n, 0.3);
   EXPECT_LT(sum / n, 0.6);
   EXPECT_LT(max_speed, 1.0);
@@ -105,8 +103,7 @@ TEST(Trajectory, PlanarKeepsHeightRollAndPitchAndLooksWhereItDrives) {
     sum += s.velocity_world_m_s.norm();
     max_rate = std::max(max_rate, s.angular_velocity_cam_rad_s.norm());
   }
-  std::cout << "planar: mean speed " << sum / n << " m/s, max yaw rate " << max_rate / kDeg
-            << " deg/s\n";
+  std::cout << "planar: mean speed " << sum / n << " m/s, max yaw rate " << max_rate / kDeg << " deg/s\n";
   EXPECT_GT(sum / n, 0.25);
   EXPECT_LT(sum / n, 0.5);
   EXPECT_LT(max_rate, 60 * kDeg);
@@ -147,8 +144,7 @@ TEST(Trajectory, RotationBurstsReachThePeakRateAndTurnBack) {
     const double h = 1e-5;
     for (double t = 100.9; t < 106.0; t += 0.037) {
       const Mat3 dR = bursts.Pose(t - h).linear().transpose() * bursts.Pose(t + h).linear();
-      ASSERT_LT((bursts.State(t).angular_velocity_cam_rad_s - LogSO3(dR) / (2 * h)).norm(), 1e-5)
-          << "t=" << t;
+      ASSERT_LT((bursts.State(t).angular_velocity_cam_rad_s - LogSO3(dR) / (2 * h)).norm(), 1e-5) << "t=" << t;
       EXPECT_LT((bursts.Pose(t).translation() - calm.Pose(t).translation()).norm(), 1e-12);
     }
     // Peak of the first burst (its middle): at least the burst rate on top of the walk's sway.

@@ -1,5 +1,7 @@
 // The time budget's controller on made-up feedback: what it drops first, what it keeps, when it
 // scales feature counts, recovery, probes, the frame-period budget, latency as load, validation.
+#include "tracking/budget_controller.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 
 #include "mmvo/core/error.h"
 #include "mmvo/tracking/tracker.h"
-#include "tracking/budget_controller.h"
 
 namespace mmvo {
 namespace {

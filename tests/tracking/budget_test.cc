@@ -107,7 +107,8 @@ TEST(TrackerBudget, PerDetectorUsefulnessIsReported) {
   for (const auto& f : r) {
     if (f.state != TrackingState::kTracking || f.new_origin) continue;
     int sum = 0;
-    for (const char* d : {"orb", "gftt", "censure"}) sum += f.useful_by_detector.count(d) ? f.useful_by_detector.at(d) : 0;
+    for (const char* d : {"orb", "gftt", "censure"})
+      sum += f.useful_by_detector.count(d) ? f.useful_by_detector.at(d) : 0;
     EXPECT_EQ(sum, f.num_inliers) << "frame " << f.frame_index << ": the per-detector inliers add up to PnP's";
     orb += f.useful_by_detector.at("orb");
     lines += f.useful_by_detector.count("lsd") ? f.useful_by_detector.at("lsd") : 0;

@@ -17,9 +17,7 @@ KeyframeCandidate Candidate(int index, double x) {
   return c;
 }
 
-KeyframeObservation Observation(int index, int inliers) {
-  return {index, 150, inliers, 200, true, true};
-}
+KeyframeObservation Observation(int index, int inliers) { return {index, 150, inliers, 200, true, true}; }
 
 TEST(KeyframeHistory, SetKeyframeLogsItAndReturnsThePreviousOne) {
   KeyframeHistory h{TrackerOptions{}};
@@ -64,7 +62,8 @@ TEST(KeyframeHistory, TheTwoStageSelectorChoosesAKeptCandidate) {
   std::optional<KeyframeHistory::Choice> choice;
   int frame = 1;
   // Inliers fall below half the keyframe's 200 robust features, then below the absolute minimum.
-  for (; frame < 40 && !choice; ++frame) choice = h.Select(Observation(frame, frame < 20 ? 90 : 50), Candidate(frame, 0.01 * frame));
+  for (; frame < 40 && !choice; ++frame)
+    choice = h.Select(Observation(frame, frame < 20 ? 90 : 50), Candidate(frame, 0.01 * frame));
   ASSERT_TRUE(choice) << "no keyframe chosen";
   if (!choice->is_current) {
     EXPECT_EQ(choice->earlier.frame_index, choice->frame_index);

@@ -26,12 +26,12 @@ TEST(SimpleKeyframeSelector, ScriptedInlierSequence) {
   EXPECT_FALSE(sel->Observe(Obs(2, 300)).new_keyframe);
   EXPECT_FALSE(sel->Observe(Obs(3, 0, false)).new_keyframe);  // untracked frames never anchor
   EXPECT_FALSE(sel->Observe(Obs(4, 201)).new_keyframe);
-  const KeyframeDecision d = sel->Observe(Obs(5, 199));      // below 50 % of 400
+  const KeyframeDecision d = sel->Observe(Obs(5, 199));  // below 50 % of 400
   EXPECT_TRUE(d.new_keyframe);
   EXPECT_EQ(d.keyframe_frame_index, 5);
   sel->OnNewKeyframe(5, 150);
   EXPECT_FALSE(sel->Observe(Obs(6, 150)).new_keyframe);  // new reference: 150
-  EXPECT_TRUE(sel->Observe(Obs(7, 99)).new_keyframe);     // below the absolute 100
+  EXPECT_TRUE(sel->Observe(Obs(7, 99)).new_keyframe);    // below the absolute 100
 }
 
 TEST(SimpleKeyframeSelector, MaxFrames) {

@@ -2,6 +2,8 @@
 // camera are moved to where the camera at the frame's timestamp sees the same points; a global
 // shutter or a camera at rest leaves them alone; on a rendered rolling-shutter sequence tracking
 // with the compensation is several times more accurate than without.
+#include "tracking/rolling_shutter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +17,6 @@
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/synthetic_sequence.h"
 #include "mmvo/tracking/tracker.h"
-#include "tracking/rolling_shutter.h"
 
 namespace mmvo {
 namespace {
@@ -190,8 +191,8 @@ TEST(RollingShutter, AGlobalShutterOrAStillCameraLeavesTheFeaturesAlone) {
   Scene s = Observe(rolling, kRates, 50);
   for (const bool global : {true, false}) {
     FrameFeatures f = s.features;
-    const RollingShutterReport r = CompensateRollingShutter(global ? Camera(0.0) : rolling,
-                                                            global ? kRates : CameraRates{}, s.frame, DepthOptions{}, &f);
+    const RollingShutterReport r = CompensateRollingShutter(
+        global ? Camera(0.0) : rolling, global ? kRates : CameraRates{}, s.frame, DepthOptions{}, &f);
     EXPECT_EQ(r.moved, 0);
     for (size_t i = 0; i < f.points[0].keypoints.size(); ++i) {
       EXPECT_EQ(f.points[0].keypoints[i].pt, s.features.points[0].keypoints[i].pt);
@@ -240,8 +241,8 @@ TEST(RollingShutterTracking, TheCompensationRecoversMostOfTheAccuracyARollingShu
     return EvaluateTrajectory(scene.sequence.GroundTruth(), SingleOrigin(est), EvalOptions{}).ate_m.rmse;
   };
   const double without = ate(false), with = ate(true);
-  std::printf("rolling shutter %.0f ms, full_map: ATE %.4f m without the compensation, %.4f m with it\n",
-              kReadoutMs, without, with);
+  std::printf("rolling shutter %.0f ms, full_map: ATE %.4f m without the compensation, %.4f m with it\n", kReadoutMs,
+              without, with);
   EXPECT_LT(with, 0.5 * without);
 }
 

@@ -1,6 +1,8 @@
 // The tracker end to end on rendered sequences: the loss-of-tracking state machine (tracking ->
 // predicted -> lost -> new origin), and the `full` configuration's accuracy with and without lines,
 // against the renderer's exact ground truth.
+#include "mmvo/tracking/tracker.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include "mmvo/eval/evaluate.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/synthetic_sequence.h"
-#include "mmvo/tracking/tracker.h"
 
 namespace mmvo {
 namespace {
@@ -237,14 +238,17 @@ TEST(TrackerDefaultConfiguration, CmeAndLinesCarryItsAccuracy) {
     *frames_with_lines = 0;
     for (const FrameResult& f : with) *frames_with_lines += f.num_line_correspondences >= 10 ? 1 : 0;
     const test::RenderedScene scene = test::RenderOnce(o);
-    return std::make_pair(Evaluate(scene.sequence, with).rpe.trans_m.rmse, Evaluate(scene.sequence, without).rpe.trans_m.rmse);
+    return std::make_pair(Evaluate(scene.sequence, with).rpe.trans_m.rmse,
+                          Evaluate(scene.sequence, without).rpe.trans_m.rmse);
   };
   int full_lines = 0, default_lines = 0;
   const auto [full, full_no_cme] = rpe_with_and_without_cme(LoadPipelineConfig("full").tracker, &full_lines);
-  const auto [dflt, dflt_no_cme] = rpe_with_and_without_cme(LoadPipelineConfig(kDefaultConfigName).tracker, &default_lines);
-  std::printf("full: RPE(1 s) %.5f m/s, without CME %.5f; default (%s): %.5f, without CME %.5f; %d of 150 frames "
-              "with >= 10 line correspondences\n", full, full_no_cme, kDefaultConfigName, dflt, dflt_no_cme,
-              default_lines);
+  const auto [dflt, dflt_no_cme] =
+      rpe_with_and_without_cme(LoadPipelineConfig(kDefaultConfigName).tracker, &default_lines);
+  std::printf(
+      "full: RPE(1 s) %.5f m/s, without CME %.5f; default (%s): %.5f, without CME %.5f; %d of 150 frames "
+      "with >= 10 line correspondences\n",
+      full, full_no_cme, kDefaultConfigName, dflt, dflt_no_cme, default_lines);
   EXPECT_LT(full, 0.75 * full_no_cme) << "CME must carry the thesis system's accuracy";
   EXPECT_LT(dflt, 0.95 * dflt_no_cme) << "the default must still gain from CME's frame -> keyframe estimate";
   EXPECT_GE(full_lines, 140);

@@ -28,9 +28,9 @@
 #include <memory>
 #include <string>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/pose.h"
 #include "mmvo/tracking/frame_processor.h"
 
@@ -62,8 +62,8 @@ struct BaselineResult {
   int frame_index = -1;
   double timestamp_s = 0.0;
   TrackingState state = TrackingState::kPredicted;  // kTracking or kPredicted (never lost)
-  bool success = false;                 // OpenCV computed this frame's motion (or it is the origin)
-  bool new_origin = false;              // the first frame
+  bool success = false;                             // OpenCV computed this frame's motion (or it is the origin)
+  bool new_origin = false;                          // the first frame
   Isometry3 T_origin_cam = Isometry3::Identity();
   std::map<std::string, double> stage_ms;  // "prepare", "odometry", "total"
 };

@@ -15,21 +15,21 @@ namespace mmvo {
 
 // Calibration as it appears in config/cameras/*.yaml (top-level key `camera`).
 struct CameraOptions {
-  std::string name = "unnamed";  // human-readable camera name
-  int width = 640;               // image width [px]
-  int height = 480;              // image height [px]
-  double fx = 525.0;             // focal length x [px]
-  double fy = 525.0;             // focal length y [px]
-  double cx = 319.5;             // principal point x [px]
-  double cy = 239.5;             // principal point y [px]
-  double skew = 0.0;             // axis skew [px]
+  std::string name = "unnamed";                             // human-readable camera name
+  int width = 640;                                          // image width [px]
+  int height = 480;                                         // image height [px]
+  double fx = 525.0;                                        // focal length x [px]
+  double fy = 525.0;                                        // focal length y [px]
+  double cx = 319.5;                                        // principal point x [px]
+  double cy = 239.5;                                        // principal point y [px]
+  double skew = 0.0;                                        // axis skew [px]
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;  // Brown–Conrady coefficients
-  double depth_scale = 5000.0;   // raw depth units per metre (TUM 5000, RealSense 1000)
+  double depth_scale = 5000.0;                              // raw depth units per metre (TUM 5000, RealSense 1000)
   // Rolling shutter: the colour image's rows are exposed one after another, top to bottom, the last
   // `readout_ms` after the first; 0 is a global shutter. The frame's timestamp is the exposure time
   // of the row at `timestamp_row` (a fraction of the height: 0 the top row, 0.5 the middle one).
-  double readout_ms = 0.0;       // first-to-last row exposure delay [ms]
-  double timestamp_row = 0.5;    // row the timestamp refers to, as a fraction of the height
+  double readout_ms = 0.0;     // first-to-last row exposure delay [ms]
+  double timestamp_row = 0.5;  // row the timestamp refers to, as a fraction of the height
 
   void Visit(OptionVisitor& v);
   // Throws ConfigError: the declared ranges, then plausibility against the image size (focal

@@ -37,9 +37,7 @@ struct Range {
   static Range Closed(double lo, double hi) { return {lo, hi, false}; }
   static Range Fraction() { return Closed(0.0, 1.0); }
 
-  bool Contains(double x) const {
-    return (min_exclusive ? x > min : x >= min) && x <= max;
-  }
+  bool Contains(double x) const { return (min_exclusive ? x > min : x >= min) && x <= max; }
   std::string Describe() const;
 };
 

@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/camera.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/pose.h"
 #include "mmvo/estimation/pnp_ransac.h"
 #include "mmvo/estimation/rotation_prior.h"
@@ -43,11 +43,11 @@ namespace mmvo {
 
 // YAML section `tracker.cme`.
 struct CmeOptions {
-  bool enabled = true;                   // false: EstimatePoseCme returns the PnP-RANSAC pose as is
-  std::string mode = "sequential";       // sequential | joint (see above)
+  bool enabled = true;                     // false: EstimatePoseCme returns the PnP-RANSAC pose as is
+  std::string mode = "sequential";         // sequential | joint (see above)
   std::string line_residual = "distance";  // distance | orientation (see above)
-  int max_iterations = 30;               // LM iterations per pass (rejected steps count)
-  double line_weight = 1.0;              // weight of a line block relative to a point block
+  int max_iterations = 30;                 // LM iterations per pass (rejected steps count)
+  double line_weight = 1.0;                // weight of a line block relative to a point block
   // Point residuals in units of their keypoint's location uncertainty, scale_factor^octave px
   // (a keypoint of pyramid level k is quantised to that level's pixels).
   bool octave_sigmas = true;
@@ -83,8 +83,8 @@ struct LineCorrespondence {
 };
 
 struct CmeInput {
-  std::vector<Vec3> points_source;   // keyframe points, keyframe camera frame [m]
-  std::vector<Vec2> pixels_target;   // their observations in the current image, distorted [px]
+  std::vector<Vec3> points_source;  // keyframe points, keyframe camera frame [m]
+  std::vector<Vec2> pixels_target;  // their observations in the current image, distorted [px]
   std::vector<LineCorrespondence> lines;
   // Per point, the standard deviation of its observation [px] (e.g. scale_factor^octave of the
   // current keypoint); residuals are divided by it. Empty: 1 px for every point.
@@ -92,29 +92,29 @@ struct CmeInput {
   // Per point, the current frame's depth at its observation [m] (0: none), for the depth term
   // (CmeOptions::depth_bf_px_m). Empty: no depth term.
   std::vector<double> depth_target_m;
-  RotationPrior rotation_prior;      // on R_target_source; not enabled: no prior
+  RotationPrior rotation_prior;  // on R_target_source; not enabled: no prior
 
   // The points at `indices` (with their sigmas and depths), every line and the prior.
   CmeInput WithPoints(const std::vector<int>& indices) const;
 };
 
 struct CmeReport {
-  bool success = false;               // the refinement ran and produced the pose
-  std::string failure;                // why not, when !success
-  std::string mode;                   // arrangement that ran
-  bool started_from_prior = false;    // joint mode: the motion prior beat the PnP pose as start
-  int iterations = 0;                 // LM iterations over all passes
-  bool converged = false;             // a convergence test fired before max_iterations
-  int num_points = 0;                 // point blocks entering the refinement
-  int num_lines = 0;                  // line blocks entering the refinement
-  double initial_cost = 0.0;          // robust cost at the start pose, final pass's loss and blocks [px²]
-  double final_cost = 0.0;            // robust cost at the result [px²]
-  double point_rmse_px = 0.0;         // RMSE of the inlier point residuals [px]
-  double line_rmse_px = 0.0;          // RMSE of the inlier line residuals [px]
-  int num_inlier_points = 0;          // residual norm <= inlier_threshold_px at the result
+  bool success = false;             // the refinement ran and produced the pose
+  std::string failure;              // why not, when !success
+  std::string mode;                 // arrangement that ran
+  bool started_from_prior = false;  // joint mode: the motion prior beat the PnP pose as start
+  int iterations = 0;               // LM iterations over all passes
+  bool converged = false;           // a convergence test fired before max_iterations
+  int num_points = 0;               // point blocks entering the refinement
+  int num_lines = 0;                // line blocks entering the refinement
+  double initial_cost = 0.0;        // robust cost at the start pose, final pass's loss and blocks [px²]
+  double final_cost = 0.0;          // robust cost at the result [px²]
+  double point_rmse_px = 0.0;       // RMSE of the inlier point residuals [px]
+  double line_rmse_px = 0.0;        // RMSE of the inlier line residuals [px]
+  int num_inlier_points = 0;        // residual norm <= inlier_threshold_px at the result
   int num_inlier_lines = 0;
-  std::vector<int> inlier_points;     // indices into CmeInput::points_source
-  std::vector<int> inlier_lines;      // indices into CmeInput::lines
+  std::vector<int> inlier_points;  // indices into CmeInput::points_source
+  std::vector<int> inlier_lines;   // indices into CmeInput::lines
   // Covariance of xi = (rho [m], phi [rad]) at the result: sigma² (JᵀWJ)⁻¹, with sigma² [px²] the
   // IRLS-weighted residual variance (weighted sum of squares over rows - 6) and J in px per unit
   // of xi. Zero when !success.
@@ -143,9 +143,8 @@ double PointSigmaPx(const CmeOptions& options, double scale_factor, int octave);
 // The whole motion estimate in the configured arrangement: PnP-RANSAC on the points, then CME
 // (`options.mode`). Returns true when *T_target_source holds a visual estimate (from CME, or from
 // PnP-RANSAC alone when CME is disabled or fails); `pnp_report` is PnP-RANSAC's report.
-bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_options,
-                     const CmeInput& input, const PinholeCamera& camera,
-                     const Isometry3& T_target_source_prior, Isometry3* T_target_source,
+bool EstimatePoseCme(const CmeOptions& options, const PnpRansacOptions& pnp_options, const CmeInput& input,
+                     const PinholeCamera& camera, const Isometry3& T_target_source_prior, Isometry3* T_target_source,
                      CmeReport* report, PnpReport* pnp_report);
 
 }  // namespace mmvo

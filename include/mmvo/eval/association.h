@@ -17,15 +17,14 @@ struct StampMatch {
 
 // Associates `a` with `b` (neither needs to be sorted); pairs with |a_i - b_j| <= max_diff_s are
 // candidates. The result is sorted by index into `a`. Throws InvalidInput for max_diff_s < 0.
-std::vector<StampMatch> AssociateStamps(const std::vector<double>& a, const std::vector<double>& b,
-                                        double max_diff_s);
+std::vector<StampMatch> AssociateStamps(const std::vector<double>& a, const std::vector<double>& b, double max_diff_s);
 
 // The timestamps of a trajectory, in order.
 std::vector<double> TrajectoryStamps(const Trajectory& trajectory);
 
 // True for each stamp of `query` that has some stamp of `reference` within max_diff_s (not
 // one-to-one: used to decide which frames of a sequence "have ground truth").
-std::vector<bool> HasStampWithin(const std::vector<double>& query,
-                                 const std::vector<double>& reference, double max_diff_s);
+std::vector<bool> HasStampWithin(const std::vector<double>& query, const std::vector<double>& reference,
+                                 double max_diff_s);
 
 }  // namespace mmvo

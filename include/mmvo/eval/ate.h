@@ -27,7 +27,6 @@ struct AteResult {
 
 // `est` and `gt` are associated positions (est[k] belongs with gt[k]). InvalidInput when the sizes
 // differ or the lists are empty.
-AteResult ComputeAte(const std::vector<Vec3>& est, const std::vector<Vec3>& gt,
-                     Alignment alignment);
+AteResult ComputeAte(const std::vector<Vec3>& est, const std::vector<Vec3>& gt, Alignment alignment);
 
 }  // namespace mmvo

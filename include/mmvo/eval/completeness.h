@@ -19,7 +19,7 @@ struct CompletenessResult {
 };
 
 CompletenessResult ComputeCompleteness(const std::vector<double>& frame_stamps_s,
-                                       const std::vector<double>& gt_stamps_s,
-                                       const std::vector<double>& est_stamps_s, double max_diff_s);
+                                       const std::vector<double>& gt_stamps_s, const std::vector<double>& est_stamps_s,
+                                       double max_diff_s);
 
 }  // namespace mmvo

@@ -22,7 +22,7 @@ struct EvalOptions {
   std::string rpe_delta = "1s";        // RPE interval: "<n>f" frames or "<x>s" seconds
   std::string rpe_convention = "evo";  // evo | tum-script (see rpe.h)
   std::string alignment = "se3";       // se3 | sim3 (Umeyama, per origin)
-  int gt_header_lines = 0;  // lines skipped at the top of the ground truth (IndoorMCD: 2)
+  int gt_header_lines = 0;             // lines skipped at the top of the ground truth (IndoorMCD: 2)
 
   void Visit(OptionVisitor& v);
   // Ranges and choices, and that rpe_delta parses; throws ConfigError naming the key.
@@ -62,9 +62,8 @@ struct EvaluationResult {
 // Evaluates `estimate` against `ground_truth`. `frame_stamps_s` (may be null) is the sequence's
 // frame list for completeness. Throws InvalidInput when no pose associates or when no RPE pair fits
 // (Δ longer than every origin segment), ConfigError for invalid options.
-EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth,
-                                    const EstimateTrajectory& estimate, const EvalOptions& options,
-                                    const std::vector<double>* frame_stamps_s = nullptr);
+EvaluationResult EvaluateTrajectory(const Trajectory& ground_truth, const EstimateTrajectory& estimate,
+                                    const EvalOptions& options, const std::vector<double>* frame_stamps_s = nullptr);
 
 struct EvalFiles {
   std::string ground_truth;  // TUM trajectory (gt_header_lines skipped)

@@ -21,7 +21,6 @@ struct PlotOptions {
 cv::Mat RenderEvaluationPlot(const EvaluationResult& result, const PlotOptions& options = {});
 
 // Renders and writes a PNG; IoError naming the path when it cannot be written.
-void WriteEvaluationPlot(const std::string& path, const EvaluationResult& result,
-                         const PlotOptions& options = {});
+void WriteEvaluationPlot(const std::string& path, const EvaluationResult& result, const PlotOptions& options = {});
 
 }  // namespace mmvo

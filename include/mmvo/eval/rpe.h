@@ -32,8 +32,8 @@ struct RpeDelta {
 RpeDelta ParseRpeDelta(const std::string& text);
 
 // The error transform of one pair under `convention`.
-Isometry3 RelativePoseError(const Isometry3& P_i, const Isometry3& P_j, const Isometry3& Q_i,
-                            const Isometry3& Q_j, RpeConvention convention);
+Isometry3 RelativePoseError(const Isometry3& P_i, const Isometry3& P_j, const Isometry3& Q_i, const Isometry3& Q_j,
+                            RpeConvention convention);
 
 struct RpePair {
   int i = 0, j = 0;            // indices into the pose lists given to ComputeRpe
@@ -49,8 +49,8 @@ struct RpeResult {
 
 // Pairs (i, j) over increasing `stamps_s`: for frames j = i + Δ; for seconds j is the stamp closest
 // to t_i + Δ, and i is skipped when that stamp is farther than `tolerance_s` from t_i + Δ.
-std::vector<std::pair<int, int>> RpePairIndices(const std::vector<double>& stamps_s,
-                                                const RpeDelta& delta, double tolerance_s);
+std::vector<std::pair<int, int>> RpePairIndices(const std::vector<double>& stamps_s, const RpeDelta& delta,
+                                                double tolerance_s);
 
 // Half the median interval between successive stamps (0 for fewer than two stamps): the default
 // tolerance for Δ in seconds.
@@ -59,8 +59,8 @@ double HalfMedianInterval(const std::vector<double>& stamps_s);
 // Errors over `est` and `gt`, associated pose lists of one coordinate origin (est[k] with gt[k],
 // stamps taken from est). tolerance_s <= 0 means HalfMedianInterval of the estimate stamps.
 // InvalidInput when the sizes differ. No pairs is not an error here (the result is empty).
-RpeResult ComputeRpe(const Trajectory& est, const Trajectory& gt, const RpeDelta& delta,
-                     RpeConvention convention, double tolerance_s = 0.0);
+RpeResult ComputeRpe(const Trajectory& est, const Trajectory& gt, const RpeDelta& delta, RpeConvention convention,
+                     double tolerance_s = 0.0);
 
 // Recomputes the statistics of `result` from its pairs (after concatenating results).
 void UpdateRpeStats(RpeResult* result);

@@ -29,7 +29,6 @@ struct UmeyamaResult {
 // Minimises sum_i |dst_i - (s R src_i + t)|^2 over R in SO(3), t and (with_scale) s > 0; without
 // scale s = 1. Needs src.size() == dst.size() >= 1 (InvalidInput otherwise). With fewer than three
 // non-collinear points the rotation is not unique; one minimiser is returned.
-UmeyamaResult UmeyamaAlignment(const std::vector<Vec3>& src, const std::vector<Vec3>& dst,
-                               bool with_scale);
+UmeyamaResult UmeyamaAlignment(const std::vector<Vec3>& src, const std::vector<Vec3>& dst, bool with_scale);
 
 }  // namespace mmvo

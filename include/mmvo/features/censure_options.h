@@ -10,9 +10,9 @@
 namespace mmvo {
 
 struct CensureOptions {
-  int max_features = 500;      // keypoints kept per frame
-  std::string shape = "star";  // bi-level filter: star (box + 45° box) | box (difference of boxes)
-  int num_scales = 7;          // filters n = 1..num_scales; extrema at n = 2..num_scales-1
+  int max_features = 500;               // keypoints kept per frame
+  std::string shape = "star";           // bi-level filter: star (box + 45° box) | box (difference of boxes)
+  int num_scales = 7;                   // filters n = 1..num_scales; extrema at n = 2..num_scales-1
   double response_threshold = 6.0;      // min |inner mean - surround mean| [grey levels]
   double line_threshold = 10.0;         // max ratio of principal curvatures (edge rejection)
   double descriptor_patch_ratio = 3.0;  // rBRIEF patch side / keypoint size: picks the octave

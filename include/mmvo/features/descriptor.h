@@ -41,19 +41,16 @@ class DescriptorExtractor {
   virtual std::string Name() const = 0;     // registry name
   virtual int DescriptorBytes() const = 0;  // columns of the descriptor matrix
   // images: those the keypoints were detected on.
-  virtual void Compute(const FrameImages& images, std::vector<cv::KeyPoint>* keypoints,
-                       cv::Mat* descriptors) = 0;
+  virtual void Compute(const FrameImages& images, std::vector<cv::KeyPoint>* keypoints, cv::Mat* descriptors) = 0;
   // Several keypoint sets of one frame (one per detector) at once: the same result, set by set, as
   // Compute() on each (this default does exactly that); keypoints[i] and descriptors[i] go
   // together. rBRIEF smooths each pyramid level once for all sets instead of once per set.
-  virtual void ComputeSets(const FrameImages& images,
-                           const std::vector<std::vector<cv::KeyPoint>*>& keypoints,
+  virtual void ComputeSets(const FrameImages& images, const std::vector<std::vector<cv::KeyPoint>*>& keypoints,
                            const std::vector<cv::Mat*>& descriptors);
 };
 
 // Unknown name: ConfigError listing the registered names.
-std::unique_ptr<DescriptorExtractor> CreateDescriptor(const std::string& name,
-                                                      const FeatureOptions& options);
+std::unique_ptr<DescriptorExtractor> CreateDescriptor(const std::string& name, const FeatureOptions& options);
 std::vector<std::string> RegisteredDescriptors();
 
 }  // namespace mmvo

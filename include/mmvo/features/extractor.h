@@ -17,15 +17,14 @@
 // Each detector's options live in their own section, read by the detector's factory.
 //
 // Per frame: the FrameImages (grey image and ORB's pyramid, built once, by the first stage that
-// needs it, and shared by all point stages); then per point detector, in configuration order, Detect(candidate_factor x budget
-// candidates when the grid is on) -> grid selection down to the budget (grid.h) -> intensity-
-// centroid orientation of the keypoints without one; then one description of all point sets
-// (DescriptorExtractor::ComputeSets: rBRIEF smooths each pyramid level once for every detector and
-// describes the levels concurrently). With `parallel`, the detector chains (and the line detectors
-// with their descriptor, as one more chain) run concurrently on the extractor's own threads (one
-// per core, 2 here, at most one per chain, whatever cv::setNumThreads says; OpenCV's loops inside
-// the chains run serially), started in the order that finishes soonest for their times in the frames
-// before; the results do not depend on the thread that computed them or on the order.
+// needs it, and shared by all point stages); then per point detector, in configuration order, Detect(candidate_factor x
+// budget candidates when the grid is on) -> grid selection down to the budget (grid.h) -> intensity- centroid
+// orientation of the keypoints without one; then one description of all point sets (DescriptorExtractor::ComputeSets:
+// rBRIEF smooths each pyramid level once for every detector and describes the levels concurrently). With `parallel`,
+// the detector chains (and the line detectors with their descriptor, as one more chain) run concurrently on the
+// extractor's own threads (one per core, 2 here, at most one per chain, whatever cv::setNumThreads says; OpenCV's loops
+// inside the chains run serially), started in the order that finishes soonest for their times in the frames before; the
+// results do not depend on the thread that computed them or on the order.
 #pragma once
 
 #include <functional>
@@ -36,9 +35,9 @@
 #include <vector>
 
 #include "mmvo/core/options.h"
+#include "mmvo/features/censure_options.h"
 #include "mmvo/features/descriptor.h"
 #include "mmvo/features/detector.h"
-#include "mmvo/features/censure_options.h"
 #include "mmvo/features/gftt_options.h"
 #include "mmvo/features/grid.h"
 #include "mmvo/features/line_detector.h"
@@ -86,9 +85,9 @@ class KeypointSizer {
 // A point or line detector that does not run leaves its set in FrameFeatures empty (its name set),
 // so that sets keep their configuration order. Empty vectors mean "all" / "as configured".
 struct ExtractionPlan {
-  std::vector<bool> run_points;   // per features.detectors entry
-  std::vector<bool> run_lines;    // per features.line_detectors entry
-  double feature_scale = 1.0;     // (0, 1]: each point detector keeps this fraction of its max_features
+  std::vector<bool> run_points;  // per features.detectors entry
+  std::vector<bool> run_lines;   // per features.line_detectors entry
+  double feature_scale = 1.0;    // (0, 1]: each point detector keeps this fraction of its max_features
 
   bool RunsPoint(size_t i) const { return run_points.empty() || run_points[i]; }
   bool RunsLine(size_t i) const { return run_lines.empty() || run_lines[i]; }

@@ -15,7 +15,7 @@ struct GfttOptions {
   int block_size = 3;            // side of the second-moment window [px]
   bool use_harris = false;       // rank by the Harris measure instead of min(λ1, λ2)
   double harris_k = 0.04;        // Harris sensitivity (use_harris only)
-  double size_px = 31.0;  // keypoint size until FEF² estimates it [px] (ORB's octave-0 size)
+  double size_px = 31.0;         // keypoint size until FEF² estimates it [px] (ORB's octave-0 size)
 
   void Visit(OptionVisitor& v);
   void Validate() const;  // throws ConfigError naming the key

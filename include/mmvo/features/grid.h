@@ -33,14 +33,13 @@ namespace mmvo {
 
 // Section `features.grid`.
 struct GridOptions {
-  bool enabled = true;  // apply the selection to every point detector
-  int columns = 64;     // cells across the image
-  int rows = 48;        // cells down the image
-  double relative_threshold =
-      0.2;                  // keep a detection if response >= this x its cell's best, [0, 1]
-  double cell_share = 2.0;  // cap per cell = max(1, ceil(cell_share * budget / occupied cells))
-  int max_per_cell = 0;     // hard cap per cell on top of the share (0 = none)
-  double candidate_factor = 3.0;  // detectors are asked for this x their budget (>= 1)
+  bool enabled = true;              // apply the selection to every point detector
+  int columns = 64;                 // cells across the image
+  int rows = 48;                    // cells down the image
+  double relative_threshold = 0.2;  // keep a detection if response >= this x its cell's best, [0, 1]
+  double cell_share = 2.0;          // cap per cell = max(1, ceil(cell_share * budget / occupied cells))
+  int max_per_cell = 0;             // hard cap per cell on top of the share (0 = none)
+  double candidate_factor = 3.0;    // detectors are asked for this x their budget (>= 1)
 
   void Visit(OptionVisitor& v);
   void Validate() const;  // throws ConfigError naming the key (features.grid.<key>)

@@ -45,8 +45,7 @@ class LineDescriptorExtractor {
 // Unknown name: ConfigError listing the registered names.
 std::unique_ptr<LineDetector> CreateLineDetector(const std::string& name, const FeatureOptions& options);
 std::vector<std::string> RegisteredLineDetectors();
-std::unique_ptr<LineDescriptorExtractor> CreateLineDescriptor(const std::string& name,
-                                                              const FeatureOptions& options);
+std::unique_ptr<LineDescriptorExtractor> CreateLineDescriptor(const std::string& name, const FeatureOptions& options);
 std::vector<std::string> RegisteredLineDescriptors();
 
 }  // namespace mmvo

@@ -39,17 +39,17 @@
 namespace mmvo {
 
 struct LsdOptions {
-  std::string variant = "grow";      // grow | half_res | faithful
-  std::string refine = "std";        // faithful only: OpenCV's LSD_REFINE_STD (std) or NONE (none)
-  double scale = 0.8;                // faithful only: LSD's internal image scale, (0, 1]
-  double gradient_quant = 2.0;       // LSD's q: gradient threshold q / sin(angle tolerance) [grey levels]
-  double angle_tolerance_deg = 22.5; // level-line alignment tolerance [deg]
-  double density_threshold = 0.7;    // region pixels / rectangle area, [0, 1)
-  double log_eps = 0.0;              // detection threshold -log10(NFA) > log_eps (grow; faithful ignores it
-                                     // with refine std/none, as OpenCV only tests the NFA in ADV mode)
-  bool refine_full_res = true;       // half_res, grow: refine segments at full resolution
-  double min_length_px = 10.0;       // shorter segments are dropped [px]
-  int max_lines = 150;               // keep the longest segments; 0 keeps all
+  std::string variant = "grow";       // grow | half_res | faithful
+  std::string refine = "std";         // faithful only: OpenCV's LSD_REFINE_STD (std) or NONE (none)
+  double scale = 0.8;                 // faithful only: LSD's internal image scale, (0, 1]
+  double gradient_quant = 2.0;        // LSD's q: gradient threshold q / sin(angle tolerance) [grey levels]
+  double angle_tolerance_deg = 22.5;  // level-line alignment tolerance [deg]
+  double density_threshold = 0.7;     // region pixels / rectangle area, [0, 1)
+  double log_eps = 0.0;               // detection threshold -log10(NFA) > log_eps (grow; faithful ignores it
+                                      // with refine std/none, as OpenCV only tests the NFA in ADV mode)
+  bool refine_full_res = true;        // half_res, grow: refine segments at full resolution
+  double min_length_px = 10.0;        // shorter segments are dropped [px]
+  int max_lines = 150;                // keep the longest segments; 0 keeps all
 
   void Visit(OptionVisitor& v);
   void Validate() const;  // throws ConfigError naming the key (features.lsd.*)

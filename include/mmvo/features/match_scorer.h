@@ -34,10 +34,10 @@ struct ScoredMatch {
 };
 
 struct ScoringReport {
-  int input_matches = 0;   // point matches in
-  int rejected = 0;        // dropped as outliers by the scorer
-  int selected = 0;        // handed to motion estimation
-  int sample_first = 0;    // hypotheses should be drawn from the first this many (0: from all)
+  int input_matches = 0;  // point matches in
+  int rejected = 0;       // dropped as outliers by the scorer
+  int selected = 0;       // handed to motion estimation
+  int sample_first = 0;   // hypotheses should be drawn from the first this many (0: from all)
 };
 
 // Thread-safety: one instance per tracker; not re-entrant.

@@ -12,12 +12,12 @@
 namespace mmvo {
 
 struct OrbOptions {
-  int max_features = 500;          // keypoints kept per frame (best by score)
-  double scale_factor = 1.2;       // pyramid decimation ratio between levels (> 1)
-  int levels = 8;                  // pyramid levels
-  int fast_threshold = 20;         // FAST intensity threshold [grey levels]
-  int edge_threshold = 19;         // border without keypoints [px at each level]
-  int patch_size = 31;             // rBRIEF / orientation patch side [px at the keypoint's level]
+  int max_features = 500;             // keypoints kept per frame (best by score)
+  double scale_factor = 1.2;          // pyramid decimation ratio between levels (> 1)
+  int levels = 8;                     // pyramid levels
+  int fast_threshold = 20;            // FAST intensity threshold [grey levels]
+  int edge_threshold = 19;            // border without keypoints [px at each level]
+  int patch_size = 31;                // rBRIEF / orientation patch side [px at the keypoint's level]
   std::string score_type = "harris";  // keypoint ranking: harris | fast
 
   void Visit(OptionVisitor& v);

@@ -21,13 +21,13 @@ struct PointFeatures {
 };
 
 // One line detector's segments on one frame (e.g. `lsd`), consumed by line matching and FEF²'s
-// clusters. `widths_px` is kept apart from cv::line_descriptor::KeyLine because KeyLine has no width and the IRCC cluster region
-// (SPEC §5) needs the detected width.
+// clusters. `widths_px` is kept apart from cv::line_descriptor::KeyLine because KeyLine has no width and the IRCC
+// cluster region (SPEC §5) needs the detected width.
 struct LineFeatures {
-  std::string detector;                                   // registry name, e.g. "lsd"
-  std::vector<cv::line_descriptor::KeyLine> keylines;     // endpoints [px] in the input image
-  std::vector<float> widths_px;                           // detected width per segment [px]
-  cv::Mat descriptors;                                    // CV_8U, one row per keyline (LBD: 32 bytes)
+  std::string detector;                                // registry name, e.g. "lsd"
+  std::vector<cv::line_descriptor::KeyLine> keylines;  // endpoints [px] in the input image
+  std::vector<float> widths_px;                        // detected width per segment [px]
+  cv::Mat descriptors;                                 // CV_8U, one row per keyline (LBD: 32 bytes)
 };
 
 // Everything extracted from one frame.

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "mmvo/features/match_scorer.h"
 #include "mmvo/features/types.h"
 #include "mmvo/fef2/fef2_options.h"
-#include "mmvo/features/match_scorer.h"
 
 namespace mmvo {
 
@@ -39,8 +39,8 @@ class Fef2Scorer final : public MatchScorer {
   // Scores features of images of image_width_px x image_height_px; validates.
   Fef2Scorer(const Fef2Options& options, int image_width_px, int image_height_px);
   std::string Name() const override { return "fef2"; }
-  std::vector<ScoredMatch> Score(const FrameFeatures& source, const FrameFeatures& target,
-                                 const FrameMatches& matches, ScoringReport* report) override;
+  std::vector<ScoredMatch> Score(const FrameFeatures& source, const FrameFeatures& target, const FrameMatches& matches,
+                                 ScoringReport* report) override;
   const Fef2Details& last_details() const { return details_; }
 
  private:

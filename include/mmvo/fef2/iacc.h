@@ -46,8 +46,8 @@ std::vector<double> ComputeCellScores(const FrameFeatures& features, const Scori
                                       const Fef2Options& options);
 
 // S_f,IACC = S_c of the feature's cell, per point set, per keypoint.
-std::vector<std::vector<double>> ComputeIaccScores(const FrameFeatures& features, int width_px,
-                                                   int height_px, const Fef2Options& options);
+std::vector<std::vector<double>> ComputeIaccScores(const FrameFeatures& features, int width_px, int height_px,
+                                                   const Fef2Options& options);
 
 // --- GFTT size approximation -------------------------------------------------------------------
 
@@ -64,15 +64,14 @@ struct GfttSizes {
   std::vector<float> sizes_px;        // per GFTT keypoint [px]
   std::vector<SizeSource> sources;    // per GFTT keypoint
   std::vector<bool> not_for_mapping;  // per GFTT keypoint: size from a fallback
-  GfttSizePrior next;  // prior for the next frame (this frame's oFAST mean, or the old one)
+  GfttSizePrior next;                 // prior for the next frame (this frame's oFAST mean, or the old one)
 };
 
 // A GFTT feature's size = mean size of the oFAST features in its IACC cell; with fewer than
 // options.size_min_orb there, the mean over the oFAST features pooled from the 8 neighbouring
 // cells; with too few there as well, `previous`'s mean; without a valid prior,
 // options.size_default_px. Cells: options' grid over a width_px x height_px image.
-GfttSizes ApproximateGfttSizes(const std::vector<cv::KeyPoint>& orb,
-                               const std::vector<cv::KeyPoint>& gftt, int width_px, int height_px,
-                               const Fef2Options& options, const GfttSizePrior& previous);
+GfttSizes ApproximateGfttSizes(const std::vector<cv::KeyPoint>& orb, const std::vector<cv::KeyPoint>& gftt,
+                               int width_px, int height_px, const Fef2Options& options, const GfttSizePrior& previous);
 
 }  // namespace mmvo

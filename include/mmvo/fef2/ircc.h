@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "mmvo/features/match_scorer.h"
 #include "mmvo/features/types.h"
 #include "mmvo/fef2/fef2_options.h"
-#include "mmvo/features/match_scorer.h"
 
 namespace mmvo {
 
@@ -33,9 +33,8 @@ struct LineCluster {
 // lines meet, regions overlap): it is a member of each, as the thesis's regions are independent.
 struct LineClusters {
   std::vector<LineCluster> clusters;
-  std::vector<std::vector<std::vector<int>>>
-      of_point;                           // [set][keypoint] -> cluster ids (maybe empty)
-  std::vector<std::vector<int>> of_line;  // [line set][keyline] -> cluster id or -1 (no baseline)
+  std::vector<std::vector<std::vector<int>>> of_point;  // [set][keypoint] -> cluster ids (maybe empty)
+  std::vector<std::vector<int>> of_line;                // [line set][keyline] -> cluster id or -1 (no baseline)
 };
 
 // The baselines of a frame: every segment of all line sets except the floor(drop_share x N)
@@ -46,8 +45,7 @@ std::vector<std::pair<int, int>> SelectBaselines(const FrameFeatures& features, 
 // Whether `p` lies in the cluster region of segment start–end: a rectangle centred on the segment,
 // `region_width_px` wide and (length + region_width_px) long (half the width added beyond each
 // end). The boundary belongs to the region. A zero-length segment gives a square.
-bool InClusterRegion(const cv::Point2f& start, const cv::Point2f& end, float region_width_px,
-                     const cv::Point2f& p);
+bool InClusterRegion(const cv::Point2f& start, const cv::Point2f& end, float region_width_px, const cv::Point2f& p);
 
 // Baselines and their members. Throws InvalidInput when a line set's widths_px does not have one
 // width per keyline (the region cannot be built without it).
@@ -58,8 +56,8 @@ LineClusters BuildLineClusters(const FrameFeatures& features, const Fef2Options&
 // A point member counts for T when one of its matches has its target point in T; the baseline
 // counts for T when one of its line matches has T's baseline as target. Each member counts at
 // most once per T. Ties between qualifying clusters go to the lower id.
-std::vector<int> CorrespondClusters(const LineClusters& source, const LineClusters& target,
-                                    const FrameMatches& matches, const Fef2Options& options);
+std::vector<int> CorrespondClusters(const LineClusters& source, const LineClusters& target, const FrameMatches& matches,
+                                    const Fef2Options& options);
 
 // Eq. 4.4 as a verdict on one point match.
 //   kAgree: the source point lies in a cluster with a correspondence and the target point lies in
@@ -71,10 +69,8 @@ std::vector<int> CorrespondClusters(const LineClusters& source, const LineCluste
 enum class IrccVerdict { kAgree, kDisagree, kNoVerdict };
 
 // Verdicts per point set, per match of FrameMatches::points.
-std::vector<std::vector<IrccVerdict>> JudgeMatches(const LineClusters& source,
-                                                   const LineClusters& target,
-                                                   const std::vector<int>& correspondence,
-                                                   const FrameMatches& matches);
+std::vector<std::vector<IrccVerdict>> JudgeMatches(const LineClusters& source, const LineClusters& target,
+                                                   const std::vector<int>& correspondence, const FrameMatches& matches);
 
 // S_f,IRCC of a feature with IACC score `s_iacc` and the given verdict: +s_iacc, -s_iacc, or
 // options.outside_cluster_score (0 by default; SPEC §5) for kNoVerdict.

@@ -70,7 +70,7 @@ class ImuConsistency {
  private:
   struct Pair {
     double visual_rad = 0.0, gyro_rad = 0.0;
-    double ratio = 1.0;  // gyro over visual angle, with the offset
+    double ratio = 1.0;     // gyro over visual angle, with the offset
     double axis_deg = 0.0;  // -1: an angle too small for its axis to mean anything
     bool disagrees = false;
   };

@@ -19,7 +19,7 @@ struct ImuStreamCounts {
 };
 
 struct ImuStatus {
-  bool used = false;               // at least one frame got an IMU prior or prediction
+  bool used = false;  // at least one frame got an IMU prior or prediction
   ImuStreamCounts samples;
   int frames_with_imu = 0;         // frames whose interval the IMU covered
   int predicted_frames = 0;        // frames whose pose came from the IMU alone (vision failed)
@@ -28,7 +28,7 @@ struct ImuStatus {
   bool gyro_bias_estimated = false;
   bool gravity_known = false;
   Vec3 gravity_in_origin = Vec3::Zero();  // unit vector, current origin (camera frame of its anchor)
-  double init_time_s = -1.0;       // camera time at which gravity became known (-1: never)
+  double init_time_s = -1.0;              // camera time at which gravity became known (-1: never)
   // The cross-checks against vision (imu/imu_consistency.h) found the IMU inconsistent with the
   // camera and the run went on without it; `dropped_reason` names the likely cause.
   bool dropped = false;

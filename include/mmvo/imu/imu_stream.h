@@ -38,8 +38,8 @@ class ImuStream {
 
  private:
   ImuOptions options_;
-  std::deque<ImuSample> samples_;   // with gyro, increasing stamps
-  std::deque<ImuSample> accel_;     // accelerometer-only samples
+  std::deque<ImuSample> samples_;  // with gyro, increasing stamps
+  std::deque<ImuSample> accel_;    // accelerometer-only samples
   ImuStreamCounts counts_;
   bool has_accel_ = false;
   double last_stamp_ = -1e300;

@@ -61,11 +61,11 @@ class InertialEstimator {
 
  private:
   struct Record {
-    double t = 0.0;          // IMU clock
-    NavState state;          // IMU body in the origin (v valid when velocity_known)
+    double t = 0.0;  // IMU clock
+    NavState state;  // IMU body in the origin (v valid when velocity_known)
     bool velocity_known = false;
     bool visual = false;
-    bool linked = false;     // `from_prev` covers the interval from the previous record
+    bool linked = false;             // `from_prev` covers the interval from the previous record
     Mat3 R_gyro = Mat3::Identity();  // IMU attitude integrated from the gyro alone along `chain`
     int chain = 0;                   // records linked to each other without a gap share it
     ImuPreintegration from_prev;
@@ -97,8 +97,8 @@ class InertialEstimator {
   ImuOptions options_;
   Isometry3 T_cam_imu_, T_imu_cam_;
   ImuStream stream_;
-  std::deque<Record> history_;     // this origin's frames, oldest first
-  double t_frame_ = 0.0;           // BeginFrame's time (IMU clock)
+  std::deque<Record> history_;  // this origin's frames, oldest first
+  double t_frame_ = 0.0;        // BeginFrame's time (IMU clock)
   bool frame_ok_ = false;
   ImuPreintegration frame_preint_;
   bool bridged_since_visual_ = true;
@@ -118,7 +118,7 @@ class InertialEstimator {
   // kCheckSpan_s apart, none overlapping (slow motion: a wrong extrinsic shows over a longer rotation).
   ImuConsistency consistency_, span_consistency_;
   double last_span_end_ = -1e300;
-  bool dropped_ = false;          // after a verdict every call answers as without an IMU
+  bool dropped_ = false;  // after a verdict every call answers as without an IMU
   std::string dropped_reason_;
 };
 

@@ -27,8 +27,8 @@
 namespace mmvo {
 
 struct DatasetOptions {
-  std::string format = "auto";          // auto | tum | indoormcd
-  double max_association_diff_s = 0.02; // max |t_colour - t_depth| for a colour/depth pair [s]
+  std::string format = "auto";            // auto | tum | indoormcd
+  double max_association_diff_s = 0.02;   // max |t_colour - t_depth| for a colour/depth pair [s]
   std::string on_corrupt_frame = "skip";  // skip | stop; applied by the caller (replay tool)
   // Colour images without a depth image within max_association_diff_s: `drop` them as TUM's
   // associate tool does, or `keep` them as frames with an empty depth (the tracker still estimates
@@ -37,11 +37,11 @@ struct DatasetOptions {
   std::string indoormcd_camera = "front";     // camera sub-folder of an IndoorMCD sequence
   std::string indoormcd_color_dir = "rgb";    // colour images under <seq>/<camera>/
   std::string indoormcd_depth_dir = "depth";  // 16-bit depth images under <seq>/<camera>/
-  std::string indoormcd_calibration;  // camera YAML; "" = <seq>/<camera>/camera.yaml if present
-  std::string indoormcd_imu_file;     // IMU file; "" = <seq>/imu.txt if present
-  std::string indoormcd_gt_file = "gt.txt";  // ground truth relative to <seq>; "" = none
-  int indoormcd_gt_header_lines = 2;  // header lines skipped at the top of the ground truth
-  ImuFileFormat imu;  // section `imu:`: columns, units, separate gyro / accelerometer files
+  std::string indoormcd_calibration;          // camera YAML; "" = <seq>/<camera>/camera.yaml if present
+  std::string indoormcd_imu_file;             // IMU file; "" = <seq>/imu.txt if present
+  std::string indoormcd_gt_file = "gt.txt";   // ground truth relative to <seq>; "" = none
+  int indoormcd_gt_header_lines = 2;          // header lines skipped at the top of the ground truth
+  ImuFileFormat imu;                          // section `imu:`: columns, units, separate gyro / accelerometer files
   // An image whose header declares more pixels is a corrupt frame, refused before its decoder
   // allocates (a 20000x20000 "image bomb" of a few KB would take 1.2 GB).
   int max_image_pixels = 40000000;
@@ -68,15 +68,13 @@ std::string DetectDatasetFormat(const std::string& dir, const DatasetOptions& op
 // Opens the sequence in `dir` (format from options.format, detected when "auto"). `depth_scale` is
 // the raw depth units per metre (from the camera file); it is stored in every RgbdFrame.
 // Throws ConfigError for bad options, IoError for a missing or malformed index file.
-std::unique_ptr<SequenceReader> OpenSequence(const std::string& dir, const DatasetOptions& options,
-                                             double depth_scale);
+std::unique_ptr<SequenceReader> OpenSequence(const std::string& dir, const DatasetOptions& options, double depth_scale);
 
 // One-to-one nearest-timestamp association of two sorted stamp lists, as the TUM benchmark's
 // associate.py does it: all pairs with |a - b| <= max_diff_s, taken greedily by increasing
 // difference (ties by index), each element used at most once. Returns (index in a, index in b)
 // sorted by the index in a.
-std::vector<std::pair<size_t, size_t>> AssociateTimestamps(const std::vector<double>& a,
-                                                           const std::vector<double>& b,
+std::vector<std::pair<size_t, size_t>> AssociateTimestamps(const std::vector<double>& a, const std::vector<double>& b,
                                                            double max_diff_s);
 
 }  // namespace mmvo

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/frame.h"
+#include "mmvo/core/options.h"
 
 namespace mmvo {
 
@@ -18,8 +18,8 @@ struct ImuFileFormat {
   // Column names per file: t (timestamp), gx gy gz (gyro), ax ay az (accelerometer), skip (ignored).
   // Each needed name appears exactly once; every line has exactly as many fields as names.
   std::vector<std::string> columns = {"t", "gx", "gy", "gz", "ax", "ay", "az"};  // combined file
-  std::vector<std::string> gyro_columns = {"t", "gx", "gy", "gz"};    // separate gyro file
-  std::vector<std::string> accel_columns = {"t", "ax", "ay", "az"};   // separate accelerometer file
+  std::vector<std::string> gyro_columns = {"t", "gx", "gy", "gz"};               // separate gyro file
+  std::vector<std::string> accel_columns = {"t", "ax", "ay", "az"};              // separate accelerometer file
   std::string timestamp_unit = "s";  // s | ms | us | ns (integer stamps are converted exactly)
   std::string gyro_unit = "rad_s";   // rad_s | deg_s
   std::string accel_unit = "m_s2";   // m_s2 | g (9.80665 m/s^2)
@@ -46,8 +46,7 @@ ImuSamples ReadAccelerometerFile(const std::string& path);
 // out (`dropped`, if given, counts them), so the tracker sees a gap there. Same errors as
 // ReadImuFile, for either file.
 ImuSamples ReadSeparateImuFiles(const std::string& gyro_path, const std::string& accel_path,
-                                const ImuFileFormat& format, double max_accel_gap_s = 0.1,
-                                int* dropped = nullptr);
+                                const ImuFileFormat& format, double max_accel_gap_s = 0.1, int* dropped = nullptr);
 
 // The merge ReadSeparateImuFiles does, for streams already in memory (gyro-only and
 // accelerometer-only samples, each sorted by time).

@@ -3,8 +3,8 @@
 #pragma once
 
 #include <memory>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"

@@ -11,8 +11,8 @@
 namespace mmvo {
 
 struct TrajectoryReadOptions {
-  int skip_header_lines = 0;        // lines to skip unconditionally at the top (IndoorMCD gt.txt: 2)
-  bool require_increasing = true;   // non-increasing timestamps are an error
+  int skip_header_lines = 0;       // lines to skip unconditionally at the top (IndoorMCD gt.txt: 2)
+  bool require_increasing = true;  // non-increasing timestamps are an error
 };
 
 // Reads a TUM-format trajectory. Throws IoError naming the file and line for a missing file, a line

@@ -32,16 +32,16 @@ struct PyramidScale {
 
 struct Landmark {
   int id = -1;
-  int set = -1;                          // the point set (detector) its features belong to
-  Vec3 p_origin = Vec3::Zero();          // [m], current origin
-  cv::Mat descriptor;                    // 1 row: the observation descriptor with the least median distance to the others
+  int set = -1;                  // the point set (detector) its features belong to
+  Vec3 p_origin = Vec3::Zero();  // [m], current origin
+  cv::Mat descriptor;            // 1 row: the observation descriptor with the least median distance to the others
   std::vector<LandmarkObservation> observations;  // by keyframe id, at most one per keyframe
-  int created_keyframe = -1;             // keyframe id (frame index) it was created in
-  int keyframes_since_creation = 0;      // keyframes added to the map after it
-  int visible = 1;                       // frames it was predicted visible in (its creation counts)
-  int found = 1;                         // ... and matched as an inlier
-  Vec3 normal = Vec3::UnitZ();           // mean viewing direction (unit, origin frame)
-  double min_distance_m = 0.0;           // distances at which the detector can find it again [m]
+  int created_keyframe = -1;                      // keyframe id (frame index) it was created in
+  int keyframes_since_creation = 0;               // keyframes added to the map after it
+  int visible = 1;                                // frames it was predicted visible in (its creation counts)
+  int found = 1;                                  // ... and matched as an inlier
+  Vec3 normal = Vec3::UnitZ();                    // mean viewing direction (unit, origin frame)
+  double min_distance_m = 0.0;                    // distances at which the detector can find it again [m]
   double max_distance_m = 0.0;
 
   double FoundRatio() const { return visible > 0 ? static_cast<double>(found) / visible : 0.0; }
@@ -51,10 +51,10 @@ struct Landmark {
 };
 
 struct MapKeyframe {
-  int id = -1;                           // frame index
+  int id = -1;  // frame index
   double timestamp_s = 0.0;
   Isometry3 T_origin_kf = Isometry3::Identity();
-  FrameFeatures features;                // point sets only (keypoints and descriptors)
+  FrameFeatures features;                      // point sets only (keypoints and descriptors)
   std::vector<std::vector<Vec3>> points_kf;    // depth back-projection per feature (z = 0: none)
   std::vector<std::vector<Vec2>> normalised;   // per feature: undistorted normalised image coordinates
   std::vector<std::vector<int>> landmark_ids;  // per feature: the landmark it observes (-1: none)

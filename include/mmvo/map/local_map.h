@@ -25,29 +25,29 @@ namespace mmvo {
 
 // What a frame that becomes a keyframe hands to the map.
 struct NewKeyframe {
-  int id = -1;                                       // frame index
+  int id = -1;  // frame index
   double timestamp_s = 0.0;
   Isometry3 T_origin_kf = Isometry3::Identity();
   const FrameFeatures* features = nullptr;
   const std::vector<std::vector<Vec3>>* points_kf = nullptr;  // depth back-projection (z = 0: none)
-  std::vector<LandmarkMatch> matches;                // its inlier landmark matches from tracking
-  int gyro_from = -1;                                // the IMU's rotation from keyframe gyro_from (-1: none)
-  RotationPrior gyro;                                // ... to this one (MapKeyframe::gyro)
+  std::vector<LandmarkMatch> matches;                         // its inlier landmark matches from tracking
+  int gyro_from = -1;                                         // the IMU's rotation from keyframe gyro_from (-1: none)
+  RotationPrior gyro;                                         // ... to this one (MapKeyframe::gyro)
 };
 
 struct KeyframeInsertionReport {
-  int associated = 0;        // features associated with existing landmarks from tracking
-  int created = 0;           // new landmarks
-  int fused = 0;             // duplicate landmarks merged
+  int associated = 0;          // features associated with existing landmarks from tracking
+  int created = 0;             // new landmarks
+  int fused = 0;               // duplicate landmarks merged
   int added_observations = 0;  // observations added by fusion
-  int culled = 0;            // landmarks removed by culling
-  int removed_keyframes = 0; // keyframes beyond max_keyframes
+  int culled = 0;              // landmarks removed by culling
+  int removed_keyframes = 0;   // keyframes beyond max_keyframes
 };
 
 // The keyframes and landmarks a frame is tracked against (see LocalMap::Window).
 struct LocalWindow {
-  std::vector<int> keyframes;               // the reference keyframe first
-  std::vector<const Landmark*> landmarks;   // valid until the map's revision changes
+  std::vector<int> keyframes;              // the reference keyframe first
+  std::vector<const Landmark*> landmarks;  // valid until the map's revision changes
 };
 
 class LocalMap {

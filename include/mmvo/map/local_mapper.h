@@ -18,21 +18,21 @@
 #include <vector>
 
 #include "mmvo/core/camera.h"
+#include "mmvo/estimation/cme.h"
 #include "mmvo/map/local_map.h"
 #include "mmvo/map/map_options.h"
 #include "mmvo/map/map_tracking.h"
 #include "mmvo/map/window_ba.h"
-#include "mmvo/estimation/cme.h"
 
 namespace mmvo {
 
 // A bundle adjustment result taken into the map.
 struct MapOptimisationUpdate {
   bool applied = false;
-  double solve_ms = 0.0;                     // the solve's own time (on whichever thread)
+  double solve_ms = 0.0;  // the solve's own time (on whichever thread)
   int iterations = 0;
   int outliers = 0;
-  std::map<int, Isometry3> corrections;      // keyframe id -> T_new_old (origin frame), keyframes that moved
+  std::map<int, Isometry3> corrections;  // keyframe id -> T_new_old (origin frame), keyframes that moved
 };
 
 class LocalMapper {
@@ -78,11 +78,11 @@ class LocalMapper {
   LocalMap map_;
   bool background_ = false;
   const std::atomic<int>* extracting_ = nullptr;  // see the constructor
-  int generation_ = 0;          // counts resets: a solve of an older map is not applied
-  bool solve_wanted_ = false;   // a keyframe arrived while a solve was running
-  std::unique_ptr<BaResult> inline_result_;  // inline: solved in AddKeyframe, applied at the next boundary
+  int generation_ = 0;                            // counts resets: a solve of an older map is not applied
+  bool solve_wanted_ = false;                     // a keyframe arrived while a solve was running
+  std::unique_ptr<BaResult> inline_result_;       // inline: solved in AddKeyframe, applied at the next boundary
   std::unique_ptr<Worker> worker_;
-  LocalWindow window_;          // of window_reference_ at map revision window_revision_
+  LocalWindow window_;  // of window_reference_ at map revision window_revision_
   int window_reference_ = -1;
   long window_revision_ = -1;
 };

@@ -19,11 +19,11 @@ struct MapSearchOptions {
   // The frame pose's uncertainty widens the radius by this many standard deviations of the
   // landmark's projected position (from the frame -> keyframe estimate's covariance).
   double pose_sigmas = 3.0;
-  double max_radius_px = 40.0;          // the radius never exceeds this [px]
-  int max_descriptor_distance = 100;    // Hamming bits of 256 (ORB-SLAM2's TH_HIGH)
-  double ratio = 0.8;                   // best / second-best distance above this: ambiguous, no match
-  int level_window = 1;                 // candidate keypoints within this many levels of the predicted one
-  double max_view_angle_deg = 60.0;     // viewing direction vs the landmark's mean one (ORB-SLAM2: 60°)
+  double max_radius_px = 40.0;        // the radius never exceeds this [px]
+  int max_descriptor_distance = 100;  // Hamming bits of 256 (ORB-SLAM2's TH_HIGH)
+  double ratio = 0.8;                 // best / second-best distance above this: ambiguous, no match
+  int level_window = 1;               // candidate keypoints within this many levels of the predicted one
+  double max_view_angle_deg = 60.0;   // viewing direction vs the landmark's mean one (ORB-SLAM2: 60°)
   // Fusion of duplicates between keyframes: a stricter descriptor distance (ORB-SLAM2's TH_LOW).
   int fuse_max_descriptor_distance = 50;
 
@@ -32,8 +32,8 @@ struct MapSearchOptions {
 
 // Sliding-window bundle adjustment (Ceres).
 struct MapBaOptions {
-  bool enabled = true;                  // false: the map tracks, but keyframe poses are not refined
-  int window_keyframes = 8;             // newest keyframes whose poses are optimised
+  bool enabled = true;       // false: the map tracks, but keyframe poses are not refined
+  int window_keyframes = 8;  // newest keyframes whose poses are optimised
   // First pass with the robust loss, then observations failing the chi² test are dropped and the
   // second pass runs without them (ORB-SLAM2's local BA: 5 + 10 iterations).
   int first_pass_iterations = 5;
@@ -64,7 +64,7 @@ struct MapBaOptions {
 
 // When landmarks leave the map (ORB-SLAM2's MapPointCulling).
 struct MapCullingOptions {
-  double min_found_ratio = 0.25;        // found / predicted visible below this: the landmark goes
+  double min_found_ratio = 0.25;  // found / predicted visible below this: the landmark goes
   // A landmark observed by fewer than min_keyframes keyframes once this many keyframes have been
   // added after its creation goes (ORB-SLAM2 RGB-D: seen by one keyframe only, after 2).
   int min_keyframes = 2;
@@ -74,7 +74,7 @@ struct MapCullingOptions {
 };
 
 struct MapOptions {
-  bool enabled = false;                 // track against a local map and refine it by bundle adjustment
+  bool enabled = false;  // track against a local map and refine it by bundle adjustment
   // Keyframes the map keeps (memory bound); the oldest leaves first, and its landmarks with it
   // when no other keyframe observes them. At least ba.window_keyframes.
   int max_keyframes = 30;
@@ -84,7 +84,7 @@ struct MapOptions {
   // Keyframes whose landmarks are projected into each frame: the reference keyframe and its most
   // covisible ones (shared landmarks), at most this many.
   int local_keyframes = 10;
-  int min_covisible_landmarks = 15;     // keyframes sharing fewer landmarks are not covisible (ORB-SLAM2: 15)
+  int min_covisible_landmarks = 15;  // keyframes sharing fewer landmarks are not covisible (ORB-SLAM2: 15)
   // Beyond the covisible ones, up to this many keyframes that look at the same place — camera
   // centre within nearby_distance_m of the reference keyframe's, optical axes within
   // nearby_angle_deg — nearest first: how a camera that comes back finds the landmarks it left

@@ -11,31 +11,31 @@
 #include <vector>
 
 #include "mmvo/core/camera.h"
+#include "mmvo/estimation/cme.h"
 #include "mmvo/map/local_map.h"
 #include "mmvo/map/projection_search.h"
-#include "mmvo/estimation/cme.h"
 
 namespace mmvo {
 
 struct MapTrackingInput {
   const FrameFeatures* features = nullptr;
   const std::vector<std::vector<Vec3>>* points_cam = nullptr;  // the frame's depth back-projection (z = 0: none)
-  std::vector<LineCorrespondence> lines;          // matched segments, 3D endpoints in origin coordinates
-  Isometry3 T_origin_cam = Isometry3::Identity(); // the frame -> keyframe estimate
-  PoseCovariance covariance = PoseCovariance::Zero();  // of T_cam_origin's left perturbation (CME's)
+  std::vector<LineCorrespondence> lines;                       // matched segments, 3D endpoints in origin coordinates
+  Isometry3 T_origin_cam = Isometry3::Identity();              // the frame -> keyframe estimate
+  PoseCovariance covariance = PoseCovariance::Zero();          // of T_cam_origin's left perturbation (CME's)
   int reference_keyframe = -1;
   RotationPrior rotation_prior;  // on T_cam_origin's rotation (the IMU's), for the refinement
 };
 
 struct MapTrackingReport {
-  bool success = false;               // the refined pose is in T_origin_cam
+  bool success = false;  // the refined pose is in T_origin_cam
   std::string failure;
   Isometry3 T_origin_cam = Isometry3::Identity();
   int num_local_keyframes = 0;
   int num_local_landmarks = 0;
-  std::vector<int> in_view;           // landmarks predicted visible in the frame
-  int num_candidates = 0;             // matches found by projection
-  std::vector<LandmarkMatch> inliers; // matches that are inliers of the refined pose
+  std::vector<int> in_view;            // landmarks predicted visible in the frame
+  int num_candidates = 0;              // matches found by projection
+  std::vector<LandmarkMatch> inliers;  // matches that are inliers of the refined pose
   CmeReport refinement;
 };
 

@@ -38,7 +38,7 @@ struct ProjectionSearchInput {
   // Covariance of the pose as the left perturbation (rho [m], phi [rad]) of T_cam_origin (CME's
   // report); null or zero: only the level radius.
   const PoseCovariance* covariance = nullptr;
-  int max_descriptor_distance = 100;   // [bits]
+  int max_descriptor_distance = 100;  // [bits]
   // Features that may not be matched (e.g. already matched): same shape as features->points, 1 = taken.
   const std::vector<std::vector<unsigned char>>* taken = nullptr;
 };

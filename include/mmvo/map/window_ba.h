@@ -46,7 +46,7 @@ struct BaProblem {
   std::map<int, Vec3> landmarks;         // p_origin
   std::vector<BaObservation> observations;
   std::vector<BaRotationTerm> rotation_priors;  // the gyro's, between consecutive keyframes
-  double focal_px = 1.0;                 // normalised residuals to pixels
+  double focal_px = 1.0;                        // normalised residuals to pixels
   int newest_keyframe = -1;
 
   bool IsFixed(int keyframe_id) const;
@@ -59,12 +59,12 @@ struct BaResult {
   std::map<int, Isometry3> T_origin_kf;  // the optimised (window) keyframes
   std::map<int, Vec3> landmarks;
   std::vector<std::pair<int, int>> outliers;  // (landmark id, keyframe id)
-  int num_keyframes = 0;                 // in the problem, fixed included
+  int num_keyframes = 0;                      // in the problem, fixed included
   int num_fixed = 0;
   int num_observations = 0;
   int iterations = 0;
-  double initial_cost = 0.0;             // Ceres cost at the start of the first pass
-  double final_cost = 0.0;               // ... at the end of the last pass
+  double initial_cost = 0.0;  // Ceres cost at the start of the first pass
+  double final_cost = 0.0;    // ... at the end of the last pass
   double solve_ms = 0.0;
 };
 
@@ -80,8 +80,8 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera);
 // iteration boundary and before each residual evaluation the solve waits while *hold > 0, up to
 // options.extraction_yield_ms in all per iteration; the waiting changes when the result is ready,
 // never the result.
-BaResult SolveWindowBa(const MapBaOptions& options, const BaProblem& problem,
-                       const std::atomic<bool>* cancel = nullptr, const std::atomic<int>* hold = nullptr);
+BaResult SolveWindowBa(const MapBaOptions& options, const BaProblem& problem, const std::atomic<bool>* cancel = nullptr,
+                       const std::atomic<int>* hold = nullptr);
 
 // Writes poses and positions into the map, drops the outlier observations and moves what the
 // solve did not see along with the keyframes it did: keyframes newer than the problem with the

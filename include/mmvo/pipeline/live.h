@@ -39,10 +39,10 @@ struct LiveOptions {
 
 // What the callback learns besides the result: the frame's place and its latency.
 struct LiveFrameInfo {
-  int position = 0;          // pushes accepted before it
+  int position = 0;  // pushes accepted before it
   double timestamp_s = 0.0;
-  double latency_ms = 0.0;   // PushFrame to the end of Process (processed frames)
-  bool dropped = false;      // `latest` policy: replaced in the mailbox by a newer frame; no result
+  double latency_ms = 0.0;  // PushFrame to the end of Process (processed frames)
+  bool dropped = false;     // `latest` policy: replaced in the mailbox by a newer frame; no result
 };
 
 class LiveTracking {
@@ -51,7 +51,7 @@ class LiveTracking {
   using Callback = std::function<void(const FrameResult* result, const LiveFrameInfo& info)>;
 
   LiveTracking(FrameProcessor& processor, const LiveOptions& options);  // validates; warms the processor up
-  ~LiveTracking();  // Close()s and joins the extraction thread
+  ~LiveTracking();                                                      // Close()s and joins the extraction thread
   LiveTracking(const LiveTracking&) = delete;
   LiveTracking& operator=(const LiveTracking&) = delete;
 

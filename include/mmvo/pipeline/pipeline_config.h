@@ -15,10 +15,10 @@ namespace mmvo {
 inline constexpr const char kDefaultConfigName[] = "full_map";
 
 struct PipelineConfig {
-  std::string name = "orb";        // configuration name (informational)
-  std::string description;         // one line on what the configuration enables
-  DatasetOptions dataset;          // section `dataset:`
-  TrackerOptions tracker;          // section `tracker:`
+  std::string name = "orb";  // configuration name (informational)
+  std::string description;   // one line on what the configuration enables
+  DatasetOptions dataset;    // section `dataset:`
+  TrackerOptions tracker;    // section `tracker:`
 
   void Visit(OptionVisitor& v);
   void Validate() const;

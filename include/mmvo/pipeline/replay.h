@@ -1,5 +1,5 @@
-// Replays a recorded sequence through a FrameProcessor (MMVO's Tracker, or a peer) and writes the outputs: the TUM trajectory (every
-// frame with a pose, flushed as it goes, `# origin <id>` before each origin's first pose), a
+// Replays a recorded sequence through a FrameProcessor (MMVO's Tracker, or a peer) and writes the outputs: the TUM
+// trajectory (every frame with a pose, flushed as it goes, `# origin <id>` before each origin's first pose), a
 // per-frame CSV report and a JSON summary with per-stage timings.
 //
 // Three modes (ReplayOptions::mode), one loop, the same outputs (live input: pipeline/live.h):
@@ -25,8 +25,8 @@
 
 #include <atomic>
 #include <map>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "mmvo/core/file_paths.h"
 #include "mmvo/core/timing.h"
@@ -36,26 +36,26 @@
 namespace mmvo {
 
 enum class ReplayMode { kSequential, kPipelined, kRealtime };
-const char* ToString(ReplayMode mode);          // "sequential", "pipelined", "realtime"
+const char* ToString(ReplayMode mode);                // "sequential", "pipelined", "realtime"
 ReplayMode ParseReplayMode(const std::string& name);  // throws ConfigError naming replay.mode
 
 constexpr double kMinRealtimeSpeed = 0.01;  // ReplayOptions::realtime_speed's range
 constexpr double kMaxRealtimeSpeed = 100.0;
 
 struct ReplayOptions {
-  std::string trajectory_path;     // TUM trajectory output (required)
-  std::string frames_path;         // per-frame CSV report ("" = none)
-  std::string json_path;           // summary JSON ("" = none)
+  std::string trajectory_path;  // TUM trajectory output (required)
+  std::string frames_path;      // per-frame CSV report ("" = none)
+  std::string json_path;        // summary JSON ("" = none)
   // Keyframe poses at the end of the run (TUM format, `# origin N` before each origin's first),
   // refined by the local map's bundle adjustment where the configuration has one ("" = none).
   std::string keyframes_path;
-  int max_frames = 0;              // stop after this many frames (0 = all)
-  bool progress = true;            // progress line on stderr
-  bool stop_on_corrupt = false;    // a corrupt frame stops the run (otherwise it is skipped)
-  std::string config_name;         // recorded in the JSON
+  int max_frames = 0;                // stop after this many frames (0 = all)
+  bool progress = true;              // progress line on stderr
+  bool stop_on_corrupt = false;      // a corrupt frame stops the run (otherwise it is skipped)
+  std::string config_name;           // recorded in the JSON
   std::string tool = "mmvo_replay";  // names the run in the trajectory header and the progress line
   ReplayMode mode = ReplayMode::kSequential;
-  double realtime_speed = 1.0;     // realtime: playback speed in [0.01, 100] (0.5 = half the recorded rate)
+  double realtime_speed = 1.0;  // realtime: playback speed in [0.01, 100] (0.5 = half the recorded rate)
   // realtime: frames the simulated camera decodes ahead, all of them before its clock starts (>= 1;
   // ~1.5 MB per 640x480 frame, so the default holds up to ~380 MB). A live camera delivers decoded
   // frames: the default keeps PNG decoding (~10 ms of CPU a frame here) out of clips of up to 256
@@ -69,7 +69,7 @@ struct ReplayOptions {
   // the camera file. No output may be one of them, nor one of the reader's, nor another output.
   std::vector<RolePath> inputs;
 
-  void Validate() const;           // throws ConfigError naming the option
+  void Validate() const;  // throws ConfigError naming the option
   // The outputs with their option names (--out, --frames-report, --json, --keyframes-out).
   std::vector<RolePath> Outputs() const;
 };
@@ -78,29 +78,29 @@ struct ReplaySummary {
   std::string sequence;
   std::string config;
   std::string mode = "sequential";
-  int frames = 0;                  // frames given to the tracker
-  int sequence_frames = 0;         // frames the sequence lists
-  int tracked_frames = 0;          // visual pose
-  int predicted_frames = 0;        // motion-prior pose only
-  int lost_frames = 0;             // no pose
-  int lost_events = 0;             // loss-of-tracking events
-  int origins = 0;                 // coordinate origins started
+  int frames = 0;            // frames given to the tracker
+  int sequence_frames = 0;   // frames the sequence lists
+  int tracked_frames = 0;    // visual pose
+  int predicted_frames = 0;  // motion-prior pose only
+  int lost_frames = 0;       // no pose
+  int lost_events = 0;       // loss-of-tracking events
+  int origins = 0;           // coordinate origins started
   int keyframes = 0;
-  int corrupt_frames = 0;          // skipped unreadable frames
-  int dropped_frames = 0;          // realtime: frames replaced in the mailbox before extraction took them
-  int late_arrivals = 0;           // realtime: frames the replay's decoder had ready only after their
-                                   // arrival time (the replay machine was behind, not the pipeline)
-  bool interrupted = false;        // ReplayOptions::stop ended the run before the last frame
+  int corrupt_frames = 0;    // skipped unreadable frames
+  int dropped_frames = 0;    // realtime: frames replaced in the mailbox before extraction took them
+  int late_arrivals = 0;     // realtime: frames the replay's decoder had ready only after their
+                             // arrival time (the replay machine was behind, not the pipeline)
+  bool interrupted = false;  // ReplayOptions::stop ended the run before the last frame
   double wall_s = 0.0;
-  StageTimings timings;            // per stage, milliseconds per frame
-  StageTimings latency;            // stage "latency": arrival to pose, milliseconds per tracked frame
+  StageTimings timings;  // per stage, milliseconds per frame
+  StageTimings latency;  // stage "latency": arrival to pose, milliseconds per tracked frame
   // Local map: the landmark inliers of each frame with a pose (not an origin's first), and the
   // solve time of each bundle adjustment taken into the map (stage "ba_solve", ms, any thread).
   std::vector<double> map_matches;
   StageTimings ba;
   bool HasMap() const { return !map_matches.empty() || !ba.Empty(); }
-  ImuStatus imu;                   // the tracker's IMU at the end of the run
-  int imu_prior_frames = 0;        // frames whose motion prior (or predicted pose) came from the IMU
+  ImuStatus imu;             // the tracker's IMU at the end of the run
+  int imu_prior_frames = 0;  // frames whose motion prior (or predicted pose) came from the IMU
   // Depth: frames given to the tracker with a depth image, and those of them with any usable pixel
   // (DepthCheck); `depth_problem` says why none had one ("" when some had).
   int depth_frames = 0;
@@ -130,8 +130,9 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& processor, const
 // with a local map),
 // `imu` ({"used", "samples", "rejected", "gaps", "prior_frames", "predicted_frames", "gyro_bias",
 // "accel_bias", "gravity_in_origin" (null until known), "init_time_s"}), `composition` ({"runs":
-// {"<detector>": frames}, "budget_frames", "budget_ms_mean", "feature_scale_mean"}), late_arrivals (0 outside realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and
-// `stages` ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
+// {"<detector>": frames}, "budget_frames", "budget_ms_mean", "feature_scale_mean"}), late_arrivals (0 outside
+// realtime), `latency` ({"mean_ms", "p95_ms", "max_ms"}, every mode, arrival as defined above) and `stages`
+// ({"<stage>": {"mean_ms", "p50_ms", "p95_ms", "max_ms"}}, with `total`).
 std::string ReplaySummaryJson(const ReplaySummary& summary);
 
 // A short human-readable summary.

@@ -32,8 +32,7 @@ using SequenceOpener = std::function<std::unique_ptr<SequenceReader>(const Datas
 // `sequence_dir` (then only a name for messages), and the camera is `camera_flag`, else the
 // recording's calibration file, else its embedded calibration. Throws Error.
 TrackingSession OpenTrackingSession(const std::string& sequence_dir, const std::string& config_name_or_path,
-                                    const std::string& camera_flag,
-                                    const std::vector<std::string>& overrides = {},
+                                    const std::string& camera_flag, const std::vector<std::string>& overrides = {},
                                     const SequenceOpener& opener = {});
 
 }  // namespace mmvo

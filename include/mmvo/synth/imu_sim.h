@@ -10,8 +10,8 @@
 
 #include <cstdint>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/frame.h"
+#include "mmvo/core/options.h"
 #include "mmvo/synth/trajectory.h"
 
 namespace mmvo {

@@ -12,8 +12,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "mmvo/core/options.h"
 #include "mmvo/core/camera.h"
+#include "mmvo/core/options.h"
 #include "mmvo/core/pose.h"
 #include "mmvo/synth/scene.h"
 

@@ -52,8 +52,7 @@ class Scene {
   // Nearest surface along origin + t * dir, t > 0; `origin` must be inside the room (then there is
   // always a hit). The second form tests only the boxes listed in `candidates` (plus the room).
   bool Intersect(const Vec3& origin, const Vec3& dir, SurfaceHit* hit) const;
-  bool Intersect(const Vec3& origin, const Vec3& dir, const int* candidates, int num_candidates,
-                 SurfaceHit* hit) const;
+  bool Intersect(const Vec3& origin, const Vec3& dir, const int* candidates, int num_candidates, SurfaceHit* hit) const;
 
   // Surface colour (BGR in [0, 1]) at a hit before shading, and the shaded colour the camera sees.
   // `footprint_m` is the size of one pixel on the surface; finer texture detail is averaged out.

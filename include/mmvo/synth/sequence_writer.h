@@ -77,9 +77,9 @@ struct SequenceLayout {
 };
 SequenceLayout FolderLayout(const std::string& name);
 
-void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir,
-                  const SequenceWriteOptions& options = {}, const WriteProgress& progress = {});
-void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir,
-                    const SequenceWriteOptions& options = {}, const WriteProgress& progress = {});
+void WriteTumRgbd(SyntheticSequence& sequence, const std::string& dir, const SequenceWriteOptions& options = {},
+                  const WriteProgress& progress = {});
+void WriteIndoorMcd(SyntheticSequence& sequence, const std::string& dir, const SequenceWriteOptions& options = {},
+                    const WriteProgress& progress = {});
 
 }  // namespace mmvo

@@ -35,16 +35,16 @@
 namespace mmvo {
 
 struct BudgetOptions {
-  std::string clock = "auto";        // auto | measured | nominal
-  double period_fraction = 1.0;      // budget_ms = -1: this fraction of the frame period
-  int enough_inliers = 0;            // >0: drop extras while the rest give this many inliers
-  int min_inliers = 60;              // the last frame had fewer: every stage runs (full scale)
-  double line_weight = 2.0;          // point inliers one line correspondence counts for
-  double min_feature_scale = 0.4;    // lowest fraction of a detector's max_features
-  int probe_period_frames = 150;     // a dropped stage runs again this often ...
-  int probe_frames = 20;             // ... for this many frames
-  double smoothing = 0.2;            // weight of the newest frame in the running means
-  double headroom = 0.9;             // plan for this fraction of the budget
+  std::string clock = "auto";      // auto | measured | nominal
+  double period_fraction = 1.0;    // budget_ms = -1: this fraction of the frame period
+  int enough_inliers = 0;          // >0: drop extras while the rest give this many inliers
+  int min_inliers = 60;            // the last frame had fewer: every stage runs (full scale)
+  double line_weight = 2.0;        // point inliers one line correspondence counts for
+  double min_feature_scale = 0.4;  // lowest fraction of a detector's max_features
+  int probe_period_frames = 150;   // a dropped stage runs again this often ...
+  int probe_frames = 20;           // ... for this many frames
+  double smoothing = 0.2;          // weight of the newest frame in the running means
+  double headroom = 0.9;           // plan for this fraction of the budget
 
   void Visit(OptionVisitor& v);
   void Validate() const;

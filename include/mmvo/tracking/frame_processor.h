@@ -4,11 +4,10 @@
 // loops.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mmvo/core/frame.h"
 #include "mmvo/core/pose.h"
@@ -25,12 +24,12 @@ struct FrameResult {
   int frame_index = -1;
   double timestamp_s = 0.0;
   TrackingState state = TrackingState::kLost;
-  int origin_id = -1;                   // -1 when the frame has no pose (lost, no origin yet)
-  bool new_origin = false;              // this frame anchors a new origin (first frame or after a loss)
-  bool loss_event = false;              // tracking was declared lost at this frame
-  bool is_keyframe = false;             // this frame became the matching source
-  int new_keyframe_index = -1;          // frame that became the keyframe at this step (this or an earlier one)
-  int keyframe_index = -1;              // frame index of the keyframe it was tracked against
+  int origin_id = -1;           // -1 when the frame has no pose (lost, no origin yet)
+  bool new_origin = false;      // this frame anchors a new origin (first frame or after a loss)
+  bool loss_event = false;      // tracking was declared lost at this frame
+  bool is_keyframe = false;     // this frame became the matching source
+  int new_keyframe_index = -1;  // frame that became the keyframe at this step (this or an earlier one)
+  int keyframe_index = -1;      // frame index of the keyframe it was tracked against
   Isometry3 T_origin_cam = Isometry3::Identity();
   Isometry3 T_keyframe_cam = Isometry3::Identity();
   // Covariance of the visual motion estimate behind the pose (CME's, of the frame -> keyframe motion;
@@ -38,15 +37,15 @@ struct FrameResult {
   // T_cam_origin = exp(xi) * estimate, a perturbation in the camera frame. Zero when the pose has
   // no such estimate (predicted or origin frames, configurations without CME).
   Eigen::Matrix<double, 6, 6> covariance_cam = Eigen::Matrix<double, 6, 6>::Zero();
-  int num_features = 0;                 // point features extracted on this frame
+  int num_features = 0;                             // point features extracted on this frame
   std::map<std::string, int> features_by_detector;  // points / lines per detector name
-  int num_matches = 0;                  // keyframe -> frame point matches
-  int num_lines = 0;                    // line segments extracted on this frame
-  int num_line_matches = 0;             // keyframe -> frame line matches
-  int num_line_correspondences = 0;     // line matches with a 3D keyframe segment, handed to CME
-  int num_size_fallbacks = 0;           // GFTT features whose FEF² size is a fallback (not for mapping)
-  int num_correspondences = 0;          // matches with keyframe depth, handed to PnP
-  int num_inliers = 0;                  // PnP inliers
+  int num_matches = 0;                              // keyframe -> frame point matches
+  int num_lines = 0;                                // line segments extracted on this frame
+  int num_line_matches = 0;                         // keyframe -> frame line matches
+  int num_line_correspondences = 0;                 // line matches with a 3D keyframe segment, handed to CME
+  int num_size_fallbacks = 0;                       // GFTT features whose FEF² size is a fallback (not for mapping)
+  int num_correspondences = 0;                      // matches with keyframe depth, handed to PnP
+  int num_inliers = 0;                              // PnP inliers
   double inlier_rmse_px = 0.0;
   // Local map (tracker.map.enabled): landmarks predicted visible in this frame, landmark inliers of
   // the map refinement that gave the pose (0: the frame -> keyframe pose was kept), and whether a

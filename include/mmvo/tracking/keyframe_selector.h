@@ -14,24 +14,24 @@ namespace mmvo {
 // What the selector sees of one frame tracked against the current keyframe.
 struct KeyframeObservation {
   int frame_index = -1;
-  int num_matches = 0;            // correspondences after matching
-  int num_inliers = 0;            // PnP inliers ("stereo landmarks")
-  int keyframe_features = 0;      // robust (depth-valid) features of the current keyframe
-  bool tracked = false;           // the frame got a visual pose
-  bool can_anchor = false;        // the frame has enough depth to become a keyframe
+  int num_matches = 0;        // correspondences after matching
+  int num_inliers = 0;        // PnP inliers ("stereo landmarks")
+  int keyframe_features = 0;  // robust (depth-valid) features of the current keyframe
+  bool tracked = false;       // the frame got a visual pose
+  bool can_anchor = false;    // the frame has enough depth to become a keyframe
 };
 
 struct KeyframeDecision {
-  bool keep_candidate = false;    // the tracker must keep this frame: it may become the keyframe later
+  bool keep_candidate = false;  // the tracker must keep this frame: it may become the keyframe later
   bool new_keyframe = false;
   int keyframe_frame_index = -1;  // which frame becomes the keyframe (the current or a kept candidate)
   std::string reason;
 };
 
 struct SimpleKeyframeOptions {
-  int min_inliers = 100;            // new keyframe when inliers fall below this
-  double min_inlier_ratio = 0.6;    // ... or below this share of the first frame's inliers on the keyframe
-  int max_frames = 0;               // ... or after this many frames on one keyframe (0: never)
+  int min_inliers = 100;          // new keyframe when inliers fall below this
+  double min_inlier_ratio = 0.6;  // ... or below this share of the first frame's inliers on the keyframe
+  int max_frames = 0;             // ... or after this many frames on one keyframe (0: never)
 
   void Visit(OptionVisitor& v);
   void Validate() const;
@@ -39,13 +39,13 @@ struct SimpleKeyframeOptions {
 
 // SPEC §7 / thesis §4.6: a posteriori choice from a temporary collection of candidate frames.
 struct TwoStageKeyframeOptions {
-  double collect_ratio = 0.5;       // stage 1: inliers below this share of the keyframe's robust features ...
-  int collect_after_frames = 5;     // ... for at least this many successive frames starts the collection
-  int min_inliers = 100;            // stage 2: inliers below this absolute count, or below the median
-                                    // correspondences between successive keyframes of the origin
-  double window_share = 0.25;       // choose among the last share of the frames since the keyframe ...
-  int window_min = 3;               // ... but at least this many
-  int max_candidates = 30;          // memory bound of the collection (oldest dropped first)
+  double collect_ratio = 0.5;    // stage 1: inliers below this share of the keyframe's robust features ...
+  int collect_after_frames = 5;  // ... for at least this many successive frames starts the collection
+  int min_inliers = 100;         // stage 2: inliers below this absolute count, or below the median
+                                 // correspondences between successive keyframes of the origin
+  double window_share = 0.25;    // choose among the last share of the frames since the keyframe ...
+  int window_min = 3;            // ... but at least this many
+  int max_candidates = 30;       // memory bound of the collection (oldest dropped first)
 
   void Visit(OptionVisitor& v);
   void Validate() const;

@@ -18,7 +18,7 @@ struct ScoringOptions {
   Fef2Options fef2;             // section `fef2:`
 
   void Visit(OptionVisitor& v);
-  void Validate() const;        // unknown method -> ConfigError listing the registered names
+  void Validate() const;  // unknown method -> ConfigError listing the registered names
 };
 
 std::vector<std::string> RegisteredScorers();

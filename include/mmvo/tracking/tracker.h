@@ -79,7 +79,7 @@ class Tracker final : public FrameProcessor {
   std::vector<KeyframePose> KeyframePoses() const override;
 
  private:
-  std::unique_ptr<BudgetController> budget_;  // null without tracker.budget_ms; shared by both halves
+  std::unique_ptr<BudgetController> budget_;     // null without tracker.budget_ms; shared by both halves
   std::unique_ptr<FrameExtraction> extraction_;  // what Prepare touches
   std::unique_ptr<TrackerState> state_;          // what Track(PreparedFrame) touches
 };

@@ -24,12 +24,12 @@ namespace mmvo_ros {
 
 // Topic names. Defaults: the RealSense ROS driver's (aligned depth, united IMU).
 struct BagTopics {
-  std::string color = "/camera/color/image_raw";                  // sensor_msgs/Image
+  std::string color = "/camera/color/image_raw";                   // sensor_msgs/Image
   std::string depth = "/camera/aligned_depth_to_color/image_raw";  // sensor_msgs/Image
-  std::string info = "/camera/color/camera_info";                 // sensor_msgs/CameraInfo
-  std::string imu = "/camera/imu";           // sensor_msgs/Imu with both parts ("" = none)
-  std::string gyro, accel;                   // separate sensor_msgs/Imu streams instead of `imu`
-  std::string ground_truth = "/ground_truth/pose";  // geometry_msgs/PoseStamped, T_world_cam ("" = none)
+  std::string info = "/camera/color/camera_info";                  // sensor_msgs/CameraInfo
+  std::string imu = "/camera/imu";                                 // sensor_msgs/Imu with both parts ("" = none)
+  std::string gyro, accel;                                         // separate sensor_msgs/Imu streams instead of `imu`
+  std::string ground_truth = "/ground_truth/pose";                 // geometry_msgs/PoseStamped, T_world_cam ("" = none)
   // Set by ParseBagTopics for the names given explicitly: those must exist in the bag. The others
   // are optional (info, imu, ground truth) or required anyway (colour, depth).
   bool info_required = false, imu_required = false, ground_truth_required = false;

@@ -18,12 +18,12 @@
 namespace mmvo_ros {
 
 struct BagWriteOptions {
-  BagTopics topics;                                 // colour, depth, info, imu, ground truth topics
+  BagTopics topics;  // colour, depth, info, imu, ground truth topics
   std::string camera_frame = "camera_color_optical_frame";
   std::string imu_frame = "camera_color_optical_frame";  // the simulated IMU is in the camera frame
   std::string world_frame = "world";
-  double groundtruth_rate_hz = 100.0;              // 0 = one pose per frame
-  bool compress = false;                           // LZ4 chunks
+  double groundtruth_rate_hz = 100.0;  // 0 = one pose per frame
+  bool compress = false;               // LZ4 chunks
 };
 
 // The layout defaults of a bag: 30 Hz, millimetre depth (what a RealSense records).

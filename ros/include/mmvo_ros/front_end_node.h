@@ -28,11 +28,11 @@
 // named, rate-limited warning and the frame is skipped (counted); the node keeps running.
 #pragma once
 
+#include <ros/node_handle.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <ros/node_handle.h>
 
 namespace mmvo_ros {
 

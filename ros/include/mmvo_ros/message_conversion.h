@@ -8,10 +8,6 @@
 // naming the encoding or size, never an exception.
 #pragma once
 
-#include <cstdint>
-#include <string>
-
-#include <opencv2/core.hpp>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -19,6 +15,10 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
 
 #include "mmvo/core/camera.h"
 #include "mmvo/core/frame.h"
