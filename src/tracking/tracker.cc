@@ -8,7 +8,6 @@
 #include "tracking/budget_controller.h"
 #include "tracking/budget_feedback.h"
 #include "tracking/frame_extraction.h"
-#include "tracking/rolling_shutter.h"
 #include "tracking/tracker_state.h"
 
 namespace mmvo {
@@ -51,28 +50,6 @@ struct FramePose {
   Isometry3 T_origin_cam = Isometry3::Identity();
   Isometry3 T_keyframe_cam = Isometry3::Identity();
 };
-
-// A bundle adjustment finished since the last frame, taken in at the frame boundary.
-void TakeMapUpdate(TrackerState* s, FrameResult* r) {
-  if (!s->mapper) return;
-  const MapOptimisationUpdate u = s->mapper->TakeOptimisation();
-  s->ApplyMapUpdate(u);
-  r->ba_applied = u.applied;
-  if (u.applied) r->ba_solve_ms = u.solve_ms;
-}
-
-// Keypoints and line endpoints moved to the frame's timestamp (rolling shutter, tracker.rolling_shutter).
-void CompensateShutter(const TrackerState& s, const RgbdFrame& frame, FrameFeatures* features) {
-  if (!s.options.rolling_shutter || !s.camera.HasRollingShutter() || !s.keyframes.keyframe() ||
-      !s.motion.HasVelocity()) {
-    return;
-  }
-  CameraRates rates;
-  s.motion.BodyVelocity(&rates.angular_rad_s, &rates.linear_m_s);
-  const RollingShutterReport rs = CompensateRollingShutter(s.camera, rates, frame, s.options.depth, features);
-  s.log->trace("frame {}: rolling shutter: {} observations moved, mean {:.2f} px, max {:.2f} px", frame.index, rs.moved,
-               rs.mean_shift_px, rs.max_shift_px);
-}
 
 // Frame -> keyframe, retried against the newest tracked frame when the keyframe no longer overlaps
 // enough (the selector's a-posteriori choice had no chance to happen yet); then the loss of
@@ -249,8 +226,8 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   FrameResult r = StartResult(&prepared);
   MapInsertion inserted;  // this frame's keyframe insertions
 
-  TakeMapUpdate(&s, &r);
-  CompensateShutter(s, frame, &features);
+  s.TakeMapUpdate(&r);
+  s.CompensateShutter(frame, &features);
   Stopwatch imu_sw;  // the IMU's own work: preintegration, bias and gravity updates
   const bool imu_covered = s.inertial && s.inertial->BeginFrame(frame.timestamp_s);
   double imu_ms = s.inertial ? imu_sw.ElapsedMs() : 0.0;

@@ -4,6 +4,7 @@
 
 #include "mmvo/core/logging.h"
 #include "mmvo/tracking/scoring.h"
+#include "tracking/rolling_shutter.h"
 
 namespace mmvo {
 
@@ -68,6 +69,25 @@ void TrackerState::ApplyMapUpdate(const MapOptimisationUpdate& u) {
   if (!delta) return;
   motion.Transform(*delta);
   if (inertial) inertial->Transform(*delta);
+}
+
+void TrackerState::TakeMapUpdate(FrameResult* r) {
+  if (!mapper) return;
+  const MapOptimisationUpdate u = mapper->TakeOptimisation();
+  ApplyMapUpdate(u);
+  r->ba_applied = u.applied;
+  if (u.applied) r->ba_solve_ms = u.solve_ms;
+}
+
+void TrackerState::CompensateShutter(const RgbdFrame& frame, FrameFeatures* features) const {
+  if (!options.rolling_shutter || !camera.HasRollingShutter() || !keyframes.keyframe() || !motion.HasVelocity()) {
+    return;
+  }
+  CameraRates rates;
+  motion.BodyVelocity(&rates.angular_rad_s, &rates.linear_m_s);
+  const RollingShutterReport rs = CompensateRollingShutter(camera, rates, frame, options.depth, features);
+  log->trace("frame {}: rolling shutter: {} observations moved, mean {:.2f} px, max {:.2f} px", frame.index, rs.moved,
+             rs.mean_shift_px, rs.max_shift_px);
 }
 
 void TrackerState::ResetOrigin() {

@@ -44,6 +44,12 @@ struct TrackerState {
   // A bundle adjustment result: the keyframe log takes the refined poses, and whatever was
   // tracked against the keyframe moves with it.
   void ApplyMapUpdate(const MapOptimisationUpdate& u);
+  // A bundle adjustment finished since the last frame, taken in at the frame boundary (what it
+  // did into `r`).
+  void TakeMapUpdate(FrameResult* r);
+  // The frame's keypoints and line endpoints moved to its timestamp (tracker.rolling_shutter, a
+  // camera with a readout time, once the motion model has a velocity).
+  void CompensateShutter(const RgbdFrame& frame, FrameFeatures* features) const;
   // The one reset of an origin (a loss, a new origin, Tracker::Reset): no keyframe, motion
   // history, map or IMU state of it remains; the origin counter keeps counting.
   void ResetOrigin();
