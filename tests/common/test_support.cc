@@ -31,6 +31,20 @@ const bool kOpenCvThreadsSet = [] {
 
 }  // namespace
 
+CameraOptions TumFr1Camera() {
+  CameraOptions o;
+  o.fx = 517.3;
+  o.fy = 516.5;
+  o.cx = 318.6;
+  o.cy = 255.3;
+  o.k1 = 0.2624;
+  o.k2 = -0.9531;
+  o.p1 = -0.0054;
+  o.p2 = 0.0026;
+  o.k3 = 1.1633;
+  return o;
+}
+
 std::string SourceDir() { return MMVO_SOURCE_DIR; }
 
 std::string SharedDataDir() {

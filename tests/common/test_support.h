@@ -11,6 +11,10 @@
 
 namespace mmvo::test {
 
+// The intrinsics and radial-tangential distortion of the TUM fr1 camera (config/cameras/tum_fr1.yaml),
+// the other fields at their defaults: for tests of the geometry that should see a real lens.
+CameraOptions TumFr1Camera();
+
 // Root of the source tree (where CMakeLists.txt is).
 std::string SourceDir();
 // ../shared/data relative to the source tree; empty when it does not exist.

@@ -14,22 +14,8 @@
 namespace mmvo {
 namespace {
 
-CameraOptions Fr1() {
-  CameraOptions o;
-  o.fx = 517.3;
-  o.fy = 516.5;
-  o.cx = 318.6;
-  o.cy = 255.3;
-  o.k1 = 0.2624;
-  o.k2 = -0.9531;
-  o.p1 = -0.0054;
-  o.p2 = 0.0026;
-  o.k3 = 1.1633;
-  return o;
-}
-
 TEST(Camera, ProjectMatchesOpenCv) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   std::vector<cv::Point3d> pts{{0.1, -0.2, 1.5}, {-0.4, 0.3, 2.0}, {0.0, 0.0, 1.0}, {0.5, 0.35, 1.2}};
   std::vector<cv::Point2d> cv_px;
   cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K()), cam.DistCoeffs(), cv_px);
@@ -42,7 +28,7 @@ TEST(Camera, ProjectMatchesOpenCv) {
 }
 
 TEST(Camera, BackProjectInvertsProject) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   for (double u = 10; u < 640; u += 90) {
     for (double v = 10; v < 480; v += 70) {
       const Vec3 p = cam.BackProject(Vec2(u, v), 2.5);
@@ -56,7 +42,7 @@ TEST(Camera, BackProjectInvertsProject) {
 }
 
 TEST(Camera, UndistortMatchesOpenCv) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   std::vector<cv::Point2d> in{{20, 30}, {320, 240}, {600, 450}, {100, 400}}, out;
   cv::undistortPoints(in, out, cv::Mat(cam.K()), cam.DistCoeffs(), cv::noArray(), cv::Mat(cam.K()));
   for (size_t i = 0; i < in.size(); ++i) {

@@ -6,26 +6,14 @@
 #include <functional>
 #include <random>
 
+#include "common/test_support.h"
+
 namespace mmvo {
 namespace {
 
 using cme_internal::Block;
 using cme_internal::Mat26;
 using cme_internal::Vec6;
-
-CameraOptions Fr1() {
-  CameraOptions o;
-  o.fx = 517.3;
-  o.fy = 516.5;
-  o.cx = 318.6;
-  o.cy = 255.3;
-  o.k1 = 0.2624;
-  o.k2 = -0.9531;
-  o.p1 = -0.0054;
-  o.p2 = 0.0026;
-  o.k3 = 1.1633;
-  return o;
-}
 
 Isometry3 RandomPose(std::mt19937* rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -74,7 +62,7 @@ double RelativeError(const Mat26& analytic, const Mat26& numeric) {
 }
 
 TEST(CmeResiduals, PointJacobianMatchesCentralDifferences) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   std::mt19937 rng(1);
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
@@ -91,7 +79,7 @@ TEST(CmeResiduals, PointJacobianMatchesCentralDifferences) {
 }
 
 TEST(CmeResiduals, DepthJacobianMatchesCentralDifferences) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> z(0.8, 4.0);
   double worst = 0.0;
@@ -128,7 +116,7 @@ cme_internal::PreparedLine RandomLine(const PinholeCamera& cam, std::mt19937* rn
 }
 
 TEST(CmeResiduals, LineDistanceJacobianMatchesCentralDifferences) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   std::mt19937 rng(2);
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
@@ -144,7 +132,7 @@ TEST(CmeResiduals, LineDistanceJacobianMatchesCentralDifferences) {
 }
 
 TEST(CmeResiduals, LineOrientationJacobianMatchesCentralDifferences) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   std::mt19937 rng(3);
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
@@ -173,7 +161,7 @@ TEST(CmeResiduals, RetractIsLeftPerturbationInTargetFrame) {
 // Residuals vanish at the true pose even with distortion, and the line distance ignores where the
 // current segment's endpoints lie along the line.
 TEST(CmeResiduals, ZeroAtTruthAndInvariantToEndpointSliding) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   const Isometry3 T = MakeIsometry(Quat(Eigen::AngleAxisd(0.1, Vec3(0, 1, 0))), Vec3(0.05, 0.0, 0.1));
   const Vec3 X(0.4, -0.3, 2.5);
   Vec2 px;
@@ -198,7 +186,7 @@ TEST(CmeResiduals, ZeroAtTruthAndInvariantToEndpointSliding) {
 }
 
 TEST(CmeResiduals, BehindCameraAndDegenerateSegmentsAreFlagged) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   const auto pt = cme_internal::PreparePoint(cam, Vec3(0, 0, -1.0), Vec2(300, 200));
   EXPECT_FALSE(cme_internal::PointBlock(pt, Isometry3::Identity(), 516.9, true).valid);
   LineCorrespondence c;

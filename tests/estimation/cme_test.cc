@@ -8,25 +8,12 @@
 #include <iostream>
 #include <random>
 
+#include "common/test_support.h"
 #include "mmvo/config/yaml_options.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {
 namespace {
-
-CameraOptions Fr1() {
-  CameraOptions o;
-  o.fx = 517.3;
-  o.fy = 516.5;
-  o.cx = 318.6;
-  o.cy = 255.3;
-  o.k1 = 0.2624;
-  o.k2 = -0.9531;
-  o.p1 = -0.0054;
-  o.p2 = 0.0026;
-  o.k3 = 1.1633;
-  return o;
-}
 
 const Isometry3 kTruth =
     MakeIsometry(Quat(Eigen::AngleAxisd(0.1, Vec3(0.3, 1.0, -0.2).normalized())), Vec3(0.06, -0.03, 0.1));
@@ -117,7 +104,7 @@ struct Outcome {
 };
 
 Outcome Refine(const CmeOptions& o, const CmeInput& in, const Isometry3& start) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   Outcome out;
   Isometry3 T = start;
   out.ok = RefinePoseCme(o, in, cam, &T, &out.report);
@@ -141,7 +128,7 @@ CmeInput LinesOnly(CmeInput in) {
 }
 
 TEST(Cme, PointsOnlyImprovesPerturbedPose) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.0, 0.5, 1);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 300, 100, 0.0, 0.5, 1);
   const Outcome r = Refine(CmeOptions{}, PointsOnly(s.input), Perturbed(2.0, 0.05));
   ASSERT_TRUE(r.ok) << r.report.failure;
   EXPECT_LT(r.rot_deg, 0.2);
@@ -155,7 +142,7 @@ TEST(Cme, PointsOnlyImprovesPerturbedPose) {
 }
 
 TEST(Cme, LinesOnlyImprovesPerturbedPose) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 0, 100, 0.0, 0.5, 2);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 0, 100, 0.0, 0.5, 2);
   const Outcome r = Refine(CmeOptions{}, LinesOnly(s.input), Perturbed(2.0, 0.05));
   ASSERT_TRUE(r.ok) << r.report.failure;
   EXPECT_LT(r.rot_deg, 0.2);
@@ -165,7 +152,7 @@ TEST(Cme, LinesOnlyImprovesPerturbedPose) {
 }
 
 TEST(Cme, PointsAndLinesImprovePerturbedPose) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.0, 0.5, 3);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 300, 100, 0.0, 0.5, 3);
   const Outcome points = Refine(CmeOptions{}, PointsOnly(s.input), Perturbed(2.0, 0.05));
   const Outcome both = Refine(CmeOptions{}, s.input, Perturbed(2.0, 0.05));
   ASSERT_TRUE(both.ok) << both.report.failure;
@@ -179,7 +166,7 @@ TEST(Cme, PointsAndLinesImprovePerturbedPose) {
 
 // The thesis's pure orientation term, no points: the rotation is recovered.
 TEST(Cme, LineOrientationAloneRecoversRotation) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 0, 100, 0.0, 0.5, 4);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 0, 100, 0.0, 0.5, 4);
   CmeOptions o;
   o.line_residual = "orientation";
   o.max_iterations = 60;
@@ -189,7 +176,7 @@ TEST(Cme, LineOrientationAloneRecoversRotation) {
 }
 
 TEST(Cme, RobustLossesSurviveTwentyPercentOutliers) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.2, 0.5, 5);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 300, 100, 0.2, 0.5, 5);
   const int true_points = static_cast<int>(std::count(s.point_outlier.begin(), s.point_outlier.end(), false));
   const int true_lines = static_cast<int>(std::count(s.line_outlier.begin(), s.line_outlier.end(), false));
   for (const char* loss : {"huber", "cauchy"}) {
@@ -217,7 +204,7 @@ TEST(Cme, RobustLossesSurviveTwentyPercentOutliers) {
 // The IMU's rotation prior (CmeInput::rotation_prior): with few, noisy points it sets the rotation;
 // a very confident prior is followed exactly; a non-finite one is refused.
 TEST(Cme, RotationPriorSetsTheRotationWhereThePointsAreWeak) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 12, 0, 0.0, 2.0, 3);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 12, 0, 0.0, 2.0, 3);
   CmeOptions o;
   const Outcome plain = Refine(o, PointsOnly(s.input), Perturbed(2.0, 0.05));
   ASSERT_TRUE(plain.ok) << plain.report.failure;
@@ -235,7 +222,7 @@ TEST(Cme, RotationPriorSetsTheRotationWhereThePointsAreWeak) {
       Eigen::AngleAxisd(0.5 * M_PI / 180.0, Vec3(0.2, 0.9, 0.1).normalized()).toRotationMatrix() * kTruth.linear();
   with.rotation_prior.R_target_source = R_off;
   with.rotation_prior.sqrt_information = Mat3::Identity() / (1e-4 * M_PI / 180.0);
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   Isometry3 T = Perturbed(2.0, 0.05);
   CmeReport report;
   ASSERT_TRUE(RefinePoseCme(o, with, cam, &T, &report)) << report.failure;
@@ -245,8 +232,8 @@ TEST(Cme, RotationPriorSetsTheRotationWhereThePointsAreWeak) {
 }
 
 TEST(Cme, TooFewCorrespondencesFailWithReason) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 3, 2, 0.0, 0.5, 6);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 3, 2, 0.0, 0.5, 6);
+  const PinholeCamera cam(test::TumFr1Camera());
   const Isometry3 start = Perturbed(2.0, 0.05);
   Isometry3 T = start;
   CmeReport r;
@@ -277,10 +264,10 @@ TEST(Cme, TooFewCorrespondencesFailWithReason) {
 
 // Four identical lines: min_lines is met but the pose is not determined.
 TEST(Cme, UnobservablePoseIsReportedNotReturned) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 0, 1, 0.0, 0.0, 7);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 0, 1, 0.0, 0.0, 7);
   CmeInput in;
   in.lines.assign(4, s.input.lines[0]);
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   Isometry3 T = Perturbed(1.0, 0.01);
   CmeReport r;
   EXPECT_FALSE(RefinePoseCme(CmeOptions{}, in, cam, &T, &r));
@@ -288,18 +275,18 @@ TEST(Cme, UnobservablePoseIsReportedNotReturned) {
 }
 
 TEST(Cme, ZeroLineWeightIgnoresLines) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 0, 50, 0.0, 0.5, 13);
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 0, 50, 0.0, 0.5, 13);
   CmeOptions o;
   o.line_weight = 0.0;
   Isometry3 T = Perturbed(1.0, 0.01);
   CmeReport r;
-  EXPECT_FALSE(RefinePoseCme(o, s.input, PinholeCamera(Fr1()), &T, &r));
+  EXPECT_FALSE(RefinePoseCme(o, s.input, PinholeCamera(test::TumFr1Camera()), &T, &r));
   EXPECT_NE(r.failure.find("0 usable lines"), std::string::npos) << r.failure;
 }
 
 TEST(Cme, Deterministic) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 200, 60, 0.2, 0.5, 8);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 200, 60, 0.2, 0.5, 8);
+  const PinholeCamera cam(test::TumFr1Camera());
   for (const char* mode : {"sequential", "joint"}) {
     CmeOptions o;
     o.mode = mode;
@@ -316,8 +303,8 @@ TEST(Cme, Deterministic) {
 }
 
 TEST(Cme, BothArrangementsRecoverPoseWithOutliers) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.2, 0.5, 9);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 300, 100, 0.2, 0.5, 9);
+  const PinholeCamera cam(test::TumFr1Camera());
   for (const char* mode : {"sequential", "joint"}) {
     SCOPED_TRACE(mode);
     CmeOptions o;
@@ -352,8 +339,8 @@ TEST(Cme, BothArrangementsRecoverPoseWithOutliers) {
 // inliers index the input, and EstimatePoseCme's joint mode is it (started from the better of the
 // prior and the PnP pose): from the same start both give the same pose, bit for bit.
 TEST(Cme, GatedRefinementDropsOutliersAndIsTheJointArrangement) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.2, 0.5, 9);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 300, 100, 0.2, 0.5, 9);
+  const PinholeCamera cam(test::TumFr1Camera());
   CmeOptions o;
   o.mode = "joint";
   Isometry3 T = Perturbed(1.0, 0.02);
@@ -427,8 +414,8 @@ TEST(Cme, PointSigmaFollowsTheOctaveWhenAsked) {
 
 // Too few points for PnP-RANSAC: sequential cannot run, joint carries the frame on its lines.
 TEST(Cme, JointRecoversWhenPnpFails) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 8, 80, 0.0, 0.5, 10);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 8, 80, 0.0, 0.5, 10);
+  const PinholeCamera cam(test::TumFr1Camera());
   CmeOptions o;
   Isometry3 T = Isometry3::Identity();
   CmeReport r;
@@ -444,8 +431,8 @@ TEST(Cme, JointRecoversWhenPnpFails) {
 }
 
 TEST(Cme, DisabledReturnsPnpPose) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 100, 10, 0.0, 0.5, 11);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 100, 10, 0.0, 0.5, 11);
+  const PinholeCamera cam(test::TumFr1Camera());
   CmeOptions o;
   o.enabled = false;
   Isometry3 T, T_pnp;
@@ -500,7 +487,7 @@ TEST(CmeOptions, YamlRoundTrip) {
 // squares, where the approximation is exact to first order; with Cauchy at 1 px noise and a 1.5 px
 // scale the IRLS-weighted estimate is about 1.4 times too small).
 TEST(Cme, CovarianceMatchesMonteCarloSpread) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   CmeOptions o;
   o.loss = "none";
   Eigen::Matrix<double, 6, 6> empirical = Eigen::Matrix<double, 6, 6>::Zero(), predicted = empirical;
@@ -529,7 +516,7 @@ TEST(Cme, CovarianceMatchesMonteCarloSpread) {
 // CME adds the lines' independent evidence, so both arrangements must beat PnP-RANSAC alone clearly
 // in rotation and translation (measured: rotation 0.024 against 0.030 deg, translation 1.61 against 1.83 mm).
 TEST(Cme, BothArrangementsBeatPnpAloneUnderDepthNoise) {
-  const PinholeCamera cam(Fr1());
+  const PinholeCamera cam(test::TumFr1Camera());
   const int draws = 20;
   double rot[3] = {0, 0, 0}, trans[3] = {0, 0, 0};
   for (int k = 0; k < draws; ++k) {
@@ -572,8 +559,8 @@ TEST(Cme, BothArrangementsBeatPnpAloneUnderDepthNoise) {
 }
 
 TEST(Cme, TimingFor300PointsAnd100Lines) {
-  const Scene s = MakeScene(PinholeCamera(Fr1()), 300, 100, 0.1, 0.5, 12);
-  const PinholeCamera cam(Fr1());
+  const Scene s = MakeScene(PinholeCamera(test::TumFr1Camera()), 300, 100, 0.1, 0.5, 12);
+  const PinholeCamera cam(test::TumFr1Camera());
   const int runs = 20;
   int iterations = 0;
   const auto t0 = std::chrono::steady_clock::now();

@@ -7,24 +7,11 @@
 #include <opencv2/core/eigen.hpp>
 #include <random>
 
+#include "common/test_support.h"
 #include "mmvo/core/error.h"
 
 namespace mmvo {
 namespace {
-
-CameraOptions Fr1Like() {
-  CameraOptions o;
-  o.fx = 517.3;
-  o.fy = 516.5;
-  o.cx = 318.6;
-  o.cy = 255.3;
-  o.k1 = 0.2624;
-  o.k2 = -0.9531;
-  o.p1 = -0.0054;
-  o.p2 = 0.0026;
-  o.k3 = 1.1633;
-  return o;
-}
 
 struct Problem {
   std::vector<Vec3> points;
@@ -65,7 +52,7 @@ Problem MakeProblem(const PinholeCamera& cam, int n, double outlier_share, doubl
 }
 
 TEST(PnpRansac, RecoversPoseWithHalfOutliers) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   const Problem p = MakeProblem(cam, 300, 0.5, 0.5, 3);
   PnpRansacOptions o;
   Isometry3 T;
@@ -86,7 +73,7 @@ TEST(PnpRansac, RecoversPoseWithHalfOutliers) {
 // (cv::solvePnPRefineLM, the same cost), started at the result on the same inliers, finds no
 // lower cost and stays put.
 TEST(PnpRansac, RefinedPoseIsTheLeastSquaresPoseOfItsInliers) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   const Problem p = MakeProblem(cam, 300, 0.3, 0.7, 21);
   PnpRansacOptions o;
   o.refine_iterations = 1;
@@ -126,7 +113,7 @@ TEST(PnpRansac, RefinedPoseIsTheLeastSquaresPoseOfItsInliers) {
 }
 
 TEST(PnpRansac, DeterministicForASeed) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   const Problem p = MakeProblem(cam, 200, 0.4, 0.5, 11);
   PnpRansacOptions o;
   o.use_prior_hypothesis = false;
@@ -139,7 +126,7 @@ TEST(PnpRansac, DeterministicForASeed) {
 }
 
 TEST(PnpRansac, GoodPriorIsUsed) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   const Problem p = MakeProblem(cam, 200, 0.3, 0.3, 5);
   PnpRansacOptions o;
   Isometry3 T;
@@ -149,7 +136,7 @@ TEST(PnpRansac, GoodPriorIsUsed) {
 }
 
 TEST(PnpRansac, FailsWithoutConsensus) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   const Problem p = MakeProblem(cam, 100, 1.0, 0.0, 9);  // all outliers
   PnpRansacOptions o;
   Isometry3 T;
@@ -159,7 +146,7 @@ TEST(PnpRansac, FailsWithoutConsensus) {
 }
 
 TEST(PnpRansac, TooFewCorrespondences) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   Isometry3 T;
   PnpReport report;
   EXPECT_FALSE(EstimatePosePnpRansac({}, {Vec3(0, 0, 1)}, {Vec2(300, 200)}, cam, Isometry3::Identity(), &T, &report));
@@ -183,7 +170,7 @@ TEST(PnpRansac, OptionsValidateNameTheKey) {
 // outliers, but the first 60 correspondences all inliers, a sample from the prefix is always
 // clean, so RANSAC stops after a handful of hypotheses; without the prefix it needs hundreds.
 TEST(PnpRansac, SampleFirstDrawsHypothesesFromTheRankedPrefix) {
-  const PinholeCamera cam(Fr1Like());
+  const PinholeCamera cam(test::TumFr1Camera());
   Problem clean = MakeProblem(cam, 60, 0.0, 0.5, 5);
   const Problem dirty = MakeProblem(cam, 300, 0.95, 0.5, 6);
   for (size_t i = 0; i < dirty.points.size(); ++i) {
