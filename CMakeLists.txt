@@ -20,6 +20,15 @@ set(MMVO_SANITIZE "" CACHE STRING "'' (none), 'address' (ASan + UBSan) or 'threa
 set(MMVO_WITH_ROS AUTO CACHE STRING "ROS 1 adapter: AUTO, ON or OFF")
 set_property(CACHE MMVO_WITH_ROS PROPERTY STRINGS AUTO ON OFF)
 option(MMVO_BUILD_FUZZERS "Build the libFuzzer targets tests/fuzz (clang)" OFF)
+# -march=native: code for the CPU of the machine that builds (as ORB-SLAM2 builds itself). Faster
+# there, but the binaries may not run on another CPU, their floating-point results can differ from
+# the portable build's (wider vectors, fused multiply-adds), and a program that links this libmmvo
+# must be compiled with the same flag (Eigen's alignment of the fixed-size types in the public
+# headers follows the instruction set). Off by default: the portable build is the reference.
+option(MMVO_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
+if(MMVO_NATIVE)
+  add_compile_options(-march=native)
+endif()
 if(MMVO_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
