@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace mmvo {
 
@@ -50,10 +51,18 @@ Isometry3 OutputAlignment(const InertialEstimator* imu, const ImuOptions& option
     log->info("frame {}: origin {} written gravity-aligned (z up); camera tilt {:.1f} deg", frame_index, origin_id,
               RadToDeg(std::acos(std::clamp(R.row(2).dot(Vec3(0, -1, 0)), -1.0, 1.0))));
   } else {
-    log->warn(
-        "frame {}: origin {} cannot be gravity-aligned: no accelerometer samples in the {:.2f} s before "
-        "it{}; written in the anchor camera's frame",
-        frame_index, origin_id, options.align_window_s, imu ? "" : " (tracker.imu.enabled is false)");
+    // The cause, as the user can act on it: no IMU configured, an IMU the cross-checks dropped
+    // (its samples are no longer kept), or no accelerometer over the window.
+    std::string why;
+    if (!imu) {
+      why = "tracker.imu.enabled is false";
+    } else if (const ImuStatus status = imu->Status(); status.dropped) {
+      why = "the IMU was dropped earlier in the run (" + status.dropped_reason + ")";
+    } else {
+      why = fmt::format("no usable accelerometer samples in the {:.2f} s before it", options.align_window_s);
+    }
+    log->warn("frame {}: origin {} cannot be gravity-aligned: {}; written in the anchor camera's frame", frame_index,
+              origin_id, why);
   }
   return T_output_origin;
 }
