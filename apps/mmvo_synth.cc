@@ -7,7 +7,6 @@
 // write.
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <map>
 #include <opencv2/core/utility.hpp>
@@ -162,11 +161,7 @@ int main(int argc, char** argv) {
     // The configuration may not be the output, nor lie inside the folder --force would replace.
     if (!args.config.empty()) {
       mmvo::CheckOutputPaths({{args.out, "--out"}}, {{args.config, "--config"}});
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      const std::string out_dir = fs::weakly_canonical(fs::absolute(args.out), ec).string() + "/";
-      const std::string config = fs::weakly_canonical(fs::absolute(args.config), ec).string();
-      if (config.compare(0, out_dir.size(), out_dir) == 0) {
+      if (mmvo::IsInsideFolder(args.config, args.out)) {
         throw UsageError{"--out '" + args.out + "' holds --config '" + args.config +
                          "': the sequence written there would replace its own configuration; nothing was written"};
       }

@@ -91,4 +91,9 @@ void CheckOutputPaths(const std::vector<RolePath>& outputs, const std::vector<Ro
   }
 }
 
+bool IsInsideFolder(const std::string& path, const std::string& folder) {
+  const std::string inside = Identify(folder).resolved + "/";
+  return Identify(path).resolved.compare(0, inside.size(), inside) == 0;
+}
+
 }  // namespace mmvo

@@ -44,6 +44,19 @@ TEST(CheckOutputPaths, TwoOutputsInOneFileAreRefusedButDevicesMayBeShared) {
   EXPECT_EQ(ConfigMessage({{"/dev/null", "--out"}, {"/dev/null", "--json"}}, {}), "");
 }
 
+TEST(IsInsideFolder, ResolvesLinksAndDotsAndNeedsNoFile) {
+  const std::string dir = test::MakeTempDir("paths");
+  std::filesystem::create_directory(dir + "/out");
+  std::filesystem::create_directory_symlink(dir + "/out", dir + "/alias");
+  EXPECT_TRUE(IsInsideFolder(dir + "/out/cfg.yaml", dir + "/out"));
+  EXPECT_TRUE(IsInsideFolder(dir + "/alias/deep/cfg.yaml", dir + "/out"));
+  EXPECT_TRUE(IsInsideFolder(dir + "/other/../out/cfg.yaml", dir + "/./out"));
+  EXPECT_TRUE(IsInsideFolder(dir + "/new/cfg.yaml", dir + "/new"));  // neither exists yet
+  EXPECT_FALSE(IsInsideFolder(dir + "/out", dir + "/out"));
+  EXPECT_FALSE(IsInsideFolder(dir + "/outside.yaml", dir + "/out"));
+  EXPECT_FALSE(IsInsideFolder(dir + "/out2/cfg.yaml", dir + "/out"));  // a prefix of the name is not a folder
+}
+
 TEST(NotARegularFile, NamesDirectoriesDevicesAndFifos) {
   const std::string dir = test::MakeTempDir("paths");
   ASSERT_EQ(::mkfifo((dir + "/fifo").c_str(), 0600), 0);

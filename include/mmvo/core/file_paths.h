@@ -30,4 +30,8 @@ struct RolePath {
 // (/dev/null) may be shared by several outputs.
 void CheckOutputPaths(const std::vector<RolePath>& outputs, const std::vector<RolePath>& inputs);
 
+// True when `path` lies inside the folder `folder` (at any depth), both resolved as CheckOutputPaths
+// resolves them; neither needs to exist. A folder is not inside itself.
+bool IsInsideFolder(const std::string& path, const std::string& folder);
+
 }  // namespace mmvo
