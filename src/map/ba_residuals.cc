@@ -7,42 +7,60 @@
 namespace mmvo {
 namespace ba_internal {
 
-namespace {
+void PoseLinearisation::Set(const double* params, bool with_jacobian) {
+  const Eigen::Map<const Vec3> w(params);
+  R = ExpSO3(w);
+  t = Vec3(params[3], params[4], params[5]);
+  if (with_jacobian) Jr = RightJacobianSO3(w);
+}
 
-using RowMajor36 = Eigen::Matrix<double, 3, 6, Eigen::RowMajor>;
-
-// p = R(w) X + t and, when wanted, dp/d(w, t) (3x6) and dp/dX (3x3).
-bool Transform(double const* const* parameters, bool with_jacobians, Vec3* p, RowMajor36* dp_dpose, Mat3* dp_dX) {
-  const Eigen::Map<const Vec3> w(parameters[0]), t(parameters[0] + 3), X(parameters[1]);
-  const Mat3 R = ExpSO3(w);
-  *p = R * X + t;
-  if (p->z() < kMinDepthM) return false;
-  if (with_jacobians) {
-    dp_dpose->leftCols<3>() = -R * Skew(X) * RightJacobianSO3(w);
-    dp_dpose->rightCols<3>().setIdentity();
-    *dp_dX = R;
+bool EvaluateObservation(const ObservationModel& model, const PoseLinearisation& pose, const double* X_data, double* r,
+                         double* J_pose, double* J_point) {
+  const Eigen::Map<const Vec3> X(X_data);
+  const Vec3 p = pose.R * X + pose.t;
+  if (p.z() < kMinDepthM) return false;
+  const double iz = 1.0 / p.z();
+  r[0] = model.scale * (p.x() * iz - model.m.x());
+  r[1] = model.scale * (p.y() * iz - model.m.y());
+  if (model.rows == 3) r[2] = DisparityResidual(model.bf_scale, model.inv_depth, p.z());
+  if (J_pose == nullptr && J_point == nullptr) return true;
+  // d(residual)/dp: the projection's 2 rows and, with depth, d(-1/z)/dp = e3ᵀ / z².
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> P;
+  P << model.scale * iz, 0.0, -model.scale * p.x() * iz * iz, 0.0, model.scale * iz, -model.scale * p.y() * iz * iz,
+      0.0, 0.0, model.bf_scale * iz * iz;
+  if (J_pose) {
+    Eigen::Matrix<double, 3, 6, Eigen::RowMajor> dp;
+    dp.leftCols<3>() = -pose.R * Skew(X) * pose.Jr;
+    dp.rightCols<3>().setIdentity();
+    if (model.rows == 3) {
+      Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> J(J_pose);
+      J.noalias() = P * dp;
+    } else {
+      Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(J_pose);
+      J.noalias() = P.topRows<2>() * dp;
+    }
+  }
+  if (J_point) {
+    if (model.rows == 3) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(J_point);
+      J.noalias() = P * pose.R;
+    } else {
+      Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J(J_point);
+      J.noalias() = P.topRows<2>() * pose.R;
+    }
   }
   return true;
 }
 
-// Fills the reprojection rows (0, 1) of the residual and of the Jacobians with `rows` rows.
-template <int kRows>
-void Reprojection(const Vec3& p, const Vec2& m, double scale, const RowMajor36& dp_dpose, const Mat3& dp_dX, double* r,
+namespace {
+
+bool EvaluateCost(const ObservationModel& model, double const* const* parameters, double* residuals,
                   double** jacobians) {
-  const double iz = 1.0 / p.z();
-  r[0] = scale * (p.x() * iz - m.x());
-  r[1] = scale * (p.y() * iz - m.y());
-  if (jacobians == nullptr) return;
-  Eigen::Matrix<double, 2, 3> P;
-  P << scale * iz, 0.0, -scale * p.x() * iz * iz, 0.0, scale * iz, -scale * p.y() * iz * iz;
-  if (jacobians[0]) {
-    Eigen::Map<Eigen::Matrix<double, kRows, 6, Eigen::RowMajor>> J(jacobians[0]);
-    J.template topRows<2>() = P * dp_dpose;
-  }
-  if (jacobians[1]) {
-    Eigen::Map<Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>> J(jacobians[1]);
-    J.template topRows<2>() = P * dp_dX;
-  }
+  PoseLinearisation pose;
+  const bool pose_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+  pose.Set(parameters[0], pose_jacobian);
+  return EvaluateObservation(model, pose, parameters[1], residuals, pose_jacobian ? jacobians[0] : nullptr,
+                             jacobians != nullptr ? jacobians[1] : nullptr);
 }
 
 }  // namespace
@@ -58,35 +76,13 @@ void ExtractionYield::WaitWhileHeld() {
 
 bool AnalyticReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   if (yield_) yield_->Wait();
-  Vec3 p;
-  RowMajor36 dp_dpose;
-  Mat3 dp_dX;
-  if (!Transform(parameters, jacobians != nullptr, &p, &dp_dpose, &dp_dX)) return false;
-  Reprojection<2>(p, m_, scale_, dp_dpose, dp_dX, residuals, jacobians);
-  return true;
+  return EvaluateCost(model_, parameters, residuals, jacobians);
 }
 
 bool AnalyticReprojectionDepthCost::Evaluate(double const* const* parameters, double* residuals,
                                              double** jacobians) const {
   if (yield_) yield_->Wait();
-  Vec3 p;
-  RowMajor36 dp_dpose;
-  Mat3 dp_dX;
-  if (!Transform(parameters, jacobians != nullptr, &p, &dp_dpose, &dp_dX)) return false;
-  Reprojection<3>(p, m_, scale_, dp_dpose, dp_dX, residuals, jacobians);
-  residuals[2] = DisparityResidual(bf_scale_, inv_depth_, p.z());
-  if (jacobians == nullptr) return true;
-  // d(-1/z)/dp = e3ᵀ / z²
-  const double dz = bf_scale_ / (p.z() * p.z());
-  if (jacobians[0]) {
-    Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> J(jacobians[0]);
-    J.row(2) = dz * dp_dpose.row(2);
-  }
-  if (jacobians[1]) {
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[1]);
-    J.row(2) = dz * dp_dX.row(2);
-  }
-  return true;
+  return EvaluateCost(model_, parameters, residuals, jacobians);
 }
 
 }  // namespace ba_internal

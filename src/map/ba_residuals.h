@@ -90,18 +90,48 @@ class ExtractionYield {
   double waited_ms_ = 0.0;
 };
 
-// The same residuals with analytic Jacobians (what the solve uses; the functors above are their
-// reference in the tests): for p = R(w) X + t, dp/dw = -R [X]x Jr(w) with Jr the right Jacobian
-// of SO(3), dp/dt = I, dp/dX = R. With a `yield`, each evaluation first waits on it.
+// A keyframe pose at one evaluation point: R = Exp(w), t and, for Jacobians, Jr(w) (the right
+// Jacobian of SO(3)) — computed once per pose, not once per observation.
+struct PoseLinearisation {
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+  Mat3 Jr = Mat3::Identity();
+  void Set(const double* params, bool with_jacobian);
+};
+
+// One observation's residual model: the reprojection focal (x/z - m) / sigma and, with depth
+// (rows 3), bf (1/z_meas - 1/z) / sigma.
+struct ObservationModel {
+  Vec2 m = Vec2::Zero();
+  double scale = 1.0;      // focal_px / sigma
+  double inv_depth = 0.0;  // 1 / z_meas (rows 3)
+  double bf_scale = 0.0;   // bf_px_m / sigma (rows 3)
+  int rows = 2;
+  ObservationModel() = default;
+  ObservationModel(const Vec2& normalised, double focal_px, double inv_sigma)
+      : m(normalised), scale(focal_px * inv_sigma) {}
+  ObservationModel(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m, double bf_px_m)
+      : m(normalised), scale(focal_px * inv_sigma), inv_depth(1.0 / depth_m), bf_scale(bf_px_m * inv_sigma), rows(3) {}
+};
+
+// The residual (`rows` entries) of landmark X seen from `pose` and, where the pointers are not
+// null, its Jacobians (rows x 6 and rows x 3, row-major) for p = R(w) X + t: dp/dw = -R [X]x
+// Jr(w), dp/dt = I, dp/dX = R (J_pose needs `pose` Set with its Jacobian). False when the point
+// lies behind the camera.
+bool EvaluateObservation(const ObservationModel& model, const PoseLinearisation& pose, const double* X, double* r,
+                         double* J_pose, double* J_point);
+
+// The same residuals as Ceres cost functions with analytic Jacobians (EvaluateObservation; the
+// functors above are their reference in the tests). With a `yield`, each evaluation first waits
+// on it.
 class AnalyticReprojectionCost : public ceres::SizedCostFunction<2, 6, 3> {
  public:
   AnalyticReprojectionCost(const Vec2& normalised, double focal_px, double inv_sigma, ExtractionYield* yield = nullptr)
-      : m_(normalised), scale_(focal_px * inv_sigma), yield_(yield) {}
+      : model_(normalised, focal_px, inv_sigma), yield_(yield) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  Vec2 m_;
-  double scale_;
+  ObservationModel model_;
   ExtractionYield* yield_;
 };
 
@@ -109,18 +139,11 @@ class AnalyticReprojectionDepthCost : public ceres::SizedCostFunction<3, 6, 3> {
  public:
   AnalyticReprojectionDepthCost(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m,
                                 double bf_px_m, ExtractionYield* yield = nullptr)
-      : m_(normalised),
-        scale_(focal_px * inv_sigma),
-        inv_depth_(1.0 / depth_m),
-        bf_scale_(bf_px_m * inv_sigma),
-        yield_(yield) {}
+      : model_(normalised, focal_px, inv_sigma, depth_m, bf_px_m), yield_(yield) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  Vec2 m_;
-  double scale_;
-  double inv_depth_;
-  double bf_scale_;
+  ObservationModel model_;
   ExtractionYield* yield_;
 };
 

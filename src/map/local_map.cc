@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <opencv2/core/hal/hal.hpp>
 
 namespace mmvo {
 
@@ -188,28 +190,45 @@ void LocalMap::Merge(int keep_id, int drop_id) {
 }
 
 void LocalMap::UpdateDescriptor(Landmark* lm) {
-  // ORB-SLAM2's distinctive descriptor: the observation with the least median distance to the others.
-  std::vector<cv::Mat> descs;
-  for (const LandmarkObservation& o : lm->observations) {
+  // ORB-SLAM2's distinctive descriptor: the observation with the least median distance to the
+  // others (the first of equals), among the newest options_.descriptor_observations. Each distance
+  // computed once, into a reused table.
+  descriptor_rows_.clear();
+  int cols = 0;
+  const size_t count = lm->observations.size();
+  const size_t limit =
+      options_.descriptor_observations > 0 ? static_cast<size_t>(options_.descriptor_observations) : count;
+  for (size_t k = count > limit ? count - limit : 0; k < count; ++k) {
+    const LandmarkObservation& o = lm->observations[k];
     const auto kf = keyframes_.find(o.keyframe_id);
-    if (kf != keyframes_.end())
-      descs.push_back(kf->second.features.points[o.feature.set].descriptors.row(o.feature.feature));
+    if (kf == keyframes_.end()) continue;
+    const cv::Mat& d = kf->second.features.points[o.feature.set].descriptors;
+    descriptor_rows_.push_back(d.ptr<uchar>(o.feature.feature));
+    cols = d.cols;
   }
-  if (descs.empty()) return;
-  const size_t n = descs.size();
+  const size_t n = descriptor_rows_.size();
+  if (n == 0) return;
+  descriptor_distances_.assign(n * n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const int d = cv::hal::normHamming(descriptor_rows_[i], descriptor_rows_[j], cols);
+      descriptor_distances_[i * n + j] = descriptor_distances_[j * n + i] = d;
+    }
+  }
   int best_median = -1;
   size_t best = 0;
-  std::vector<int> d(n);
+  const auto mid = static_cast<long>((n - 1) / 2);
   for (size_t i = 0; i < n; ++i) {
-    for (size_t j = 0; j < n; ++j) d[j] = i == j ? 0 : DescriptorDistance(descs[i], descs[j]);
-    std::nth_element(d.begin(), d.begin() + static_cast<long>((n - 1) / 2), d.end());
-    const int median = d[(n - 1) / 2];
+    const auto row = descriptor_distances_.begin() + static_cast<long>(i * n);
+    std::nth_element(row, row + mid, row + static_cast<long>(n));  // row i is not needed again
+    const int median = row[mid];
     if (best_median < 0 || median < best_median) {
       best_median = median;
       best = i;
     }
   }
-  lm->descriptor = descs[best].clone();
+  lm->descriptor = cv::Mat(1, cols, CV_8U);  // a new buffer: copies of the landmark keep theirs
+  std::memcpy(lm->descriptor.ptr<uchar>(0), descriptor_rows_[best], static_cast<size_t>(cols));
 }
 
 void LocalMap::UpdateGeometry(int landmark_id) {

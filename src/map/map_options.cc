@@ -30,6 +30,7 @@ void MapBaOptions::Visit(OptionVisitor& v) {
   v.Field("chi2_reprojection_depth", &chi2_reprojection_depth, "outlier chi² of reprojection + depth [sigma²]",
           Range::Positive());
   v.Field("depth_bf_px_m", &depth_bf_px_m, "depth residual: focal x virtual baseline [px m]", Range::Positive());
+  v.Field("solver", &solver, "Levenberg–Marquardt solver", {"schur_lm", "ceres"});
   v.Field("thread", &thread, "where BA runs", {"auto", "inline", "background"});
   v.Field("thread_nice", &thread_nice, "scheduling niceness of the background BA thread (Linux)", Range::Closed(0, 19));
   v.Field("extraction_yield_ms", &extraction_yield_ms,
@@ -58,6 +59,8 @@ void MapOptions::Visit(OptionVisitor& v) {
           Range::Positive());
   v.Field("nearby_angle_deg", &nearby_angle_deg, "optical axis angle of a nearby keyframe [deg]",
           Range::Closed(0.0, 180.0));
+  v.Field("descriptor_observations", &descriptor_observations,
+          "newest observations a landmark's descriptor is chosen from (0: all)", Range::Closed(0, 100000));
   v.Field("fuse_keyframes", &fuse_keyframes, "most covisible keyframes searched for duplicates of a new keyframe's",
           Range::Closed(0, 1000));
   v.Field("min_matches", &min_matches, "landmark inliers the map refinement needs", Range::AtLeast(6));

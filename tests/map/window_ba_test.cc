@@ -7,8 +7,10 @@
 
 #include <atomic>
 #include <map>
+#include <string>
 
 #include "map/map_scenes.h"
+#include "mmvo/core/error.h"
 
 namespace mmvo {
 namespace {
@@ -78,14 +80,24 @@ struct Fixture {
 
 double TranslationError(const Isometry3& a, const Isometry3& b) { return (a.translation() - b.translation()).norm(); }
 
-TEST(WindowBa, RecoversPerturbedPosesWithTheOldestKeyframeFixed) {
+// Every test runs with each solver (tracker.map.ba.solver).
+class WindowBa : public ::testing::TestWithParam<std::string> {
+ protected:
+  static MapBaOptions Ba() {
+    MapBaOptions o = MapOptions{}.ba;
+    o.solver = GetParam();
+    return o;
+  }
+};
+
+TEST_P(WindowBa, RecoversPerturbedPosesWithTheOldestKeyframeFixed) {
   Fixture f(4, 8);
   for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
   const BaProblem p = BuildWindowProblem(f.map, f.camera);
   ASSERT_EQ(p.T_origin_kf.size(), 4u);
   EXPECT_EQ(p.fixed, std::vector<int>{0});  // no observer outside the window: the oldest holds the gauge
   EXPECT_GT(p.landmarks.size(), 200u);
-  const BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  const BaResult r = SolveWindowBa(Ba(), p);
   ASSERT_TRUE(r.success) << r.failure;
   EXPECT_LT(r.final_cost, 1e-3 * r.initial_cost);
   EXPECT_EQ(r.T_origin_kf.count(0), 0u);
@@ -101,14 +113,14 @@ TEST(WindowBa, RecoversPerturbedPosesWithTheOldestKeyframeFixed) {
 
 // The gyro's rotation between consecutive keyframes joins the problem; a very confident one that
 // disagrees with the views by 3 mrad is what the solve follows for that pair.
-TEST(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
+TEST_P(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
   Fixture f(4, 8, 1e-3);
   for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
   BaProblem p = BuildWindowProblem(f.map, f.camera);
   ASSERT_EQ(p.rotation_priors.size(), 3u);
   EXPECT_EQ(p.rotation_priors[0].from, 0);
   EXPECT_EQ(p.rotation_priors[0].to, 1);
-  BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  BaResult r = SolveWindowBa(Ba(), p);
   ASSERT_TRUE(r.success) << r.failure;
   for (int k = 1; k < 4; ++k) {
     EXPECT_LT(RotationAngle(r.T_origin_kf.at(k).inverse() * f.truth[k]), 1e-4) << "keyframe " << k;
@@ -117,7 +129,7 @@ TEST(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
   const Mat3 off = ExpSO3(Vec3(0.0, 0.0, 3e-3));
   p.rotation_priors[0].prior.R_target_source = p.rotation_priors[0].prior.R_target_source * off;
   p.rotation_priors[0].prior.sqrt_information = Mat3::Identity() / 1e-7;
-  r = SolveWindowBa(MapOptions{}.ba, p);
+  r = SolveWindowBa(Ba(), p);
   ASSERT_TRUE(r.success) << r.failure;
   const Mat3 R_01 = r.T_origin_kf.count(0) ? r.T_origin_kf.at(0).linear() : f.truth[0].linear();
   const Mat3 solved = R_01.transpose() * r.T_origin_kf.at(1).linear();
@@ -127,11 +139,11 @@ TEST(WindowBa, GyroRotationsBetweenKeyframesJoinTheProblem) {
 // While frames are being extracted the solve waits at its iteration boundaries (up to
 // extraction_yield_ms an iteration), and goes on after: the result is the one it gives without
 // waiting, to the bit; a hold that is never released costs at most the bound per iteration.
-TEST(WindowBa, AHeldSolveWaitsAndGivesTheSameResult) {
+TEST_P(WindowBa, AHeldSolveWaitsAndGivesTheSameResult) {
   Fixture f(4, 8, 1e-3);
   for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
   const BaProblem p = BuildWindowProblem(f.map, f.camera);
-  MapBaOptions o = MapOptions{}.ba;
+  MapBaOptions o = Ba();
   const BaResult free_run = SolveWindowBa(o, p);
   ASSERT_TRUE(free_run.success) << free_run.failure;
   ASSERT_GT(free_run.iterations, 0);
@@ -154,19 +166,19 @@ TEST(WindowBa, AHeldSolveWaitsAndGivesTheSameResult) {
   EXPECT_LT(released_run.solve_ms, 1000.0);
 }
 
-TEST(WindowBa, KeyframesOutsideTheWindowAreFixed) {
+TEST_P(WindowBa, KeyframesOutsideTheWindowAreFixed) {
   Fixture f(5, 2);
   const BaProblem p = BuildWindowProblem(f.map, f.camera);
   EXPECT_EQ(p.newest_keyframe, 4);
   // Keyframes 3 and 4 are optimised; the older ones that observe their landmarks are fixed.
   EXPECT_EQ(p.fixed, (std::vector<int>{0, 1, 2}));
-  const BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  const BaResult r = SolveWindowBa(Ba(), p);
   ASSERT_TRUE(r.success) << r.failure;
   EXPECT_EQ(r.T_origin_kf.size(), 2u);
   for (const auto& [id, T] : r.T_origin_kf) EXPECT_LT(TranslationError(T, f.truth[id]), 1e-4);
 }
 
-TEST(WindowBa, ReportsGrossOutliersAndDropsThemFromTheMap) {
+TEST_P(WindowBa, ReportsGrossOutliersAndDropsThemFromTheMap) {
   Fixture f(4, 8);
   // Ten landmarks of keyframe 3 get a wrong feature: its observation lies 40 px away.
   BaProblem p = BuildWindowProblem(f.map, f.camera);
@@ -178,7 +190,7 @@ TEST(WindowBa, ReportsGrossOutliersAndDropsThemFromTheMap) {
     expected.emplace_back(o.landmark_id, o.keyframe_id);
     ++corrupted;
   }
-  const BaResult r = SolveWindowBa(MapOptions{}.ba, p);
+  const BaResult r = SolveWindowBa(Ba(), p);
   ASSERT_TRUE(r.success) << r.failure;
   for (const auto& e : expected) {
     EXPECT_NE(std::find(r.outliers.begin(), r.outliers.end(), e), r.outliers.end());
@@ -193,22 +205,77 @@ TEST(WindowBa, ReportsGrossOutliersAndDropsThemFromTheMap) {
   }
 }
 
-TEST(WindowBa, TheSameProblemGivesTheSameResult) {
+TEST_P(WindowBa, TheSameProblemGivesTheSameResult) {
   Fixture f(4, 8);
   for (int k = 1; k < 4; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 15.0, 5.0, k));
   const BaProblem p = BuildWindowProblem(f.map, f.camera);
-  const BaResult a = SolveWindowBa(MapOptions{}.ba, p), b = SolveWindowBa(MapOptions{}.ba, p);
+  const BaResult a = SolveWindowBa(Ba(), p), b = SolveWindowBa(Ba(), p);
   ASSERT_TRUE(a.success && b.success);
   for (const auto& [id, T] : a.T_origin_kf) EXPECT_TRUE(T.matrix() == b.T_origin_kf.at(id).matrix());
   for (const auto& [id, x] : a.landmarks) EXPECT_TRUE(x == b.landmarks.at(id));
 }
 
-TEST(WindowBa, ACancelledSolveReportsNoResult) {
+TEST_P(WindowBa, ACancelledSolveReportsNoResult) {
   Fixture f(3, 8);
   const std::atomic<bool> cancel{true};
-  const BaResult r = SolveWindowBa(MapOptions{}.ba, BuildWindowProblem(f.map, f.camera), &cancel);
+  const BaResult r = SolveWindowBa(Ba(), BuildWindowProblem(f.map, f.camera), &cancel);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.failure, "cancelled");
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, WindowBa, ::testing::Values("schur_lm", "ceres"));
+
+// MMVO's own solver and Ceres on one problem (perturbed poses and landmarks, the gyro's
+// rotations, ten gross outliers): the same outliers, the same cost and the same poses to the
+// solvers' tolerances.
+TEST(WindowBaSolvers, OwnSolverAgreesWithCeres) {
+  Fixture f(6, 4, 2e-3);
+  for (int k = 1; k < 6; ++k) f.map.SetKeyframePose(k, Perturb(f.truth[k], 20.0, 10.0, k));
+  BaProblem p = BuildWindowProblem(f.map, f.camera);
+  ASSERT_EQ(p.fixed, (std::vector<int>{0, 1}));
+  int corrupted = 0;
+  for (BaObservation& o : p.observations) {
+    if (o.keyframe_id == 4 && corrupted < 10) o.normalised += Vec2(30.0 / 525.0, 0.0), ++corrupted;
+  }
+  for (auto& [id, x] : p.landmarks) x += Vec3(0.004, -0.003, 0.006) * ((id % 3) - 1.0);
+  MapBaOptions o = MapOptions{}.ba;
+  o.second_pass_iterations = 100;  // both converge (else they stop at different points of their paths)
+  o.solver = "schur_lm";
+  const BaResult own = SolveWindowBa(o, p);
+  o.solver = "ceres";
+  const BaResult ceres = SolveWindowBa(o, p);
+  ASSERT_TRUE(own.success) << own.failure;
+  ASSERT_TRUE(ceres.success) << ceres.failure;
+  EXPECT_NEAR(own.initial_cost, ceres.initial_cost, 1e-9 * ceres.initial_cost);
+  EXPECT_NEAR(own.final_cost, ceres.final_cost, 1e-6 * ceres.initial_cost);
+  EXPECT_LT(own.iterations, o.first_pass_iterations + o.second_pass_iterations);
+  EXPECT_EQ(own.outliers, ceres.outliers);
+  ASSERT_EQ(own.T_origin_kf.size(), 4u);
+  // Both stop when the cost changes by 1e-6 of itself, a few microns apart along the valley.
+  for (const auto& [id, T] : ceres.T_origin_kf) {
+    EXPECT_LT(TranslationError(own.T_origin_kf.at(id), T), 2e-5) << "keyframe " << id;
+    EXPECT_LT(RotationAngle(own.T_origin_kf.at(id).inverse() * T), 1e-5) << "keyframe " << id;
+  }
+  // Landmarks: those left with one observation without depth (an outlier dropped) are free along
+  // their ray, where the damping alone holds them.
+  double worst = 0.0;
+  for (const auto& [id, x] : ceres.landmarks) {
+    bool lost_one = false;
+    for (const auto& [landmark, keyframe] : ceres.outliers) lost_one = lost_one || landmark == id;
+    if (!lost_one) worst = std::max(worst, (own.landmarks.at(id) - x).norm());
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(WindowBaSolvers, AnUnknownSolverIsAConfigErrorNamingTheKey) {
+  MapOptions o;
+  o.ba.solver = "gauss_newton";
+  try {
+    o.Validate();
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tracker.map.ba.solver"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -108,6 +108,9 @@ class LocalMap {
   std::map<int, Landmark> landmarks_;
   int next_landmark_id_ = 0;
   long revision_ = 0;
+  // UpdateDescriptor's scratch (reused: it runs for every landmark a keyframe touches).
+  std::vector<const uchar*> descriptor_rows_;
+  std::vector<int> descriptor_distances_;
 };
 
 }  // namespace mmvo

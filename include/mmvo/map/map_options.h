@@ -45,6 +45,11 @@ struct MapBaOptions {
   // Depth as a virtual stereo disparity, bf (1/z_meas - 1/z) [px]: focal length x virtual
   // baseline [px m] (ORB-SLAM2's TUM value; the same term as tracker.cme.depth_bf_px_m).
   double depth_bf_px_m = 40.0;
+  // The Levenberg–Marquardt solver: schur_lm (MMVO's own, fixed-size blocks and the landmarks
+  // eliminated by their 3x3 blocks; about a third of ceres' time) or ceres (ceres::Problem with
+  // DENSE_SCHUR, the reference). The same residuals, loss and trust-region rules; results agree to
+  // the solvers' tolerances.
+  std::string solver = "schur_lm";
   // Where BA runs: inline (in the frame that made the keyframe: deterministic), background (own
   // thread, result taken at a frame boundary: never delays a frame) or auto (background when the
   // tracker is told its feed is live or pipelined, Tracker::SetConcurrentMapping, else inline).
@@ -92,6 +97,12 @@ struct MapOptions {
   int nearby_keyframes = 0;
   double nearby_distance_m = 0.5;
   double nearby_angle_deg = 30.0;
+  // A landmark's descriptor is the one of its observations with the least median Hamming distance
+  // to the others (ORB-SLAM2's), chosen among its newest this many observations (0: all). The
+  // choice costs O(n²) per landmark and runs for each landmark a keyframe touches: on a camera
+  // that keeps coming back, landmarks reach 60 observers and all of them cost ~30 ms a keyframe;
+  // 16 keeps the appearance the camera sees now.
+  int descriptor_observations = 16;
   // Fusion of a new keyframe's duplicates searches its most covisible keyframes, at most this
   // many, and the previous keyframe (ORB-SLAM2 searches 10 for RGB-D, in its mapping thread). Each
   // one costs ~0.7 ms of the keyframe's frame.
