@@ -28,7 +28,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR|RECORDING.bag [--config NAME|FILE] [--camera FILE|NAME] [--topics KEY=T,...]\n"
-    "                  [--frames N] [--warmup N] [--loops K]\n"
+    "                  [--frames N] [--warmup N] [--loops K [--bounce]]\n"
     "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
     "  common:         [--set KEY=VALUE]... [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
     "  --config        pipeline configuration (default: full_map)\n"
@@ -36,6 +36,8 @@ constexpr const char* kUsage =
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
     "  --topics        a rosbag's topics, as in mmvo_replay\n"
     "  --loops K       play the sequence K times in a row (stamps shifted; long runs without rendering)\n"
+    "  --bounce        ... forward, backward, forward, ...: one continuous path over the same ground, no jump\n"
+    "                  (the map grows as on a long sequence); the frames are decoded once and kept in memory\n"
     "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n"
     "  SIGINT / SIGTERM stop at the next frame: the figures so far are printed and written (\"interrupted\": true),\n"
     "  exit status 128 + the signal; a second signal ends it at once\n";
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
   std::string sequence, config = mmvo::kDefaultConfigName, camera, json, log_level = "warn", trajectory = "handheld";
   std::string topics;
   int synthetic_frames = 0, seed = 1, loops = 1;
+  bool bounce = false;
   std::vector<std::string> overrides;
   mmvo::BenchmarkOptions options;
   mmvo_cli::Parser parser("mmvo_bench", kUsage);
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", json);
   app.add_option("--topics", topics);
   app.add_option("--loops", loops)->transform(mmvo_cli::IntegerIn(1, 100000));
+  app.add_flag("--bounce", bounce);
   app.add_option("--log-level", log_level);
   app.add_flag("!--no-progress", options.progress);
   parser.Parse(argc, argv);
@@ -75,6 +79,7 @@ int main(int argc, char** argv) {
     if (frames_given) Usage("--frames does not apply to --synthetic (N is the number of frames tracked)");
     if (options.warmup_frames >= synthetic_frames) Usage("--warmup must be less than --synthetic N");
     if (loops != 1) Usage("--loops applies to a SEQUENCE_DIR, not to --synthetic");
+    if (bounce) Usage("--bounce applies to a SEQUENCE_DIR, not to --synthetic");
     options.frames = synthetic_frames - options.warmup_frames;
   } else if (sequence.empty()) {
     Usage("a SEQUENCE_DIR or --synthetic N is required");
@@ -103,7 +108,11 @@ int main(int argc, char** argv) {
       for (const std::string& f : session.reader->InputFiles()) inputs.push_back({f, "the sequence's input file"});
       mmvo::CheckOutputPaths({{json, "--json"}}, inputs);
       reader = std::move(session.reader);
-      if (loops > 1) {
+      if (bounce && loops < 2) Usage("--bounce needs --loops K with K >= 2");
+      if (bounce) {
+        reader = std::make_unique<mmvo_cli::BouncedSequence>(std::move(reader), loops);
+        if (!frames_given) options.frames = std::max(0, reader->NumFrames() - options.warmup_frames);
+      } else if (loops > 1) {
         // Every frame of every pass, unless --frames says otherwise.
         if (!frames_given) options.frames = std::max(0, loops * reader->NumFrames() - options.warmup_frames);
         auto first = std::make_shared<std::unique_ptr<mmvo::SequenceReader>>(std::move(reader));

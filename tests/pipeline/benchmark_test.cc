@@ -170,5 +170,74 @@ TEST(LoopedSequence, PlaysTheFolderAgainWithShiftedStamps) {
   }
 }
 
+// mmvo_bench --loops K --bounce: forward, backward, forward; no frame twice at a turn, stamps at
+// the recorded intervals, the IMU's rate negated backward, ground truth where the camera was.
+TEST(BouncedSequence, PlaysForwardAndBackWithoutAJump) {
+  SyntheticOptions o;
+  o.frames = 6;
+  SyntheticSequence synth(o);
+  const std::string dir = test::MakeTempDir("bounced");
+  WriteTumRgbd(synth, dir);
+  const std::unique_ptr<SequenceReader> once = OpenSequence(dir, DatasetOptions{}, 5000.0);
+  const std::vector<double> t = once->FrameTimestamps();
+  const ImuSamples imu = once->Imu();
+  const Trajectory gt = once->GroundTruth();
+  ASSERT_EQ(t.size(), 6u);
+  ASSERT_FALSE(imu.empty());
+  mmvo_cli::BouncedSequence bounced(OpenSequence(dir, DatasetOptions{}, 5000.0), 3);
+  EXPECT_EQ(bounced.NumFrames(), 6 + 2 * 5);
+  // The colour image of each frame: 0..5, 4..0, 1..5.
+  std::vector<cv::Mat> images;
+  std::unique_ptr<SequenceReader> again = OpenSequence(dir, DatasetOptions{}, 5000.0);
+  RgbdFrame f;
+  while (again->Next(&f).status == ReadStatus::kOk) images.push_back(f.color.clone());
+  const std::vector<int> expected = {0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0, 1, 2, 3, 4, 5};
+  std::vector<double> stamps;
+  int k = 0;
+  while (bounced.Next(&f).status == ReadStatus::kOk) {
+    ASSERT_LT(k, static_cast<int>(expected.size()));
+    EXPECT_EQ(f.index, k);
+    EXPECT_EQ(cv::norm(f.color, images[expected[k]], cv::NORM_INF), 0.0) << "frame " << k;
+    stamps.push_back(f.timestamp_s);
+    ++k;
+  }
+  ASSERT_EQ(k, 16);
+  EXPECT_EQ(stamps, bounced.FrameTimestamps());
+  // Intervals: forward as recorded, backward mirrored.
+  for (int j = 1; j < 16; ++j) {
+    const int a = expected[j - 1], b = expected[j];
+    EXPECT_NEAR(stamps[j] - stamps[j - 1], std::abs(t[b] - t[a]), 1e-9) << "frame " << j;
+  }
+  // IMU: increasing stamps; in the backward pass the gyro's rate is the negated recorded one.
+  const ImuSamples& played = bounced.Imu();
+  for (size_t j = 1; j < played.size(); ++j) EXPECT_GT(played[j].timestamp_s, played[j - 1].timestamp_s);
+  const double turn = stamps[5], back = stamps[10];
+  int checked = 0;
+  for (const ImuSample& m : played) {
+    if (m.timestamp_s <= turn + 1e-6 || m.timestamp_s >= back - 1e-6) continue;
+    const double recorded = 2.0 * t[5] - (m.timestamp_s - 0.0);  // pass 1: s = 2 t1 - t
+    for (const ImuSample& r : imu) {
+      if (std::abs(r.timestamp_s - recorded) > 1e-9) continue;
+      EXPECT_EQ(m.gyro_rad_s, -r.gyro_rad_s);
+      EXPECT_EQ(m.accel_m_s2, r.accel_m_s2);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+  // Ground truth: at a backward frame the pose of the frame it replays.
+  const Trajectory& played_gt = bounced.GroundTruth();
+  for (size_t j = 1; j < played_gt.size(); ++j) EXPECT_GT(played_gt[j].timestamp_s, played_gt[j - 1].timestamp_s);
+  int poses = 0;
+  for (const StampedPose& p : played_gt) {
+    if (std::abs(p.timestamp_s - stamps[7]) > 1e-9) continue;  // frame 7 replays frame 3
+    for (const StampedPose& r : gt) {
+      if (std::abs(r.timestamp_s - t[3]) > 1e-9) continue;
+      EXPECT_TRUE(p.T_world_cam.isApprox(r.T_world_cam));
+      ++poses;
+    }
+  }
+  EXPECT_EQ(poses, 1);
+}
+
 }  // namespace
 }  // namespace mmvo
