@@ -98,7 +98,7 @@ inline CLI::Validator IntegerIn(long lo, long hi) {
 }
 
 // SEQUENCE_DIR [--config] [--set KEY=VALUE]... [--camera] [--topics] [--out] [--json] [--frames-report]
-// [--max-frames] [--pipelined | --realtime [--speed] [--read-ahead]] [--log-level] [--no-progress].
+// [--max-frames] [--pipelined | --realtime [--speed] [--read-ahead] [--decoder-nice]] [--log-level] [--no-progress].
 struct ReplayFlags {
   std::string sequence, config = mmvo::kDefaultConfigName, camera, out = "trajectory.txt", json, frames,
                         log_level = "info";
@@ -109,6 +109,7 @@ struct ReplayFlags {
   mmvo::ReplayMode mode = mmvo::ReplayMode::kSequential;
   double speed = 1.0;
   int read_ahead = 256;
+  int decoder_nice = 19;
 
   void Add(CLI::App& app) {
     app.add_option("SEQUENCE_DIR", sequence, "sequence folder or .bag")->required();
@@ -127,14 +128,16 @@ struct ReplayFlags {
     pipelined_->excludes(realtime_);
     speed_ = app.add_option("--speed", speed)->check(NumberIn(mmvo::kMinRealtimeSpeed, mmvo::kMaxRealtimeSpeed));
     read_ahead_ = app.add_option("--read-ahead", read_ahead)->transform(IntegerIn(1, 100000));
+    decoder_nice_ = app.add_option("--decoder-nice", decoder_nice)->transform(IntegerIn(0, 19));
   }
 
   // After parsing: the mode; the per-frame report defaults to <out>.frames.csv.
   void Finish(const Parser& parser) {
     if (realtime_->count() > 0) mode = mmvo::ReplayMode::kRealtime;
     if (pipelined_->count() > 0) mode = mmvo::ReplayMode::kPipelined;
-    if ((speed_->count() > 0 || read_ahead_->count() > 0) && mode != mmvo::ReplayMode::kRealtime) {
-      parser.Fail("--speed and --read-ahead apply to --realtime only");
+    if ((speed_->count() > 0 || read_ahead_->count() > 0 || decoder_nice_->count() > 0) &&
+        mode != mmvo::ReplayMode::kRealtime) {
+      parser.Fail("--speed, --read-ahead and --decoder-nice apply to --realtime only");
     }
     if (frames.empty()) {
       const bool txt = out.size() > 4 && out.substr(out.size() - 4) == ".txt";
@@ -155,6 +158,7 @@ struct ReplayFlags {
     o.mode = mode;
     o.realtime_speed = speed;
     o.realtime_read_ahead = read_ahead;
+    o.realtime_decoder_nice = decoder_nice;
     return o;
   }
   // The session's files (configuration, camera) as inputs no output may replace; RunReplay adds
@@ -172,6 +176,7 @@ struct ReplayFlags {
   CLI::Option* realtime_ = nullptr;
   CLI::Option* speed_ = nullptr;
   CLI::Option* read_ahead_ = nullptr;
+  CLI::Option* decoder_nice_ = nullptr;
 };
 
 // A run in which no frame was tracked says so on stderr, with what the depth held when that is the

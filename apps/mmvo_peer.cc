@@ -19,7 +19,7 @@ constexpr const char* kUsage =
     "usage: mmvo_peer SEQUENCE_DIR|RECORDING.bag [--method rgbd|icp] [--options FILE] [--camera FILE|NAME]\n"
     "                 [--topics KEY=T,...] [--out TRAJ.txt] [--json STATS.json] [--frames-report FRAMES.csv]\n"
     "                 [--max-frames N] [--config NAME|FILE] [--set dataset.KEY=VALUE]...\n"
-    "                 [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
+    "                 [--pipelined | --realtime [--speed X] [--read-ahead N] [--decoder-nice N]]\n"
     "                 [--log-level trace|debug|info|warn|error] [--no-progress]\n"
     "  --method   rgbd: cv::rgbd::RgbdOdometry; icp: cv::rgbd::RgbdICPOdometry (default: rgbd)\n"
     "  --options  YAML with a top-level `baseline:` map of odometry parameters (--method wins)\n"
@@ -27,7 +27,7 @@ constexpr const char* kUsage =
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
     "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: full_map),\n"
     "             so that the frames are the ones mmvo_replay sees\n"
-    "  --topics, --pipelined, --realtime, --speed, --read-ahead: as in mmvo_replay (the same replay loop)\n";
+    "  --topics, --pipelined, --realtime, --speed, --read-ahead, --decoder-nice: as in mmvo_replay (the same replay loop)\n";
 
 struct Args : mmvo_cli::ReplayFlags {
   std::string method, options_file;

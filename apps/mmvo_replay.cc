@@ -19,7 +19,8 @@ constexpr const char* kUsage =
     "usage: mmvo_replay SEQUENCE_DIR|RECORDING.bag [--config NAME|FILE] [--set KEY=VALUE]... [--camera FILE|NAME]\n"
     "                   [--topics color=T,depth=T,info=T,imu=T] [--out TRAJ.txt]\n"
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
-    "                   [--keyframes-out KEYFRAMES.txt] [--pipelined | --realtime [--speed X] [--read-ahead N]]\n"
+    "                   [--keyframes-out KEYFRAMES.txt] [--pipelined | --realtime [--speed X] [--read-ahead N]\n"
+    "                   [--decoder-nice N]]\n"
     "                   [--log-level trace|debug|info|warn|error] [--no-progress] [--opencv-threads N]\n"
     "  --config   pipeline configuration (default: full_map); names are files in config/\n"
     "  --set      overrides one option of the configuration, KEY a dotted path and VALUE in YAML syntax\n"
@@ -40,6 +41,8 @@ constexpr const char* kUsage =
     "  --speed    realtime playback speed in [0.01, 100] (default 1 = the recorded rate; 0.5 = half as fast)\n"
     "  --read-ahead  realtime: frames the simulated camera decodes before its clock starts and keeps ahead\n"
     "             (default 256, ~1.5 MB each): a live camera does not spend CPU on PNG decoding\n"
+    "  --decoder-nice  realtime: niceness (0-19, default 19) of the simulated camera's decoder thread, so that\n"
+    "             decoding PNG files takes only the CPU the pipeline leaves (a live camera delivers decoded images)\n"
     "  --opencv-threads  worker threads of OpenCV's parallel loops (0: none, OpenCV runs serially; default:\n"
     "             OpenCV's choice, one per core); the extractor's concurrent jobs have their own threads\n"
     "             (tracker.features.parallel)\n";

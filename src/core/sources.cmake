@@ -3,6 +3,7 @@ list(APPEND MMVO_SOURCES
   src/core/frame.cc
   src/core/file_paths.cc
   src/core/text_output.cc
+  src/core/thread_priority.cc
   src/core/logging.cc
   src/core/options.cc
   src/core/pose.cc

@@ -7,35 +7,11 @@
 #include <mutex>
 #include <thread>
 
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-#endif
-
+#include "core/thread_priority.h"
 #include "mmvo/core/logging.h"
 
 namespace mmvo {
 
-namespace {
-
-// Linux: a thread's niceness is set through its thread id (errors leave it as it is: the solve
-// still runs, only with the frame threads' priority).
-void LowerThreadPriority(int nice) {
-#ifdef __linux__
-  if (nice <= 0) return;
-  if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice) != 0) {
-    Logger("map")->debug("bundle adjustment thread: setpriority({}) failed: {}", nice, std::strerror(errno));
-  }
-#else
-  (void)nice;
-#endif
-}
-
-}  // namespace
 
 // One background solve at a time. A problem carries the map generation it was built in; results
 // of an older generation (the map was reset meanwhile) are dropped.
@@ -89,7 +65,10 @@ class LocalMapper::Worker {
 
  private:
   void Run() {
-    LowerThreadPriority(options_.thread_nice);
+    std::string error;
+    if (!LowerThreadPriority(options_.thread_nice, &error)) {
+      Logger("map")->debug("bundle adjustment thread: {} (it keeps the frame threads' priority)", error);
+    }
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       cv_.wait(lock, [&] { return stop_ || job_; });

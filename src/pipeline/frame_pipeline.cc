@@ -11,7 +11,11 @@
 #include <thread>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
+#include "core/thread_priority.h"
 #include "mmvo/core/error.h"
+#include "mmvo/core/logging.h"
 
 namespace mmvo {
 
@@ -266,6 +270,7 @@ class RealtimeSource : public FrameSource {
         stop_on_corrupt_(options.stop_on_corrupt),
         speed_(options.realtime_speed),
         read_ahead_(options.realtime_read_ahead),
+        decoder_nice_(options.realtime_decoder_nice),
         decoder_([this] { RunDecoder(); }),
         clock_thread_([this] { RunClock(); }),
         extraction_([this] { RunExtraction(); }) {}
@@ -285,6 +290,10 @@ class RealtimeSource : public FrameSource {
 
  private:
   void RunDecoder() {
+    std::string error;
+    if (!LowerThreadPriority(decoder_nice_, &error)) {
+      Logger("pipeline")->debug("realtime decoder thread: {} (it keeps the pipeline's priority)", error);
+    }
     try {
       for (int position = 0; position < max_positions_; ++position) {
         if (!decoded_.WaitForRoom(read_ahead_)) return;
@@ -356,6 +365,7 @@ class RealtimeSource : public FrameSource {
   static constexpr double kLateToleranceMs = 1.0;                 // scheduling slack, and the first frame's "due = now"
   static constexpr double kMaxWaitMs = 365.0 * 24 * 3600 * 1000;  // a year: beyond, a wait is a clamp
   int read_ahead_;
+  int decoder_nice_;
   std::atomic<int> late_arrivals_{0};  // written by the clock thread only
   std::atomic<double> max_late_ms_{0.0};
   Channel decoded_;

@@ -89,6 +89,9 @@ void ReplayOptions::Validate() const {
   if (realtime_read_ahead < 1) {
     throw ConfigError("replay.realtime_read_ahead: must be >= 1, got " + std::to_string(realtime_read_ahead));
   }
+  if (realtime_decoder_nice < 0 || realtime_decoder_nice > 19) {
+    throw ConfigError("replay.realtime_decoder_nice: must be in [0, 19], got " + std::to_string(realtime_decoder_nice));
+  }
 }
 
 ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const ReplayOptions& options) {

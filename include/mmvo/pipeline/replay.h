@@ -61,6 +61,12 @@ struct ReplayOptions {
   // frames: the default keeps PNG decoding (~10 ms of CPU a frame here) out of clips of up to 256
   // frames, such as the TUM heads; a small value measures with the decoder competing for the cores.
   int realtime_read_ahead = 256;
+  // realtime: the simulated camera's decoder thread runs at this niceness (0-19; Linux), so that
+  // replaying from PNG files takes only the CPU the pipeline leaves — a live camera delivers decoded
+  // frames. Measured on a 1,500-frame rendered sequence (2 cores): at 0 the decoder's ~5 ms a frame
+  // lengthened extraction from 8.2 to 11.3 ms. A decoder that falls behind makes frames arrive
+  // late, which the summary counts (late_arrivals).
+  int realtime_decoder_nice = 19;
   // When set (from another thread or a signal handler), the replay stops at the next frame
   // boundary: every output is completed with what was tracked so far and the summary says
   // `interrupted` (null = run to the end).
