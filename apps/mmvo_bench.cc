@@ -30,7 +30,8 @@ constexpr const char* kUsage =
     "usage: mmvo_bench SEQUENCE_DIR|RECORDING.bag [--config NAME|FILE] [--camera FILE|NAME] [--topics KEY=T,...]\n"
     "                  [--frames N] [--warmup N] [--loops K [--bounce]]\n"
     "       mmvo_bench --synthetic N [--trajectory handheld|planar] [--seed S] [--config NAME|FILE]\n"
-    "  common:         [--set KEY=VALUE]... [--rss-every K] [--json FILE] [--log-level LEVEL] [--no-progress]\n"
+    "  common:         [--set KEY=VALUE]... [--rss-every K] [--growth-window N] [--json FILE] [--log-level LEVEL]\n"
+    "                  [--no-progress]\n"
     "  --config        pipeline configuration (default: full_map)\n"
     "  --set           overrides one configuration option (dotted KEY, YAML VALUE), as in mmvo_replay\n"
     "  --synthetic N   track N frames of the synthetic room rendered in memory (640x480, sensor noise)\n"
@@ -39,6 +40,8 @@ constexpr const char* kUsage =
     "  --bounce        ... forward, backward, forward, ...: one continuous path over the same ground, no jump\n"
     "                  (the map grows as on a long sequence); the frames are decoded once and kept in memory\n"
     "  --rss-every K   sample VmRSS / VmHWM every K tracked frames (and after the first and last)\n"
+    "  --growth-window N  the tracker's time without inline BA over the first and the last N measured frames\n"
+    "                  (default 1000; the JSON's tracker_without_ba), so that growth over a long run shows\n"
     "  SIGINT / SIGTERM stop at the next frame: the figures so far are printed and written (\"interrupted\": true),\n"
     "  exit status 128 + the signal; a second signal ends it at once\n";
 
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
   app.add_option("--trajectory", trajectory)->check(CLI::IsMember({"handheld", "planar"}));
   app.add_option("--seed", seed)->transform(mmvo_cli::IntegerIn(0, 1000000));
   app.add_option("--rss-every", options.rss_every)->transform(mmvo_cli::IntegerIn(0, 1000000));
+  app.add_option("--growth-window", options.growth_window)->transform(mmvo_cli::IntegerIn(1, 1000000));
   app.add_option("--json", json);
   app.add_option("--topics", topics);
   app.add_option("--loops", loops)->transform(mmvo_cli::IntegerIn(1, 100000));

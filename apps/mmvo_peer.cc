@@ -27,7 +27,8 @@ constexpr const char* kUsage =
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
     "  --config   pipeline configuration whose `dataset:` section reads the sequence (default: full_map),\n"
     "             so that the frames are the ones mmvo_replay sees\n"
-    "  --topics, --pipelined, --realtime, --speed, --read-ahead, --decoder-nice: as in mmvo_replay (the same replay loop)\n";
+    "  --topics, --pipelined, --realtime, --speed, --read-ahead, --decoder-nice: as in mmvo_replay (the same replay "
+    "loop)\n";
 
 struct Args : mmvo_cli::ReplayFlags {
   std::string method, options_file;

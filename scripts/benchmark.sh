@@ -8,7 +8,9 @@
 # Every configuration and the OpenCV peer (mmvo_peer --method rgbd|icp) runs N times (default 2) on
 # every sequence, with config/ snapshotted at the start; mmvo_eval scores each run; every variant of
 # scripts/experiments.tsv (the comparisons the docs quote) runs once per sequence; full and full_map
-# run with --realtime on the recorded sequences (full_map also with a busy core, scripts/load_benchmark.sh); a 5,000-frame in-memory synthetic run of full_map
+# run with --realtime on the recorded sequences (full_map also with a busy core, scripts/load_benchmark.sh); long runs
+# (every configuration on the first recorded sequence played forward and back, ~1,600 frames; full and full_map
+# --realtime on a rendered 1,500-frame sequence); a 5,000-frame in-memory synthetic run of full_map
 # samples the resident memory. --quick: 1 run (unless --runs), 60 frames each, no memory run, report
 # in out/benchmark/quick/ (docs/ is left alone unless --report-dir docs).
 set -euo pipefail
@@ -298,6 +300,47 @@ for seq in ${real_sequences[@]+"${real_sequences[@]}"}; do
     record realtime "$seq" "$cfg" 1 "$stem" "$status" "$stem.log"
   done
 done
+
+# Long runs (the map, its window and the bundle adjustment grow over the first hundreds of frames,
+# which the clips are too short to show): every configuration on the first recorded sequence played
+# forward and back (mmvo_bench --loops K --bounce, sequential, BA inline; the tracker's time without
+# BA over the first and last 1,000 frames), and full / full_map with --realtime on a rendered
+# hand-held sequence of long_frames frames (decoded ahead whole, as a live camera delivers frames).
+long_frames=1500
+long_loops=8
+if [ "$quick" -eq 0 ] && [ ${#real_sequences[@]} -gt 0 ]; then
+  long_seq="${real_sequences[0]}"
+  long_name="$(basename "$long_seq")"
+  mkdir -p "$out/runs/long"
+  for cfg in $configs; do
+    stem="$out/runs/long/${long_name}_bounced.$cfg"
+    mmvo_log "long run: $long_name x$long_loops forward and back, $cfg"
+    "$bin/mmvo_bench" "$long_seq" --config "$cfg" --loops "$long_loops" --bounce --warmup 0 --json "$stem.stats.json" \
+      --no-progress > "$stem.log" 2>&1 || { mmvo_log "error: mmvo_bench long run failed ($cfg): see $stem.log"; exit 1; }
+    record longrun "$long_seq" "$cfg" 1 "$stem" ok "$stem.log"
+  done
+fi
+if [ "$quick" -eq 0 ]; then
+  long_synth="$out/sequences/synthetic_handheld_long"
+  if [ ! -f "$long_synth/rgb.txt" ] || [ "$(grep -vc '^#' "$long_synth/rgb.txt")" -ne "$long_frames" ]; then
+    mmvo_log "rendering the $long_frames-frame hand-held sequence (takes minutes)"
+    rm -rf "$long_synth"
+    "$bin/mmvo_synth" --out "$long_synth" --frames "$long_frames" --trajectory handheld --seed 1 \
+      > "$out/synthetic_handheld_long.log" 2>&1 || { mmvo_log "error: mmvo_synth failed: see $out/synthetic_handheld_long.log"; exit 1; }
+  fi
+  for cfg in full full_map; do
+    stem="$out/runs/long/synthetic_handheld_long.$cfg.realtime"
+    mmvo_log "long run: rendered $long_frames frames, $cfg --realtime"
+    if "$bin/mmvo_replay" "$long_synth" --config "$cfg" --realtime --read-ahead "$long_frames" --out "$stem.txt" \
+        --json "$stem.stats.json" --frames-report "$stem.frames.csv" --no-progress --log-level warn > "$stem.log" 2>&1; then
+      status="$(evaluate "$long_synth" "$stem.txt" "$stem.eval.json")"
+    else
+      status=failed
+      mmvo_log "WARNING: long real-time replay failed ($cfg): see $stem.log"
+    fi
+    record longrun_realtime "$long_synth" "$cfg" 1 "$stem" "$status" "$stem.log"
+  done
+fi
 
 # Memory: resident set over a long in-memory synthetic run (no PNGs written) of the default
 # configuration, whose local map is the part that grows with the run.

@@ -492,6 +492,66 @@ def realtime_section(special):
     return out
 
 
+def peer_rgbd_ms(entries, seq):
+    """Mean time per frame of the OpenCV RgbdOdometry peer on `seq` in this run (mean over runs), or None."""
+    e = entries.get((seq, "peer_rgbd"))
+    vals = e.totals() if e else []
+    return sum(vals) / len(vals) if vals else None
+
+
+def longrun_section(entries, special):
+    rows = [r for r in special if r["kind"] == "longrun"]
+    rt = [r for r in special if r["kind"] == "longrun_realtime"]
+    if not rows and not rt:
+        return ["No long runs in this run (`--quick`, or no recorded sequence)."]
+    out = []
+    if rows:
+        seq = rows[0]["sequence"]
+        peer = peer_rgbd_ms(entries, seq)
+        out += [f"`mmvo_bench {seq} --loops 8 --bounce --config CFG` (sequential, BA inline): the clip forward, "
+                "backward, forward, ... as one continuous path over the same ground, so that the map grows as on "
+                "a long sequence. The tracker's time per frame without BA, over the whole run and its first and "
+                "last 1,000 frames (mean / p95 ms); BA per keyframe (mean / p95 ms); ×RgbdOdometry is the whole "
+                "run's mean over the OpenCV peer's mean time per frame on the same clip in this run"
+                + (f" ({peer:.1f} ms)." if peer else " (peer missing)."), "",
+                "| configuration | frames | tracker w/o BA | first 1,000 | last 1,000 | BA per keyframe | ×RgbdOdometry |",
+                "|---|---|---|---|---|---|---|"]
+        for r in rows:
+            s = r["stats"] or {}
+            g = s.get("tracker_without_ba") or {}
+            ba = s.get("stages", {}).get("ba") or {}
+
+            def pair(x):
+                return f"{fmt((x or {}).get('mean_ms'), 1)} / {fmt((x or {}).get('p95_ms'), 1)}"
+            mean = (g.get("all") or {}).get("mean_ms")
+            ratio = f"{mean / peer:.2f}" if mean and peer else "—"
+            ba_cell = f"{fmt(ba.get('mean_ms'), 1)} / {fmt(ba.get('p95_ms'), 1)}" if ba else "—"
+            out.append(f"| {label(r['config'])} | {s.get('frames', '—')} | {pair(g.get('all'))} | {pair(g.get('first'))} | "
+                       f"{pair(g.get('last'))} | {ba_cell} | {ratio} |")
+        out.append("")
+    if rt:
+        out += ["`mmvo_replay synthetic_handheld_long --config CFG --realtime --read-ahead 1500` (rendered hand-held "
+                "sequence, decoded ahead whole as a live camera delivers frames; BA on its own thread): tracker time "
+                "per frame, its growth (first and last 500 frames), dropped frames, BA per keyframe on its thread.", "",
+                "| configuration | frames | ms/frame mean | p95 | first 500 | last 500 | dropped | BA mean / p95 | "
+                "RPE RMSE [m/s] | ATE RMSE [m] |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in rt:
+            if r["status"] == "failed":
+                out.append(f"| {label(r['config'])} | failed: see `{os.path.relpath(r['log'])}` |" + " |" * 8)
+                continue
+            s, ev = r["stats"] or {}, r["eval"] or {}
+            tot = s.get("stages", {}).get("total") or {}
+            vals = csv_column(r["frames_csv"], "total_ms")
+            first = sum(vals[:500]) / len(vals[:500]) if vals else None
+            last = sum(vals[-500:]) / len(vals[-500:]) if vals else None
+            m = s.get("map") or {}
+            out.append(f"| {label(r['config'])} | {s.get('frames', '—')} | {fmt(tot.get('mean_ms'), 1)} | "
+                       f"{fmt(tot.get('p95_ms'), 1)} | {fmt(first, 1)} | {fmt(last, 1)} | {s.get('dropped_frames', '—')} | "
+                       f"{fmt(m.get('ba_mean_ms'), 1)} / {fmt(m.get('ba_p95_ms'), 1)} | "
+                       f"{fmt(ev.get('rpe_trans_rmse_m'))} | {fmt(ev.get('ate_rmse_m'))} |")
+    return out
+
+
 def memory_section(special, plots_dir, plots_rel, meta):
     rows = [r for r in special if r["kind"] == "memory"]
     if not rows:
@@ -780,6 +840,7 @@ def main():
            "sequence and configuration: a frame still waiting when the next one arrives is dropped; latency is "
            "arrival to pose. Accuracy and completeness are over the frames that were not dropped.", ""] \
         + realtime_section(special) + [""]
+    md += ["## Long runs (growth of the map's cost)", ""] + longrun_section(entries, special) + [""]
     mem_lines, mem = memory_section(special, args.plots, plots_rel, meta)
     md += ["## Memory", ""] + mem_lines + [""]
     if mem:  # the targets table needs the memory result: rebuild it now that it is known

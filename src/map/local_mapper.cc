@@ -12,7 +12,6 @@
 
 namespace mmvo {
 
-
 // One background solve at a time. A problem carries the map generation it was built in; results
 // of an older generation (the map was reset meanwhile) are dropped.
 class LocalMapper::Worker {

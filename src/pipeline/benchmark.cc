@@ -56,6 +56,7 @@ MemoryUsage CurrentMemoryUsage() {
 BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const BenchmarkOptions& options) {
   BenchmarkResult result;
   result.sequence = reader.Name();
+  result.growth_window = options.growth_window;
   const int total = options.warmup_frames + options.frames;
   ProgressReporter progress("bench", std::min(total, reader.NumFrames()), stderr, options.progress);
   const Stopwatch wall;
@@ -82,12 +83,37 @@ BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const Ben
     if (done <= options.warmup_frames) continue;
     ++result.frames;
     for (const auto& kv : r.stage_ms) result.timings.Add(kv.first, kv.second);
+    const auto total_it = r.stage_ms.find("total"), ba_it = r.stage_ms.find("ba");
+    result.tracker_ms.push_back((total_it != r.stage_ms.end() ? total_it->second : 0.0) -
+                                (ba_it != r.stage_ms.end() ? ba_it->second : 0.0));
     for (const auto& kv : r.features_by_detector) result.features[kv.first].Add("count", kv.second);
   }
   if (options.rss_every > 0 && done > 0) sample(done);
   progress.Finish();
   result.wall_s = wall.ElapsedMs() / 1000.0;
   return result;
+}
+
+namespace {
+
+// Mean and p95 of `v` over [begin, end).
+TimingSummary WindowSummary(const std::vector<double>& v, size_t begin, size_t end) {
+  StageTimings t;
+  for (size_t i = begin; i < end; ++i) t.Add("w", v[i]);
+  return t.Summary("w");
+}
+
+}  // namespace
+
+GrowthWindows TrackerGrowth(const BenchmarkResult& b) {
+  GrowthWindows g;
+  const size_t n = b.tracker_ms.size();
+  g.window = static_cast<int>(std::min<size_t>(n, static_cast<size_t>(std::max(1, b.growth_window))));
+  if (n == 0) return g;
+  g.first = WindowSummary(b.tracker_ms, 0, static_cast<size_t>(g.window));
+  g.last = WindowSummary(b.tracker_ms, n - static_cast<size_t>(g.window), n);
+  g.all = WindowSummary(b.tracker_ms, 0, n);
+  return g;
 }
 
 std::string BenchmarkJson(const BenchmarkResult& b) {
@@ -104,6 +130,12 @@ std::string BenchmarkJson(const BenchmarkResult& b) {
     features[kv.first] = Json{{"mean", s.mean_ms}, {"p50", s.p50_ms}, {"max", s.max_ms}};
   }
   j["features"] = features;
+  if (!b.tracker_ms.empty()) {
+    const GrowthWindows g = TrackerGrowth(b);
+    const auto Summary = [](const TimingSummary& t) { return Json{{"mean_ms", t.mean_ms}, {"p95_ms", t.p95_ms}}; };
+    j["tracker_without_ba"] =
+        Json{{"window", g.window}, {"all", Summary(g.all)}, {"first", Summary(g.first)}, {"last", Summary(g.last)}};
+  }
   if (!b.memory.empty()) {
     double peak = 0.0;
     Json samples = Json::array();
@@ -132,6 +164,14 @@ std::string BenchmarkText(const BenchmarkResult& b) {
   for (const auto& kv : b.features) {
     const TimingSummary s = kv.second.Summary("count");
     std::snprintf(line, sizeof(line), "features %-15s %9.1f (max %.0f)\n", kv.first.c_str(), s.mean_ms, s.max_ms);
+    os << line;
+  }
+  if (!b.tracker_ms.empty()) {
+    const GrowthWindows g = TrackerGrowth(b);
+    std::snprintf(line, sizeof(line),
+                  "tracker without BA: mean %.2f p95 %.2f; first %d frames %.2f / %.2f, last %d %.2f / %.2f\n",
+                  g.all.mean_ms, g.all.p95_ms, g.window, g.first.mean_ms, g.first.p95_ms, g.window, g.last.mean_ms,
+                  g.last.p95_ms);
     os << line;
   }
   for (const MemorySample& m : b.memory) {

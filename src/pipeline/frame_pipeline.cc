@@ -1,5 +1,7 @@
 #include "pipeline/frame_pipeline.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -10,8 +12,6 @@
 #include <mutex>
 #include <thread>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "core/thread_priority.h"
 #include "mmvo/core/error.h"

@@ -141,6 +141,25 @@ TEST(BenchmarkMemory, SamplesTheFirstEveryNthAndTheLastFrame) {
 namespace mmvo {
 namespace {
 
+// The long-run growth figures: the first and last `window` frames of the tracker's time without
+// inline BA, the window shrunk to the run.
+TEST(TrackerGrowth, FirstAndLastWindows) {
+  BenchmarkResult r;
+  for (int k = 1; k <= 10; ++k) r.tracker_ms.push_back(k);
+  r.growth_window = 3;
+  GrowthWindows g = TrackerGrowth(r);
+  EXPECT_EQ(g.window, 3);
+  EXPECT_DOUBLE_EQ(g.first.mean_ms, 2.0);
+  EXPECT_DOUBLE_EQ(g.last.mean_ms, 9.0);
+  EXPECT_DOUBLE_EQ(g.all.mean_ms, 5.5);
+  r.growth_window = 1000;
+  g = TrackerGrowth(r);
+  EXPECT_EQ(g.window, 10);
+  EXPECT_DOUBLE_EQ(g.first.mean_ms, g.last.mean_ms);
+  EXPECT_NE(BenchmarkJson(r).find("\"tracker_without_ba\""), std::string::npos);
+  EXPECT_EQ(TrackerGrowth(BenchmarkResult{}).window, 0);
+}
+
 // mmvo_bench --loops (apps/looped_sequence.h): K passes of a recorded folder, time increasing.
 TEST(LoopedSequence, PlaysTheFolderAgainWithShiftedStamps) {
   SyntheticOptions o;

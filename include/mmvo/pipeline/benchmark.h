@@ -18,7 +18,10 @@ struct BenchmarkOptions {
   int frames = 200;       // frames measured (after the warm-up); fewer if the sequence ends
   int warmup_frames = 5;  // frames tracked but not measured (caches, first keyframe)
   int rss_every = 0;      // memory sample every this many tracked frames (0 = no sampling)
-  bool progress = true;   // progress line on stderr
+  // Growth over a long run: the tracker's time per frame without inline bundle adjustment over the
+  // first and the last this many measured frames (BenchmarkResult::first / last).
+  int growth_window = 1000;
+  bool progress = true;  // progress line on stderr
   // When set (e.g. by a signal handler), the run stops at the next frame boundary and returns what
   // it measured so far, with BenchmarkResult::interrupted.
   const std::atomic<bool>* stop = nullptr;
@@ -45,7 +48,10 @@ struct BenchmarkResult {
   StageTimings timings;                          // per stage [ms]
   std::map<std::string, StageTimings> features;  // per detector: counts per frame (stored as "ms")
   std::vector<MemorySample> memory;              // with rss_every > 0: frame 1, every N, the last
-  bool interrupted = false;                      // BenchmarkOptions::stop ended the run early
+  // Per measured frame: the tracker's time without the inline bundle adjustment (total - ba) [ms].
+  std::vector<double> tracker_ms;
+  int growth_window = 1000;  // BenchmarkOptions::growth_window
+  bool interrupted = false;  // BenchmarkOptions::stop ended the run early
 };
 
 // Parses the VmRSS / VmHWM lines of a /proc/<pid>/status text (kB) into MiB. Throws IoError
@@ -53,6 +59,14 @@ struct BenchmarkResult {
 MemoryUsage ParseProcStatus(const std::string& text, const std::string& source);
 // The current process's memory (reads /proc/self/status; IoError when it cannot be read).
 MemoryUsage CurrentMemoryUsage();
+
+// The tracker's time without inline BA (BenchmarkResult::tracker_ms) over the whole run and its
+// first and last `window` frames (window = min(growth_window, frames)).
+struct GrowthWindows {
+  int window = 0;
+  TimingSummary all, first, last;
+};
+GrowthWindows TrackerGrowth(const BenchmarkResult& result);
 
 // Tracks the sequence and collects timings. Corrupt frames are skipped (and not measured).
 BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const BenchmarkOptions& options);
