@@ -1,10 +1,20 @@
 #include "mmvo/core/timing.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 namespace mmvo {
+
+double ThreadCpuMs() {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec t{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) == 0) return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+#endif
+  return 0.0;
+}
 
 double Percentile(std::vector<double> values, double percent) {
   if (values.empty()) return 0.0;

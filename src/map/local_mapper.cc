@@ -130,6 +130,7 @@ bool LocalMapper::SolveRunning() const { return worker_ && worker_->Running(); }
 MapOptimisationUpdate LocalMapper::Apply(const BaResult& result) {
   MapOptimisationUpdate u;
   u.solve_ms = result.solve_ms;
+  u.cpu_ms = result.cpu_ms;
   u.iterations = result.iterations;
   if (!result.success) {
     Logger("map")->debug("bundle adjustment up to keyframe {} not applied: {}", result.newest_keyframe, result.failure);

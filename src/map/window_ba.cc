@@ -157,9 +157,11 @@ void Solve(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* c
 BaResult SolveWindowBa(const MapBaOptions& o, const BaProblem& p, const std::atomic<bool>* cancel,
                        const std::atomic<int>* hold) {
   const Stopwatch sw;
+  const double cpu_start = ThreadCpuMs();
   BaResult result;
   Solve(o, p, cancel, hold, &result);
   result.solve_ms = sw.ElapsedMs();
+  result.cpu_ms = ThreadCpuMs() - cpu_start;
   return result;
 }
 

@@ -34,7 +34,10 @@ void CountFrame(const FrameResult& r, ReplaySummary* s, bool keep_samples) {
   if (!keep_samples) return;
   for (const auto& kv : r.stage_ms) s->timings.Add(kv.first, kv.second);
   if (r.stage_ms.count("map") && r.HasPose() && !r.new_origin) s->map_matches.push_back(r.num_map_matches);
-  if (r.ba_applied) s->ba.Add("ba_solve", r.ba_solve_ms);
+  if (r.ba_applied) {
+    s->ba.Add("ba_solve", r.ba_solve_ms);
+    s->ba_cpu_ms += r.ba_cpu_ms;
+  }
 }
 
 LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_on_corrupt,

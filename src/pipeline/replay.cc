@@ -204,7 +204,8 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
         {"ba_runs", ba.count},
         {"ba_mean_ms", ba.mean_ms},
         {"ba_p95_ms", ba.p95_ms},
-        {"ba_max_ms", ba.max_ms}};
+        {"ba_max_ms", ba.max_ms},
+        {"ba_cpu_s", s.ba_cpu_ms / 1000.0}};
   }
   const ImuStatus& imu = s.imu;
   const auto vec = [](const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); };
@@ -255,8 +256,9 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   if (s.HasMap()) {
     const TimingSummary ba = s.ba.Summary("ba_solve");
     std::snprintf(buf, sizeof(buf),
-                  "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms\n",
-                  MapMatchesMean(s), ba.count, ba.mean_ms, ba.p95_ms);
+                  "local map: %.0f landmark matches per frame; %d bundle adjustments, mean %.1f ms, p95 %.1f ms, "
+                  "%.1f s of CPU\n",
+                  MapMatchesMean(s), ba.count, ba.mean_ms, ba.p95_ms, s.ba_cpu_ms / 1000.0);
     os << buf;
   }
   if (s.budget_frames > 0) {

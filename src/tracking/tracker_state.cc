@@ -76,7 +76,10 @@ void TrackerState::TakeMapUpdate(FrameResult* r) {
   const MapOptimisationUpdate u = mapper->TakeOptimisation();
   ApplyMapUpdate(u);
   r->ba_applied = u.applied;
-  if (u.applied) r->ba_solve_ms = u.solve_ms;
+  if (u.applied) {
+    r->ba_solve_ms = u.solve_ms;
+    r->ba_cpu_ms = u.cpu_ms;
+  }
 }
 
 void TrackerState::CompensateShutter(const RgbdFrame& frame, FrameFeatures* features) const {

@@ -8,6 +8,9 @@
 
 namespace mmvo {
 
+// The calling thread's CPU time so far [ms] (POSIX CLOCK_THREAD_CPUTIME_ID; 0 where there is none).
+double ThreadCpuMs();
+
 class Stopwatch {
  public:
   Stopwatch() : start_(std::chrono::steady_clock::now()) {}

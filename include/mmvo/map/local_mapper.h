@@ -30,6 +30,7 @@ namespace mmvo {
 struct MapOptimisationUpdate {
   bool applied = false;
   double solve_ms = 0.0;  // the solve's own time (on whichever thread)
+  double cpu_ms = 0.0;    // ... and the CPU time it took there
   int iterations = 0;
   int outliers = 0;
   std::map<int, Isometry3> corrections;  // keyframe id -> T_new_old (origin frame), keyframes that moved

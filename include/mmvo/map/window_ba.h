@@ -66,6 +66,7 @@ struct BaResult {
   double initial_cost = 0.0;  // Ceres cost at the start of the first pass
   double final_cost = 0.0;    // ... at the end of the last pass
   double solve_ms = 0.0;
+  double cpu_ms = 0.0;  // the solving thread's CPU time for it (waits excluded)
 };
 
 // The window ending at the map's newest keyframe: its ba.window_keyframes newest keyframes, the

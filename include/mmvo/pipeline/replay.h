@@ -104,6 +104,7 @@ struct ReplaySummary {
   // solve time of each bundle adjustment taken into the map (stage "ba_solve", ms, any thread).
   std::vector<double> map_matches;
   StageTimings ba;
+  double ba_cpu_ms = 0.0;  // CPU time of the applied solves, on whichever thread they ran
   bool HasMap() const { return !map_matches.empty() || !ba.Empty(); }
   ImuStatus imu;             // the tracker's IMU at the end of the run
   int imu_prior_frames = 0;  // frames whose motion prior (or predicted pose) came from the IMU
@@ -132,7 +133,7 @@ struct ReplaySummary {
 ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& processor, const ReplayOptions& options);
 
 // The summary as JSON: mode, interrupted, frames, tracked_frames, lost_events, ..., dropped_frames and
-// `map` ({"matches_mean", "matches_min", "ba_runs", "ba_mean_ms", "ba_p95_ms", "ba_max_ms"}, only
+// `map` ({"matches_mean", "matches_min", "ba_runs", "ba_mean_ms", "ba_p95_ms", "ba_max_ms", "ba_cpu_s"}, only
 // with a local map),
 // `imu` ({"used", "samples", "rejected", "gaps", "prior_frames", "predicted_frames", "gyro_bias",
 // "accel_bias", "gravity_in_origin" (null until known), "init_time_s"}), `composition` ({"runs":

@@ -56,6 +56,7 @@ struct FrameResult {
   int num_map_matches = 0;
   bool ba_applied = false;
   double ba_solve_ms = 0.0;
+  double ba_cpu_ms = 0.0;  // the solve's CPU time on its thread
   bool ba_in_flight = false;
   // IMU (tracker.imu): the motion prior, or the predicted pose, came from the preintegrated IMU;
   // `imu_full`: its translation too (gravity and velocity known), else rotation only.
