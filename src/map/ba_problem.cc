@@ -1,7 +1,8 @@
 // The window problem taken from the map, and the result put back.
 #include <algorithm>
 #include <cmath>
-#include <set>
+#include <stdexcept>
+#include <vector>
 
 #include "mmvo/estimation/observation.h"
 #include "mmvo/map/window_ba.h"
@@ -14,29 +15,53 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera) {
   const auto& keyframes = map.keyframes();
   if (keyframes.empty()) return p;
   p.newest_keyframe = keyframes.rbegin()->first;
-  std::vector<int> window;
-  for (auto it = keyframes.rbegin();
-       it != keyframes.rend() && static_cast<int>(window.size()) < map.options().ba.window_keyframes; ++it) {
-    window.push_back(it->first);
-  }
-  std::sort(window.begin(), window.end());
-  std::set<int> fixed;
-  for (const Landmark* lm : map.LandmarksOf(window)) {
+  // The map's keyframes as sorted arrays (a binary search per observation instead of map lookups),
+  // with whether each is in the window and whether one of the problem's landmarks it observes.
+  std::vector<int> ids;
+  std::vector<const MapKeyframe*> kfs;
+  ids.reserve(keyframes.size());
+  kfs.reserve(keyframes.size());
+  for (const auto& [id, kf] : keyframes) ids.push_back(id), kfs.push_back(&kf);
+  const size_t n = ids.size();
+  const size_t window_size = std::min(n, static_cast<size_t>(std::max(0, map.options().ba.window_keyframes)));
+  std::vector<int> window(ids.end() - static_cast<long>(window_size), ids.end());
+  std::vector<char> observed(n, 0);
+  // 1 / sigma per pyramid octave, as OctaveSigmaPx gives it.
+  std::vector<double> inv_sigma;
+  const auto InvSigma = [&](int octave) {
+    if (octave < 0) return 1.0 / OctaveSigmaPx(map.pyramid().scale_factor, octave);
+    while (static_cast<int>(inv_sigma.size()) <= octave) {
+      inv_sigma.push_back(1.0 / OctaveSigmaPx(map.pyramid().scale_factor, static_cast<int>(inv_sigma.size())));
+    }
+    return inv_sigma[static_cast<size_t>(octave)];
+  };
+  const std::vector<const Landmark*> landmarks = map.LandmarksOf(window);
+  size_t expected = 0;
+  for (const Landmark* lm : landmarks) expected += lm->observations.size() >= 2 ? lm->observations.size() : 0;
+  p.observations.reserve(expected);
+  for (const Landmark* lm : landmarks) {  // sorted by id
     if (lm->observations.size() < 2) continue;
-    p.landmarks[lm->id] = lm->p_origin;
+    p.landmarks.emplace_hint(p.landmarks.end(), lm->id, lm->p_origin);
     for (const LandmarkObservation& o : lm->observations) {
-      const MapKeyframe& kf = keyframes.at(o.keyframe_id);
-      if (!std::binary_search(window.begin(), window.end(), o.keyframe_id)) fixed.insert(o.keyframe_id);
-      p.T_origin_kf[o.keyframe_id] = kf.T_origin_kf;
-      const cv::KeyPoint& k = kf.features.points[o.feature.set].keypoints[o.feature.feature];
+      const size_t k = static_cast<size_t>(std::lower_bound(ids.begin(), ids.end(), o.keyframe_id) - ids.begin());
+      if (k == n || ids[k] != o.keyframe_id) throw std::logic_error("BuildWindowProblem: an observer not in the map");
+      const MapKeyframe& kf = *kfs[k];
+      observed[k] = 1;
+      const cv::KeyPoint& key = kf.features.points[o.feature.set].keypoints[o.feature.feature];
       BaObservation b;
       b.keyframe_id = o.keyframe_id;
       b.landmark_id = lm->id;
       b.normalised = kf.normalised[o.feature.set][o.feature.feature];
-      b.inv_sigma = 1.0 / OctaveSigmaPx(map.pyramid().scale_factor, k.octave);
+      b.inv_sigma = InvSigma(key.octave);
       b.depth_m = kf.points_kf[o.feature.set][o.feature.feature].z();
       p.observations.push_back(b);
     }
+  }
+  std::vector<int> fixed;
+  for (size_t k = 0; k < n; ++k) {
+    if (!observed[k]) continue;
+    p.T_origin_kf.emplace_hint(p.T_origin_kf.end(), ids[k], kfs[k]->T_origin_kf);
+    if (k + window_size < n) fixed.push_back(ids[k]);  // outside the window (the newest window_size)
   }
   for (const int id : window) {
     const MapKeyframe& kf = keyframes.at(id);
@@ -44,8 +69,8 @@ BaProblem BuildWindowProblem(const LocalMap& map, const PinholeCamera& camera) {
     p.rotation_priors.push_back({kf.gyro_from, id, kf.gyro});
   }
   // The gauge: without an outside observer, the oldest window keyframe holds it.
-  if (fixed.empty() && !p.T_origin_kf.empty()) fixed.insert(p.T_origin_kf.begin()->first);
-  p.fixed.assign(fixed.begin(), fixed.end());
+  if (fixed.empty() && !p.T_origin_kf.empty()) fixed.push_back(p.T_origin_kf.begin()->first);
+  p.fixed = fixed;  // sorted: ids are
   return p;
 }
 

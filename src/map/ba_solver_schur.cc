@@ -43,6 +43,7 @@ struct Term {
   int pose = -1;       // free keyframe index; -1: the keyframe is held constant
   int slot = -1;       // its PoseLinearisation (free keyframes first, then the constant ones)
   int point = -1;
+  int w = -1;  // its W block (free keyframes only)
   bool active = true;
 };
 
@@ -89,7 +90,6 @@ class SchurLmSolver : public BaSolver {
       points_.push_back(point.data());
     }
     term_of_observation_.assign(p.observations.size(), -1);
-    terms_of_point_.resize(points_.size());
     for (size_t i = 0; i < p.observations.size(); ++i) {
       if (!active[i]) continue;
       const BaObservation& obs = p.observations[i];
@@ -106,7 +106,6 @@ class SchurLmSolver : public BaSolver {
       t.slot = slot_of.at(obs.keyframe_id);
       t.point = point_index.at(obs.landmark_id);
       term_of_observation_[i] = static_cast<int>(terms_.size());
-      terms_of_point_[t.point].push_back(static_cast<int>(terms_.size()));
       terms_.push_back(t);
     }
     for (const BaRotationTerm& g : p.rotation_priors) {
@@ -125,7 +124,21 @@ class SchurLmSolver : public BaSolver {
     g_p_.resize(6 * n);
     H_ll_.resize(points_.size());
     g_l_.resize(points_.size());
-    W_.resize(terms_.size());
+    // Each landmark's terms with a free keyframe, contiguous (what the elimination visits).
+    free_begin_.assign(points_.size() + 1, 0);
+    for (const Term& t : terms_) {
+      if (t.pose >= 0) ++free_begin_[t.point + 1];
+    }
+    for (size_t l = 0; l < points_.size(); ++l) free_begin_[l + 1] += free_begin_[l];
+    free_terms_.resize(free_begin_.back());
+    std::vector<int> cursor(free_begin_.begin(), free_begin_.end() - 1);
+    for (size_t k = 0; k < terms_.size(); ++k) {
+      Term& t = terms_[k];
+      if (t.pose < 0) continue;
+      t.w = cursor[t.point]++;
+      free_terms_[t.w] = static_cast<int>(k);
+    }
+    W_.resize(free_terms_.size());
     A_inv_.resize(points_.size());
     dx_p_.resize(6 * n);
     dx_l_.resize(points_.size());
@@ -272,7 +285,7 @@ class SchurLmSolver : public BaSolver {
       if (t.pose < 0) continue;
       H_pp_.block<6, 6>(6 * t.pose, 6 * t.pose).noalias() += J_p.transpose() * J_p;
       g_p_.segment<6>(6 * t.pose).noalias() += J_p.transpose() * rv;
-      W_[k].noalias() = J_p.transpose() * J_l;
+      W_[t.w].noalias() = J_p.transpose() * J_l;
     }
     for (const RotationTerm& g : rotations_) {
       const double* params[2] = {g.from_params, g.to_params};
@@ -322,13 +335,13 @@ class SchurLmSolver : public BaSolver {
       if (llt.info() != Eigen::Success) return false;
       A_inv_[l] = llt.solve(Mat3::Identity());
       const Vec3 b_l = -g_l_[l];
-      for (const int a : terms_of_point_[l]) {
-        const Term& ta = terms_[a];
-        if (!ta.active || ta.pose < 0) continue;
+      for (int a = free_begin_[l]; a < free_begin_[l + 1]; ++a) {
+        const Term& ta = terms_[free_terms_[a]];
+        if (!ta.active) continue;
         const Mat63 V = W_[a] * A_inv_[l];
         rhs.segment<6>(6 * ta.pose).noalias() -= V * b_l;
-        for (const int b : terms_of_point_[l]) {
-          const Term& tb = terms_[b];
+        for (int b = free_begin_[l]; b < free_begin_[l + 1]; ++b) {
+          const Term& tb = terms_[free_terms_[b]];
           if (!tb.active || tb.pose < ta.pose) continue;  // the upper triangle; mirrored below
           S.block<6, 6>(6 * ta.pose, 6 * tb.pose).noalias() -= V * W_[b].transpose();
         }
@@ -346,9 +359,9 @@ class SchurLmSolver : public BaSolver {
     damping += dx_p_.dot(D_p.cwiseProduct(dx_p_));
     for (size_t l = 0; l < points_.size(); ++l) {
       Vec3 b = -g_l_[l];
-      for (const int a : terms_of_point_[l]) {
-        const Term& ta = terms_[a];
-        if (ta.active && ta.pose >= 0) b.noalias() -= W_[a].transpose() * dx_p_.segment<6>(6 * ta.pose);
+      for (int a = free_begin_[l]; a < free_begin_[l + 1]; ++a) {
+        const Term& ta = terms_[free_terms_[a]];
+        if (ta.active) b.noalias() -= W_[a].transpose() * dx_p_.segment<6>(6 * ta.pose);
       }
       dx_l_[l] = A_inv_[l] * b;
       gain -= g_l_[l].dot(dx_l_[l]);
@@ -407,15 +420,16 @@ class SchurLmSolver : public BaSolver {
   std::vector<PoseLinearisation> linearisations_;  // free keyframes (at the current parameters), then constant
   std::vector<double*> points_;
   std::vector<Term> terms_;
-  std::vector<int> term_of_observation_;          // -1: not in the problem
-  std::vector<std::vector<int>> terms_of_point_;  // each landmark's terms
+  std::vector<int> term_of_observation_;  // -1: not in the problem
+  std::vector<int> free_terms_;  // terms with a free keyframe, by landmark: free_begin_[l] .. free_begin_[l + 1]
+  std::vector<int> free_begin_;
   std::vector<RotationTerm> rotations_;
   // The normal equations at the last linearisation point.
   Eigen::MatrixXd H_pp_;
   Eigen::VectorXd g_p_;
   std::vector<Mat3> H_ll_;
   std::vector<Vec3> g_l_;
-  std::vector<Mat63> W_;  // per term with a free keyframe
+  std::vector<Mat63> W_;  // J_pᵀJ_l per free_terms_ entry
   // The last step.
   std::vector<Mat3> A_inv_;
   Eigen::VectorXd dx_p_;
