@@ -149,12 +149,17 @@ void LocalMap::EraseObservation(int landmark_id, int keyframe_id) {
   if (kf != keyframes_.end() && kf->second.LandmarkAt(o->feature) == landmark_id) {
     kf->second.landmark_ids[o->feature.set][o->feature.feature] = -1;
   }
+  // The descriptor is chosen among the newest descriptor_observations: an older observation's
+  // going leaves it as it is.
+  const size_t limit = options_.descriptor_observations > 0 ? static_cast<size_t>(options_.descriptor_observations)
+                                                            : lm.observations.size();
+  const bool in_descriptor_window = static_cast<size_t>(o - lm.observations.begin()) + limit >= lm.observations.size();
   lm.observations.erase(o);
   if (lm.observations.empty()) {
     landmarks_.erase(it);
     return;
   }
-  UpdateDescriptor(&lm);
+  if (in_descriptor_window) UpdateDescriptor(&lm);
   UpdateGeometry(landmark_id);
 }
 

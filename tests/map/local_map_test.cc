@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "map/map_scenes.h"
@@ -193,6 +194,60 @@ TEST(LocalMap, KeepsAtMostMaxKeyframesAndTheirLandmarks) {
   map.Clear();
   EXPECT_TRUE(map.landmarks().empty());
   EXPECT_TRUE(map.keyframes().empty());
+}
+
+// A landmark's descriptor: of its newest descriptor_observations observations, the one with the
+// least median distance to the others (the first of equals) — after each new keyframe and after
+// the keyframe bound removed its oldest observers (whose going leaves the choice as it was).
+TEST(LocalMap, DescriptorIsTheMedoidOfTheNewestObservations) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(200);
+  MapOptions o = Options();
+  o.descriptor_observations = 3;
+  o.max_keyframes = 5;
+  o.ba.window_keyframes = 2;
+  o.fuse_keyframes = 0;
+  o.culling.after_keyframes = 100;
+  LocalMap map(o, camera, PyramidScale{});
+  std::vector<View> views;
+  // Half the points leave the view after keyframe 2: their landmarks keep 3 observers, all in the
+  // window, until the bound removes them one by one.
+  std::vector<char> hidden(200, 0);
+  for (int i = 0; i < 100; ++i) hidden[i] = 1;
+  for (int k = 0; k < 9; ++k) {
+    views.push_back(
+        MakeView(scene, Translation(0.01 * k, 0.0, 0.0), camera, 50 + k, k >= 3 ? hidden : std::vector<char>{}, 24));
+  }
+  map.AddKeyframe(AsKeyframe(views[0], 0));
+  const std::map<int, int> known = LandmarkOfPoint(map, 0, views[0]);
+  int checked = 0, windowed = 0;
+  for (int k = 1; k < 9; ++k) {
+    map.AddKeyframe(AsKeyframe(views[k], k, MatchesFor(views[k], known)));
+    for (const auto& [id, lm] : map.landmarks()) {
+      std::vector<cv::Mat> rows;
+      for (const LandmarkObservation& obs : lm.observations) {
+        const MapKeyframe* kf = map.FindKeyframe(obs.keyframe_id);
+        ASSERT_NE(kf, nullptr);
+        rows.push_back(kf->features.points[obs.feature.set].descriptors.row(obs.feature.feature));
+      }
+      if (rows.size() > 3) rows.erase(rows.begin(), rows.end() - 3), ++windowed;
+      int best = -1, best_median = 1000;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        std::vector<int> d;
+        for (size_t j = 0; j < rows.size(); ++j) d.push_back(DescriptorDistance(rows[i], rows[j]));
+        std::sort(d.begin(), d.end());
+        const int median = d[(d.size() - 1) / 2];
+        if (median < best_median) best_median = median, best = static_cast<int>(i);
+      }
+      ASSERT_GE(best, 0);
+      EXPECT_EQ(cv::norm(lm.descriptor, rows[static_cast<size_t>(best)], cv::NORM_HAMMING), 0.0)
+          << "landmark " << id << " after keyframe " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GT(windowed, 100);  // landmarks with more observers than the window: the bound applied
+  EXPECT_GT(checked, 1000);
+  EXPECT_GE(map.keyframes().begin()->first, 4);  // the bound removed the oldest keyframes
 }
 
 TEST(ProjectionSearch, FindsEachLandmarkAtItsFeature) {
