@@ -359,6 +359,18 @@ TEST(ReplayModes, OptionsAreValidated) {
   o.realtime_speed = 1.0;
   o.realtime_read_ahead = 0;
   EXPECT_THROW(o.Validate(), ConfigError);
+  o.realtime_read_ahead = 1;
+  for (const int nice : {-1, 20}) {
+    o.realtime_decoder_nice = nice;
+    try {
+      o.Validate();
+      FAIL() << "decoder niceness " << nice << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("replay.realtime_decoder_nice"), std::string::npos) << e.what();
+    }
+  }
+  o.realtime_decoder_nice = 0;
+  EXPECT_NO_THROW(o.Validate());
   EXPECT_EQ(ParseReplayMode("pipelined"), ReplayMode::kPipelined);
   EXPECT_EQ(ParseReplayMode("realtime"), ReplayMode::kRealtime);
   try {
