@@ -14,6 +14,11 @@ void PoseLinearisation::Set(const double* params, bool with_jacobian) {
   if (with_jacobian) Jr = RightJacobianSO3(w);
 }
 
+ObservationModel ModelOf(const BaObservation& obs, double focal_px, double bf_px_m) {
+  return obs.depth_m > 0.0 ? ObservationModel(obs.normalised, focal_px, obs.inv_sigma, obs.depth_m, bf_px_m)
+                           : ObservationModel(obs.normalised, focal_px, obs.inv_sigma);
+}
+
 bool EvaluateObservation(const ObservationModel& model, const PoseLinearisation& pose, const double* X_data, double* r,
                          double* J_pose, double* J_point) {
   const Eigen::Map<const Vec3> X(X_data);

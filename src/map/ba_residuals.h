@@ -10,6 +10,7 @@
 
 #include "mmvo/core/pose.h"
 #include "mmvo/estimation/observation.h"
+#include "mmvo/map/window_ba.h"
 
 namespace mmvo {
 namespace ba_internal {
@@ -113,6 +114,9 @@ struct ObservationModel {
   ObservationModel(const Vec2& normalised, double focal_px, double inv_sigma, double depth_m, double bf_px_m)
       : m(normalised), scale(focal_px * inv_sigma), inv_depth(1.0 / depth_m), bf_scale(bf_px_m * inv_sigma), rows(3) {}
 };
+
+// The model of an observation of the window problem: with depth when the keyframe has it there.
+ObservationModel ModelOf(const BaObservation& obs, double focal_px, double bf_px_m);
 
 // The residual (`rows` entries) of landmark X seen from `pose` and, where the pointers are not
 // null, its Jacobians (rows x 6 and rows x 3, row-major) for p = R(w) X + t: dp/dw = -R [X]x

@@ -94,13 +94,8 @@ class SchurLmSolver : public BaSolver {
       if (!active[i]) continue;
       const BaObservation& obs = p.observations[i];
       Term t;
-      if (obs.depth_m > 0.0) {
-        t.model = ObservationModel(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m, o.depth_bf_px_m);
-        t.huber = std::sqrt(o.chi2_reprojection_depth);
-      } else {
-        t.model = ObservationModel(obs.normalised, p.focal_px, obs.inv_sigma);
-        t.huber = std::sqrt(o.chi2_reprojection);
-      }
+      t.model = ModelOf(obs, p.focal_px, o.depth_bf_px_m);
+      t.huber = std::sqrt(t.model.rows == 3 ? o.chi2_reprojection_depth : o.chi2_reprojection);
       const auto free = pose_index.find(obs.keyframe_id);
       t.pose = free == pose_index.end() ? -1 : free->second;
       t.slot = slot_of.at(obs.keyframe_id);
@@ -140,6 +135,7 @@ class SchurLmSolver : public BaSolver {
     }
     W_.resize(free_terms_.size());
     A_inv_.resize(points_.size());
+    D_l_.resize(points_.size());
     dx_p_.resize(6 * n);
     dx_l_.resize(points_.size());
   }
@@ -324,7 +320,7 @@ class SchurLmSolver : public BaSolver {
       S(i, i) += D_p(i);
     }
     double damping = 0.0;  // dxᵀ D dx, summed below
-    std::vector<Vec3> D_l(points_.size());
+    std::vector<Vec3>& D_l = D_l_;
     for (size_t l = 0; l < points_.size(); ++l) {
       Mat3 A = H_ll_[l];
       for (int k = 0; k < 3; ++k) {
@@ -432,6 +428,7 @@ class SchurLmSolver : public BaSolver {
   std::vector<Mat63> W_;  // J_pᵀJ_l per free_terms_ entry
   // The last step.
   std::vector<Mat3> A_inv_;
+  std::vector<Vec3> D_l_;  // the landmarks' damping
   Eigen::VectorXd dx_p_;
   std::vector<Vec3> dx_l_;
   std::vector<double> saved_;

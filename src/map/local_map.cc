@@ -151,9 +151,9 @@ void LocalMap::EraseObservation(int landmark_id, int keyframe_id) {
   }
   // The descriptor is chosen among the newest descriptor_observations: an older observation's
   // going leaves it as it is.
-  const size_t limit = options_.descriptor_observations > 0 ? static_cast<size_t>(options_.descriptor_observations)
-                                                            : lm.observations.size();
-  const bool in_descriptor_window = static_cast<size_t>(o - lm.observations.begin()) + limit >= lm.observations.size();
+  const bool in_descriptor_window =
+      static_cast<size_t>(o - lm.observations.begin()) + DescriptorWindow(lm.observations.size()) >=
+      lm.observations.size();
   lm.observations.erase(o);
   if (lm.observations.empty()) {
     landmarks_.erase(it);
@@ -194,6 +194,11 @@ void LocalMap::Merge(int keep_id, int drop_id) {
   UpdateGeometry(keep_id);
 }
 
+size_t LocalMap::DescriptorWindow(size_t count) const {
+  return options_.descriptor_observations > 0 ? std::min(count, static_cast<size_t>(options_.descriptor_observations))
+                                              : count;
+}
+
 void LocalMap::UpdateDescriptor(Landmark* lm) {
   // ORB-SLAM2's distinctive descriptor: the observation with the least median distance to the
   // others (the first of equals), among the newest options_.descriptor_observations. Each distance
@@ -201,8 +206,7 @@ void LocalMap::UpdateDescriptor(Landmark* lm) {
   descriptor_rows_.clear();
   int cols = 0;
   const size_t count = lm->observations.size();
-  const size_t limit =
-      options_.descriptor_observations > 0 ? static_cast<size_t>(options_.descriptor_observations) : count;
+  const size_t limit = DescriptorWindow(count);
   for (size_t k = count > limit ? count - limit : 0; k < count; ++k) {
     const LandmarkObservation& o = lm->observations[k];
     const auto kf = keyframes_.find(o.keyframe_id);

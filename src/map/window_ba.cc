@@ -48,10 +48,7 @@ std::vector<double> ObservationChi2s(const BaProblem& p, const MapBaOptions& o, 
   std::vector<double> chi2(p.observations.size(), -1.0);
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const BaObservation& obs = p.observations[i];
-    const ba_internal::ObservationModel model =
-        obs.depth_m > 0.0
-            ? ba_internal::ObservationModel(obs.normalised, p.focal_px, obs.inv_sigma, obs.depth_m, o.depth_bf_px_m)
-            : ba_internal::ObservationModel(obs.normalised, p.focal_px, obs.inv_sigma);
+    const ba_internal::ObservationModel model = ba_internal::ModelOf(obs, p.focal_px, o.depth_bf_px_m);
     double r[3] = {0.0, 0.0, 0.0};
     if (ba_internal::EvaluateObservation(model, poses.at(obs.keyframe_id), x.points.at(obs.landmark_id).data(), r,
                                          nullptr, nullptr)) {

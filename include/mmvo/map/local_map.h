@@ -95,6 +95,8 @@ class LocalMap {
   void EraseLandmark(int landmark_id);
   void Merge(int keep_id, int drop_id);
   void UpdateDescriptor(Landmark* lm);
+  // How many of a landmark's `count` newest observations its descriptor is chosen from.
+  size_t DescriptorWindow(size_t count) const;
   void CreateLandmark(MapKeyframe* kf, const FeatureRef& f);
   int Fuse(const std::vector<const Landmark*>& landmarks, MapKeyframe* target, KeyframeInsertionReport* report);
   int Cull();
