@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimation/cme_problem.h"
 #include "estimation/cme_residuals.h"
 #include "mmvo/core/error.h"
 #include "mmvo/core/logging.h"
@@ -20,61 +21,13 @@ using cme_internal::Block;
 using cme_internal::Mat6;
 using cme_internal::Vec6;
 
-enum class Loss { kHuber, kCauchy, kNone };
-
-Loss ParseLoss(const std::string& s) {
-  if (s == "huber") return Loss::kHuber;
-  if (s == "cauchy") return Loss::kCauchy;
-  if (s == "none") return Loss::kNone;
-  throw ConfigError("tracker.cme.loss: unknown value '" + s + "'");
-}
-
-// Robust cost of a block with squared norm `s` [px²].
-double Rho(Loss loss, double k, double s) {
-  switch (loss) {
-    case Loss::kHuber: {
-      const double e = std::sqrt(s);
-      return e <= k ? s : 2.0 * k * e - k * k;
-    }
-    case Loss::kCauchy:
-      return k * k * std::log1p(s / (k * k));
-    case Loss::kNone:
-      return s;
-  }
-  return s;
-}
-
-// IRLS weight rho'(s) for a block with norm e [px].
-double IrlsWeight(Loss loss, double k, double e) {
-  switch (loss) {
-    case Loss::kHuber:
-      return e <= k ? 1.0 : k / e;
-    case Loss::kCauchy:
-      return 1.0 / (1.0 + (e * e) / (k * k));
-    case Loss::kNone:
-      return 1.0;
-  }
-  return 1.0;
-}
-
-// Invalid blocks (behind the camera) are charged as if they had this error, so that LM cannot
-// lower the cost by pushing points behind the camera.
-constexpr double kInvalidErrorPx = 1000.0;
-
-struct Problem {
-  std::vector<cme_internal::PreparedPoint> points;
-  std::vector<int> point_ids;           // index into CmeInput::points_source
-  std::vector<double> point_inv_sigma;  // 1 / CmeInput::point_sigma_px (1 without)
-  std::vector<double> point_depth_m;    // CmeInput::depth_target_m (0: none)
-  double depth_bf_px_m = 0.0;           // 0: no depth blocks
-  std::vector<cme_internal::PreparedLine> lines;
-  std::vector<int> line_ids;  // index into CmeInput::lines
-  std::vector<char> point_active, line_active;
-  double focal_px = 1.0;
-  bool orientation = false;
-  double line_weight = 1.0;
-  RotationPrior rotation_prior;
-};
+using cme_internal::Evaluation;
+using cme_internal::IrlsWeight;
+using cme_internal::kInvalidErrorPx;
+using cme_internal::Loss;
+using cme_internal::ParseLoss;
+using cme_internal::Problem;
+using cme_internal::Rho;
 
 Problem Prepare(const CmeOptions& o, const CmeInput& in, const PinholeCamera& camera) {
   if (in.points_source.size() != in.pixels_target.size()) {
@@ -136,19 +89,10 @@ Block LineBlock(const Problem& p, size_t i, const Isometry3& T, bool jac) {
                        : cme_internal::LineDistanceBlock(p.lines[i], T, p.focal_px, jac);
 }
 
-// Calls f(block, weight) for every active block at T.
+// Calls f(block, weight) for every active line block and the rotation prior's rows at T: the
+// blocks after the points' (AddPointBlocks).
 template <class F>
-void ForEachBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
-  for (size_t i = 0; i < p.points.size(); ++i) {
-    if (!p.point_active[i]) continue;
-    f(PointBlockAt(p, i, T, jac), 1.0);
-    if (p.depth_bf_px_m > 0.0 && p.point_depth_m[i] > 0.0) {
-      Block d = cme_internal::DepthBlock(p.points[i], p.point_depth_m[i], T, p.depth_bf_px_m, jac);
-      d.r *= p.point_inv_sigma[i];
-      if (jac) d.J *= p.point_inv_sigma[i];
-      f(d, 1.0);
-    }
-  }
+void ForEachOtherBlock(const Problem& p, const Isometry3& T, bool jac, F&& f) {
   if (p.line_weight > 0.0) {
     for (size_t i = 0; i < p.lines.size(); ++i) {
       if (p.line_active[i]) f(LineBlock(p, i, T, jac), p.line_weight);
@@ -177,20 +121,11 @@ double BlockCost(const Block& b, double w, Loss loss, double k) {
 }
 
 double Cost(const Problem& p, const Isometry3& T, Loss loss, double k) {
-  double cost = 0.0;
-  ForEachBlock(p, T, false, [&](const Block& b, double w) { cost += BlockCost(b, w, loss, k); });
-  return cost;
+  Evaluation e;
+  cme_internal::AddPointBlocks(p, T, loss, k, false, &e);
+  ForEachOtherBlock(p, T, false, [&](const Block& b, double w) { e.cost += BlockCost(b, w, loss, k); });
+  return e.cost;
 }
-
-// Everything one pass over the blocks at T gives: the robust cost, the normal equations with the
-// IRLS weights of T, and the weighted residual sum of squares the covariance is scaled by.
-struct Evaluation {
-  double cost = 0.0;
-  Mat6 H = Mat6::Zero();
-  Vec6 g = Vec6::Zero();
-  double weighted_ss = 0.0;  // sum of w_i e_i² over the valid blocks [px²]
-  int rows = 0;              // residual rows of the valid blocks
-};
 
 // One pass at T: LM needs the cost of a candidate and, once it is accepted, its normal equations;
 // computing both together (instead of a cost pass, then a Jacobian pass over the same blocks) does
@@ -200,7 +135,8 @@ struct Evaluation {
 void Evaluate(const Problem& p, const Isometry3& T, Loss loss, double k, Evaluation* out) {
   Evaluation& e = *out;
   e = Evaluation{};
-  ForEachBlock(p, T, true, [&](const Block& b, double w) {
+  cme_internal::AddPointBlocks(p, T, loss, k, true, &e);
+  ForEachOtherBlock(p, T, true, [&](const Block& b, double w) {
     e.cost += BlockCost(b, w, loss, k);
     if (!b.valid) return;
     const double norm = b.r.head(b.dim).norm();
