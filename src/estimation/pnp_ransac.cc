@@ -56,11 +56,22 @@ std::vector<int> Inliers(const NormalisedProblem& p, const Isometry3& T, double 
   return out;
 }
 
-size_t CountInliers(const NormalisedProblem& p, const Isometry3& T, double threshold_px) {
+// Whether T has more than `count` inliers: stops as soon as the answer is known (most hypotheses
+// are wrong and lose after a few more misses than the best one had), which the full count decides
+// the same way.
+bool MoreInliersThan(const NormalisedProblem& p, const Isometry3& T, double threshold_px, size_t count) {
+  const size_t total = p.points.size();
+  if (total <= count) return false;
   const double t2 = threshold_px * threshold_px;
-  size_t n = 0;
-  for (size_t i = 0; i < p.points.size(); ++i) n += SquaredErrorPx(p, T, i) <= t2;
-  return n;
+  size_t inliers = 0, misses_left = total - count;  // a hypothesis with this many misses cannot win
+  for (size_t i = 0; i < total; ++i) {
+    if (SquaredErrorPx(p, T, i) <= t2) {
+      if (++inliers > count) return true;
+    } else if (--misses_left == 0) {
+      return false;
+    }
+  }
+  return false;
 }
 
 // Levenberg-Marquardt on the inliers' squared reprojection errors in the normalised image plane
@@ -199,7 +210,7 @@ bool EstimatePosePnpRansac(const PnpRansacOptions& options, const std::vector<Ve
     }
     const Isometry3& T = solutions[chosen];
     // Counted first: only a better hypothesis collects its inliers.
-    if (CountInliers(prob, T, options.max_reprojection_px) <= best_inliers.size()) continue;
+    if (!MoreInliersThan(prob, T, options.max_reprojection_px, best_inliers.size())) continue;
     best_inliers = Inliers(prob, T, options.max_reprojection_px);
     best = T;
     report->prior_was_best = false;
