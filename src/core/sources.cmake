@@ -1,6 +1,7 @@
 list(APPEND MMVO_SOURCES
   src/core/camera.cc
   src/core/frame.cc
+  src/core/job_pool.cc
   src/core/file_paths.cc
   src/core/text_output.cc
   src/core/thread_priority.cc

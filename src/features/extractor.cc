@@ -9,7 +9,7 @@
 #include <set>
 #include <thread>
 
-#include "features/job_pool.h"
+#include "core/job_pool.h"
 #include "features/job_schedule.h"
 #include "features/orientation.h"
 #include "mmvo/core/error.h"
@@ -92,7 +92,9 @@ void FeatureOptions::Visit(OptionVisitor& v) {
   v.Nested("grid", &grid);
   v.Nested("lsd", &lsd);
   v.Nested("lbd", &lbd);
-  v.Field("parallel", &parallel, "run the detector chains concurrently (the extractor's own threads)");
+  v.Field("parallel", &parallel,
+          "run the detector chains, and the matching of their sets, concurrently (the extractor's and the "
+          "tracker's own threads)");
 }
 
 void FeatureOptions::Validate() const {

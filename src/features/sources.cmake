@@ -8,7 +8,6 @@ list(APPEND MMVO_SOURCES
   src/features/frame_images.cc
   src/features/gftt_detector.cc
   src/features/grid.cc
-  src/features/job_pool.cc
   src/features/job_schedule.cc
   src/features/lbd_bands.cc
   src/features/lbd_descriptor.cc

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "mmvo/core/timing.h"
 #include "mmvo/estimation/pnp_ransac.h"
 
@@ -63,14 +65,25 @@ KeyframeEstimate TrackAgainstKeyframe(const KeyframeTrackingInput& in, const Tra
   Stopwatch sw;
   FrameMatches matches;
   matches.points.resize(features.points.size());
-  for (size_t s = 0; s < features.points.size() && s < keyframe.matchers.size(); ++s) {
-    matches.points[s] = keyframe.matchers[s]->Match(features.points[s].descriptors);
+  matches.lines.resize(features.lines.size());
+  // Every set against its own matcher (Match is const): job j < point_sets is point set j, the
+  // others line sets. Each job writes its own output, so the matches do not depend on the threads.
+  const size_t point_sets = std::min(features.points.size(), keyframe.matchers.size());
+  const size_t line_sets = std::min(features.lines.size(), keyframe.line_matchers.size());
+  const auto match_set = [&](size_t j) {
+    if (j < point_sets) {
+      matches.points[j] = keyframe.matchers[j]->Match(features.points[j].descriptors);
+    } else {
+      const size_t l = j - point_sets;
+      matches.lines[l] = keyframe.line_matchers[l]->Match(features.lines[l].descriptors);
+    }
+  };
+  if (in.pool != nullptr) {
+    in.pool->Run(point_sets + line_sets, match_set);
+  } else {
+    for (size_t j = 0; j < point_sets + line_sets; ++j) match_set(j);
   }
   e.num_matches = matches.NumPoints();
-  matches.lines.resize(features.lines.size());
-  for (size_t l = 0; l < features.lines.size() && l < keyframe.line_matchers.size(); ++l) {
-    matches.lines[l] = keyframe.line_matchers[l]->Match(features.lines[l].descriptors);
-  }
   e.num_line_matches = matches.NumLines();
   e.matching_ms = sw.ElapsedMs();
 

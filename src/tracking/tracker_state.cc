@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <thread>
+
 #include "mmvo/core/logging.h"
 #include "mmvo/tracking/scoring.h"
 #include "tracking/rolling_shutter.h"
@@ -15,6 +18,15 @@ std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCa
   if (!o.map.enabled) return nullptr;
   return std::make_unique<LocalMapper>(o.map, o.cme, PyramidScale{o.features.orb.scale_factor, o.features.orb.levels},
                                        camera, extracting);
+}
+
+// One thread per core, at most one per set (point detectors and line detectors).
+std::unique_ptr<internal::JobPool> MakeMatchingPool(const TrackerOptions& o) {
+  const int sets = static_cast<int>(o.features.detectors.size() + o.features.line_detectors.size());
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 when unknown
+  const int threads = std::min(sets, cores);
+  if (!o.features.parallel || threads < 2) return nullptr;
+  return std::make_unique<internal::JobPool>(threads);
 }
 
 }  // namespace
@@ -32,6 +44,7 @@ TrackerState::TrackerState(const TrackerOptions& o, const PinholeCamera& c, cons
       keyframes(o),
       mapper(MakeMapper(o, c, extracting)),
       inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr),
+      matching_pool(MakeMatchingPool(o)),
       log(Logger("tracker")) {}
 
 TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const FrameFeatures& features,
@@ -42,7 +55,8 @@ TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const 
   a.prior = FramePrior(inertial.get(), imu_covered, options.imu, motion.Predict(frame.timestamp_s), kf.timestamp_s,
                        a.T_origin_kf, frame.timestamp_s);
   const KeyframeTrackingInput in{
-      &kf, a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation, mapper != nullptr};
+      &kf,         a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation, mapper != nullptr,
+      matching_pool.get()};
   a.estimate = TrackAgainstKeyframe(in, options, camera, scorer.get(), log.get());
   return a;
 }

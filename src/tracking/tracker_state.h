@@ -10,6 +10,7 @@
 #include <atomic>
 #include <memory>
 
+#include "core/job_pool.h"
 #include "mmvo/core/camera.h"
 #include "mmvo/features/match_scorer.h"
 #include "mmvo/imu/inertial_estimator.h"
@@ -62,6 +63,9 @@ struct TrackerState {
   KeyframeHistory keyframes;
   std::unique_ptr<LocalMapper> mapper;          // null without tracker.map.enabled
   std::unique_ptr<InertialEstimator> inertial;  // null without tracker.imu.enabled
+  // Threads for the per-set matching (tracker.features.parallel on a machine with more than one
+  // core; null: serial). Not the extractor's: in pipelined mode the next frame is extracted meanwhile.
+  std::unique_ptr<internal::JobPool> matching_pool;
   std::shared_ptr<spdlog::logger> log;
   ConstantVelocityModel motion;
   int next_origin_id = 0;

@@ -12,7 +12,8 @@
 //     grid: {enabled: true, columns: 64, rows: 48, ...}   # grid.h
 //     lsd: {variant: grow, max_lines: 150, ...}   # line_options.h
 //     lbd: {variant: bands, ...}
-//     parallel: true         # run the detector chains concurrently (the extractor's own threads)
+//     parallel: true         # run the detector chains concurrently (the extractor's own threads), and
+//                            # the tracker matches the sets concurrently
 //
 // Each detector's options live in their own section, read by the detector's factory.
 //
@@ -62,7 +63,7 @@ struct FeatureOptions {
   GridOptions grid;                           // section `grid:`, applied to every point detector
   LsdOptions lsd;                             // section `lsd:` (line_options.h)
   LbdOptions lbd;                             // section `lbd:` (line_options.h)
-  bool parallel = true;                       // point detectors concurrently (false: one by one)
+  bool parallel = true;                       // point detectors (and the tracker's matching) concurrently
 
   void Visit(OptionVisitor& v);
   // Ranges, plus: at least one point detector, no duplicates, every name registered (the

@@ -1,4 +1,5 @@
-// The threads that run FeatureExtractor's concurrent jobs (parallel mode). Internal to libmmvo.
+// Threads for the concurrent jobs of one frame: FeatureExtractor's detector chains (parallel mode) and
+// the tracker's per-set matching. Internal to libmmvo.
 //
 // Why not OpenCV's pool: its TBB workers, once idle for a frame period, join a new parallel loop
 // 3-4 ms late (measured on this project's 2-core machine: median 2.9-3.3 ms after 30 ms idle,

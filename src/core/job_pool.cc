@@ -1,4 +1,4 @@
-#include "features/job_pool.h"
+#include "core/job_pool.h"
 
 #include <opencv2/core/utility.hpp>
 

@@ -1,5 +1,5 @@
-// The threads of the concurrent extraction jobs (features/job_pool.h).
-#include "features/job_pool.h"
+// The threads of the concurrent extraction jobs (core/job_pool.h).
+#include "core/job_pool.h"
 
 #include <gtest/gtest.h>
 
