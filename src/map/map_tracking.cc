@@ -20,6 +20,7 @@ bool TrackLocalMap(const LocalMap& map, const LocalWindow& window, const MapTrac
   search.T_cam_origin = in.T_origin_cam.inverse();
   search.covariance = &in.covariance;
   search.max_descriptor_distance = map.options().search.max_descriptor_distance;
+  search.run_jobs = in.run_jobs;
   ProjectionSearchReport search_report;
   const std::vector<LandmarkMatch> matches =
       SearchByProjection(landmarks, search, camera, map.pyramid(), map.options().search, &search_report);

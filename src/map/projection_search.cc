@@ -82,74 +82,126 @@ void FeatureGrid::Query(const FrameFeatures& features, int set, const Vec2& px, 
   }
 }
 
+namespace {
+
+// What one landmark found, before features are assigned: whether it is in view, and its best
+// candidate (feature index, -1: none) with the descriptor distance.
+struct Probe {
+  bool in_view = false;
+  int best_i = -1;
+  int best = 0;
+};
+
+struct SearchContext {
+  const FrameFeatures* features = nullptr;
+  const ProjectionSearchInput* in = nullptr;
+  const PinholeCamera* camera = nullptr;
+  const PyramidScale* pyramid = nullptr;
+  const MapSearchOptions* o = nullptr;
+  Vec3 center = Vec3::Zero();
+  double min_view_cos = 1.0, focal_px = 1.0, margin_px = 0.0;
+  bool with_covariance = false;
+};
+
+Probe ProbeLandmark(const SearchContext& c, const Landmark& lm, std::vector<int>* candidates) {
+  Probe out;
+  const FrameFeatures& features = *c.features;
+  const ProjectionSearchInput& in = *c.in;
+  const PinholeCamera& camera = *c.camera;
+  const MapSearchOptions& o = *c.o;
+  if (lm.set < 0 || lm.set >= static_cast<int>(features.points.size())) return out;
+  const Vec3 p = in.T_cam_origin * lm.p_origin;
+  if (p.z() <= 0.0) return out;
+  const Vec2 u = camera.ProjectUndistorted(p);
+  if (u.x() < -c.margin_px || u.y() < -c.margin_px || u.x() > camera.width() + c.margin_px ||
+      u.y() > camera.height() + c.margin_px) {
+    return out;
+  }
+  Vec2 px;
+  if (!camera.Project(p, &px) || !camera.InImage(px)) return out;
+  const Vec3 ray = lm.p_origin - c.center;
+  const double dist = ray.norm();
+  // ORB-SLAM2 allows 20 % beyond the scale-invariance range: the range is itself an estimate.
+  if (dist < 0.8 * lm.min_distance_m || dist > 1.2 * lm.max_distance_m) return out;
+  if (ray.dot(lm.normal) < c.min_view_cos * dist) return out;
+  out.in_view = true;
+  const int level = lm.PredictLevel(dist, *c.pyramid);
+  double radius = o.radius_px * std::pow(c.pyramid->scale_factor, level);
+  if (c.with_covariance) {
+    const Eigen::Matrix<double, 2, 6> J = PixelJacobian(p, c.focal_px);
+    radius += o.pose_sigmas * std::sqrt(std::max(0.0, (J * *in.covariance * J.transpose()).trace()));
+  }
+  radius = std::min(radius, o.max_radius_px);
+  candidates->clear();
+  in.grid->Query(features, lm.set, px, radius, level - o.level_window, level + o.level_window, candidates);
+  int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_i = -1;
+  const cv::Mat& descs = features.points[lm.set].descriptors;
+  for (const int i : *candidates) {
+    if (in.taken && (*in.taken)[lm.set][i]) continue;
+    const int d = cv::hal::normHamming(lm.descriptor.ptr<uchar>(0), descs.ptr<uchar>(i), descs.cols);
+    if (d < best) {
+      second = best;
+      best = d;
+      best_i = i;
+    } else if (d < second) {
+      second = d;
+    }
+  }
+  if (best_i < 0 || best > in.max_descriptor_distance) return out;
+  if (second != std::numeric_limits<int>::max() && best > o.ratio * second) return out;
+  out.best_i = best_i;
+  out.best = best;
+  return out;
+}
+
+}  // namespace
+
 std::vector<LandmarkMatch> SearchByProjection(const std::vector<const Landmark*>& landmarks,
                                               const ProjectionSearchInput& in, const PinholeCamera& camera,
                                               const PyramidScale& pyramid, const MapSearchOptions& o,
                                               ProjectionSearchReport* report) {
   const FrameFeatures& features = *in.features;
+  SearchContext c;
+  c.features = &features;
+  c.in = &in;
+  c.camera = &camera;
+  c.pyramid = &pyramid;
+  c.o = &o;
+  c.center = in.T_cam_origin.inverse().translation();
+  c.min_view_cos = std::cos(DegToRad(o.max_view_angle_deg));
+  c.focal_px = 0.5 * (camera.options().fx + camera.options().fy);
+  // The undistorted projection must fall near the image before distortion is applied: far outside
+  // it the polynomial model folds back into the image.
+  c.margin_px = 0.25 * std::max(camera.width(), camera.height());
+  c.with_covariance = in.covariance != nullptr && in.covariance->trace() > 0.0;
+  // Each landmark's projection and best feature are independent of the others': probed in chunks
+  // (concurrently with run_jobs); then the features are assigned in landmark order.
+  constexpr size_t kChunk = 256;
+  const size_t n = landmarks.size();
+  std::vector<Probe> probes(n);
+  RunAll(in.run_jobs, (n + kChunk - 1) / kChunk, [&](size_t chunk) {
+    std::vector<int> candidates;
+    for (size_t k = chunk * kChunk; k < std::min(n, (chunk + 1) * kChunk); ++k)
+      probes[k] = ProbeLandmark(c, *landmarks[k], &candidates);
+  });
   // Best landmark per feature so far: (distance, index into the result).
   std::vector<std::vector<int>> owner(features.points.size());
   for (size_t s = 0; s < features.points.size(); ++s) owner[s].assign(features.points[s].keypoints.size(), -1);
   std::vector<LandmarkMatch> matches;
-  const Isometry3 T_origin_cam = in.T_cam_origin.inverse();
-  const Vec3 center = T_origin_cam.translation();
-  const double min_view_cos = std::cos(DegToRad(o.max_view_angle_deg));
-  const double focal_px = 0.5 * (camera.options().fx + camera.options().fy);
-  // The undistorted projection must fall near the image before distortion is applied: far outside
-  // it the polynomial model folds back into the image.
-  const double margin_px = 0.25 * std::max(camera.width(), camera.height());
-  const bool with_covariance = in.covariance != nullptr && in.covariance->trace() > 0.0;
-  std::vector<int> candidates;
-  for (const Landmark* lm : landmarks) {
-    if (lm->set < 0 || lm->set >= static_cast<int>(features.points.size())) continue;
-    const Vec3 p = in.T_cam_origin * lm->p_origin;
-    if (p.z() <= 0.0) continue;
-    const Vec2 u = camera.ProjectUndistorted(p);
-    if (u.x() < -margin_px || u.y() < -margin_px || u.x() > camera.width() + margin_px ||
-        u.y() > camera.height() + margin_px) {
-      continue;
-    }
-    Vec2 px;
-    if (!camera.Project(p, &px) || !camera.InImage(px)) continue;
-    const Vec3 ray = lm->p_origin - center;
-    const double dist = ray.norm();
-    // ORB-SLAM2 allows 20 % beyond the scale-invariance range: the range is itself an estimate.
-    if (dist < 0.8 * lm->min_distance_m || dist > 1.2 * lm->max_distance_m) continue;
-    if (ray.dot(lm->normal) < min_view_cos * dist) continue;
-    if (report) report->in_view.push_back(lm->id);
-    const int level = lm->PredictLevel(dist, pyramid);
-    double radius = o.radius_px * std::pow(pyramid.scale_factor, level);
-    if (with_covariance) {
-      const Eigen::Matrix<double, 2, 6> J = PixelJacobian(p, focal_px);
-      radius += o.pose_sigmas * std::sqrt(std::max(0.0, (J * *in.covariance * J.transpose()).trace()));
-    }
-    radius = std::min(radius, o.max_radius_px);
-    candidates.clear();
-    in.grid->Query(features, lm->set, px, radius, level - o.level_window, level + o.level_window, &candidates);
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_i = -1;
-    const cv::Mat& descs = features.points[lm->set].descriptors;
-    for (const int i : candidates) {
-      if (in.taken && (*in.taken)[lm->set][i]) continue;
-      const int d = cv::hal::normHamming(lm->descriptor.ptr<uchar>(0), descs.ptr<uchar>(i), descs.cols);
-      if (d < best) {
-        second = best;
-        best = d;
-        best_i = i;
-      } else if (d < second) {
-        second = d;
-      }
-    }
-    if (best_i < 0 || best > in.max_descriptor_distance) continue;
-    if (second != std::numeric_limits<int>::max() && best > o.ratio * second) continue;
-    int& slot = owner[lm->set][best_i];
+  for (size_t k = 0; k < n; ++k) {
+    const Probe& pr = probes[k];
+    const Landmark* lm = landmarks[k];
+    if (pr.in_view && report) report->in_view.push_back(lm->id);
+    if (pr.best_i < 0) continue;
+    int& slot = owner[lm->set][pr.best_i];
     if (slot >= 0) {
-      if (matches[slot].distance <= best) continue;
+      if (matches[slot].distance <= pr.best) continue;
       matches[slot].landmark_id = lm->id;  // this landmark describes the feature better
-      matches[slot].distance = best;
+      matches[slot].distance = pr.best;
       continue;
     }
     slot = static_cast<int>(matches.size());
-    matches.push_back({lm->id, {lm->set, best_i}, best});
+    matches.push_back({lm->id, {lm->set, pr.best_i}, pr.best});
   }
   return matches;
 }

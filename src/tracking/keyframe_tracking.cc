@@ -78,11 +78,7 @@ KeyframeEstimate TrackAgainstKeyframe(const KeyframeTrackingInput& in, const Tra
       matches.lines[l] = keyframe.line_matchers[l]->Match(features.lines[l].descriptors);
     }
   };
-  if (in.pool != nullptr) {
-    in.pool->Run(point_sets + line_sets, match_set);
-  } else {
-    for (size_t j = 0; j < point_sets + line_sets; ++j) match_set(j);
-  }
+  RunAll(in.run_jobs, point_sets + line_sets, match_set);
   e.num_matches = matches.NumPoints();
   e.num_line_matches = matches.NumLines();
   e.matching_ms = sw.ElapsedMs();

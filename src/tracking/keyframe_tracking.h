@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/job_pool.h"
 #include "mmvo/core/camera.h"
+#include "mmvo/core/jobs.h"
 #include "mmvo/core/frame.h"
 #include "mmvo/estimation/cme.h"
 #include "mmvo/estimation/rotation_prior.h"
@@ -29,7 +29,7 @@ struct KeyframeTrackingInput {
   Isometry3 T_origin_pred = Isometry3::Identity();  // the motion prior (constant velocity or the IMU's)
   RotationPrior rotation_prior;                     // the IMU's prior on R_cam_origin (or none)
   bool keep_lines = false;                          // return the line correspondences (for the map)
-  internal::JobPool* pool = nullptr;                // matches the sets concurrently (null: one by one)
+  const RunJobs* run_jobs = nullptr;                // matches the sets concurrently (null: one by one)
 };
 
 struct KeyframeEstimate {

@@ -17,6 +17,7 @@ MapTrackResult TrackAgainstMap(LocalMapper* mapper, const MapTrackInput& in, spd
   m.covariance = in.estimate->covariance;
   m.reference_keyframe = in.keyframe_index;
   m.rotation_prior = in.rotation_prior;
+  m.run_jobs = in.run_jobs;
   for (LineCorrespondence l : in.estimate->lines) {
     l.start_source = in.T_origin_kf * l.start_source;
     l.end_source = in.T_origin_kf * l.end_source;

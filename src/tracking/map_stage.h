@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "mmvo/core/jobs.h"
 #include "mmvo/estimation/rotation_prior.h"
 #include "mmvo/map/local_mapper.h"
 #include "tracking/keyframe.h"
@@ -23,6 +24,7 @@ struct MapTrackInput {
   Isometry3 T_origin_kf = Isometry3::Identity();               // that keyframe's pose now
   RotationPrior rotation_prior;                                // the IMU's prior on R_cam_origin (or none)
   int frame_index = -1;                                        // for the log
+  const RunJobs* run_jobs = nullptr;                           // for the projection search (null: serial)
 };
 
 struct MapTrackResult {

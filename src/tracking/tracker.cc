@@ -127,7 +127,8 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
                            s->keyframes.keyframe()->frame_index,
                            s->CurrentKeyframePose(),
                            a.prior.rotation,
-                           frame.index};
+                           frame.index,
+                           &s->run_jobs};
     MapTrackResult m = TrackAgainstMap(s->mapper.get(), in, s->log.get());
     r->num_map_in_view = m.num_in_view;
     map_ms = m.ms;

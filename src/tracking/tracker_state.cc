@@ -21,7 +21,7 @@ std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCa
 }
 
 // One thread per core, at most one per set (point detectors and line detectors).
-std::unique_ptr<internal::JobPool> MakeMatchingPool(const TrackerOptions& o) {
+std::unique_ptr<internal::JobPool> MakeStagePool(const TrackerOptions& o) {
   const int sets = static_cast<int>(o.features.detectors.size() + o.features.line_detectors.size());
   const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 when unknown
   const int threads = std::min(sets, cores);
@@ -44,8 +44,12 @@ TrackerState::TrackerState(const TrackerOptions& o, const PinholeCamera& c, cons
       keyframes(o),
       mapper(MakeMapper(o, c, extracting)),
       inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr),
-      matching_pool(MakeMatchingPool(o)),
-      log(Logger("tracker")) {}
+      stage_pool(MakeStagePool(o)),
+      log(Logger("tracker")) {
+  if (stage_pool) {
+    run_jobs = [pool = stage_pool.get()](size_t n, const std::function<void(size_t)>& fn) { pool->Run(n, fn); };
+  }
+}
 
 TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const FrameFeatures& features,
                                                   bool imu_covered) const {
@@ -56,7 +60,7 @@ TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const 
                        a.T_origin_kf, frame.timestamp_s);
   const KeyframeTrackingInput in{
       &kf,         a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation, mapper != nullptr,
-      matching_pool.get()};
+      &run_jobs};
   a.estimate = TrackAgainstKeyframe(in, options, camera, scorer.get(), log.get());
   return a;
 }

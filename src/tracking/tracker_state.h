@@ -12,6 +12,7 @@
 
 #include "core/job_pool.h"
 #include "mmvo/core/camera.h"
+#include "mmvo/core/jobs.h"
 #include "mmvo/features/match_scorer.h"
 #include "mmvo/imu/inertial_estimator.h"
 #include "mmvo/map/local_mapper.h"
@@ -63,9 +64,11 @@ struct TrackerState {
   KeyframeHistory keyframes;
   std::unique_ptr<LocalMapper> mapper;          // null without tracker.map.enabled
   std::unique_ptr<InertialEstimator> inertial;  // null without tracker.imu.enabled
-  // Threads for the per-set matching (tracker.features.parallel on a machine with more than one
-  // core; null: serial). Not the extractor's: in pipelined mode the next frame is extracted meanwhile.
-  std::unique_ptr<internal::JobPool> matching_pool;
+  // Threads for the stages' independent jobs, the per-set matching and the map's projection search
+  // (tracker.features.parallel on a machine with more than one core; null: serial). Not the
+  // extractor's: in pipelined mode the next frame is extracted meanwhile. run_jobs hands jobs to it.
+  std::unique_ptr<internal::JobPool> stage_pool;
+  RunJobs run_jobs;
   std::shared_ptr<spdlog::logger> log;
   ConstantVelocityModel motion;
   int next_origin_id = 0;

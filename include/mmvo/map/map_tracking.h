@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mmvo/core/camera.h"
+#include "mmvo/core/jobs.h"
 #include "mmvo/estimation/cme.h"
 #include "mmvo/map/local_map.h"
 #include "mmvo/map/projection_search.h"
@@ -25,6 +26,7 @@ struct MapTrackingInput {
   PoseCovariance covariance = PoseCovariance::Zero();          // of T_cam_origin's left perturbation (CME's)
   int reference_keyframe = -1;
   RotationPrior rotation_prior;  // on T_cam_origin's rotation (the IMU's), for the refinement
+  const RunJobs* run_jobs = nullptr;  // threads for the projection search (null: the caller's)
 };
 
 struct MapTrackingReport {

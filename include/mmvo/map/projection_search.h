@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mmvo/core/camera.h"
+#include "mmvo/core/jobs.h"
 #include "mmvo/core/pose.h"
 #include "mmvo/features/types.h"
 #include "mmvo/map/landmark.h"
@@ -41,6 +42,9 @@ struct ProjectionSearchInput {
   int max_descriptor_distance = 100;  // [bits]
   // Features that may not be matched (e.g. already matched): same shape as features->points, 1 = taken.
   const std::vector<std::vector<unsigned char>>* taken = nullptr;
+  // Projects and compares the landmarks in chunks on these threads (null: on the caller's); the
+  // matches are the same either way.
+  const RunJobs* run_jobs = nullptr;
 };
 
 struct ProjectionSearchReport {
