@@ -76,7 +76,8 @@ BenchmarkResult RunBenchmark(SequenceReader& reader, Tracker& tracker, const Ben
     if (read.status == ReadStatus::kEnd) break;
     if (read.status == ReadStatus::kCorrupt) continue;
     imu.Until(frame.timestamp_s, tracker);
-    const FrameResult r = tracker.Track(frame);
+    FrameResult r = tracker.Track(frame);
+    tracker.FinishFrame(&r);
     ++done;
     progress.Update(done);
     if (options.rss_every > 0 && (done == 1 || done % options.rss_every == 0)) sample(done);

@@ -76,8 +76,10 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
     } else {
       if (hooks.imu) hooks.imu(item.prepared.frame.timestamp_s, processor);
       depth.Add(item.prepared.frame);
-      const FrameResult r = processor.Process(std::move(item.prepared));
+      FrameResult r = processor.Process(std::move(item.prepared));
+      // Arrival to pose; then the work the frame leaves for after it (a keyframe's map insertion).
       const double latency_ms = source.NowMs() - item.arrival_ms;
+      processor.FinishFrame(&r);
       processor.ObserveLatency(latency_ms);
       if (hooks.keep_samples) summary->latency.Add("latency", latency_ms);
       CountFrame(r, summary, hooks.keep_samples);

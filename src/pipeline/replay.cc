@@ -249,6 +249,13 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   std::snprintf(buf, sizeof(buf), "time per frame: mean %.1f ms, p95 %.1f ms, max %.1f ms (wall %.1f s)\n", t.mean_ms,
                 t.p95_ms, t.max_ms, s.wall_s);
   os << buf;
+  const TimingSummary pose = s.timings.Summary("pose");
+  if (pose.count > 0 && pose.mean_ms < t.mean_ms) {
+    // A keyframe's map insertion (and an inline BA) follow its pose: "time per frame" has them.
+    std::snprintf(buf, sizeof(buf), "time to pose: mean %.1f ms, p95 %.1f ms, max %.1f ms\n", pose.mean_ms,
+                  pose.p95_ms, pose.max_ms);
+    os << buf;
+  }
   const TimingSummary l = s.latency.Summary("latency");
   std::snprintf(buf, sizeof(buf), "latency (arrival to pose): mean %.1f ms, p95 %.1f ms, max %.1f ms\n", l.mean_ms,
                 l.p95_ms, l.max_ms);

@@ -10,8 +10,10 @@
 namespace mmvo {
 
 namespace {
-// "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline.
-const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map", "ba", "imu", "total"};
+// "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline;
+// "pose": the time to the frame's pose (total less the keyframe insertion and inline BA after it).
+const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map",
+                         "ba",         "imu",      "pose",    "total"};
 constexpr size_t kMeasuredColumns = 17;  // the columns after index,timestamp,state, before the stages
 }  // namespace
 

@@ -149,7 +149,7 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
   if (!s->keyframes.keyframe()) {
     // Start (or restart after a loss) a coordinate origin at this frame, if it can anchor one.
     if (!can_anchor) return map_ms;
-    *inserted += s->StartOrigin(current, r);
+    s->StartOrigin(current, r);
     *pose = FramePose{TrackingState::kTracking};
     return map_ms;
   }
@@ -162,7 +162,7 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
                                 can_anchor};
   if (const auto choice = s->keyframes.Select(obs, current)) {
     const KeyframeCandidate& chosen = choice->is_current ? current : choice->earlier;
-    *inserted += s->SetKeyframe(chosen, chosen.correspondences, frame.index);
+    s->SetKeyframe(chosen, chosen.correspondences, frame.index, /*defer=*/true);
     r->is_keyframe = choice->is_current;
     r->new_keyframe_index = choice->frame_index;
     s->log->debug("frame {}: frame {} becomes the keyframe ({})", frame.index, choice->frame_index, choice->reason);
@@ -210,7 +210,18 @@ void Tracker::ObserveLatency(double latency_ms) {
   if (budget_) budget_->ObserveLatency(latency_ms);
 }
 
+void Tracker::FinishFrame(FrameResult* r) {
+  TrackerState& s = *state_;
+  if (!s.pending_insertion) return;
+  const MapInsertion m = s.InsertPending();
+  r->stage_ms["map"] += m.insert_ms;
+  if (m.ba_ms > 0.0) r->stage_ms["ba"] += m.ba_ms;
+  r->stage_ms["total"] += m.insert_ms + m.ba_ms;
+  r->ba_in_flight = s.mapper->SolveRunning();
+}
+
 void Tracker::FinishMapping() {
+  state_->InsertPending();
   if (state_->mapper) state_->ApplyMapUpdate(state_->mapper->Finish());
 }
 
@@ -226,6 +237,8 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   const Stopwatch total;
   FrameResult r = StartResult(&prepared);
   MapInsertion inserted;  // this frame's keyframe insertions
+  // The last frame's keyframe, if FinishFrame did not insert it (before anything reads the map).
+  inserted += s.InsertPending();
 
   s.TakeMapUpdate(&r);
   s.CompensateShutter(frame, &features);
@@ -267,6 +280,7 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   r.T_origin_cam = has_pose ? s.T_output_origin * pose.T_origin_cam : pose.T_origin_cam;
   // End to end, extraction included (measured in Prepare, possibly on another thread).
   r.stage_ms["total"] = total.ElapsedMs() + r.stage_ms["extraction"];
+  r.stage_ms["pose"] = r.stage_ms["total"];  // FinishFrame adds the keyframe's insertion to total
   if (budget_) {
     budget_->Observe(BudgetFeedbackOf(r, budget_->StageNames(), budget_->NumPointStages(),
                                       attempt.estimate.keyframe_had, s.options.features.descriptor,

@@ -71,13 +71,27 @@ Isometry3 TrackerState::CurrentKeyframePose() const {
   return T;
 }
 
-MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index) {
+MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index,
+                                       bool defer) {
   const std::shared_ptr<const Keyframe> previous =
       keyframes.SetKeyframe(c, correspondences_to_previous, origin_id, T_output_origin);
   if (!mapper) return {};
+  // The gyro prior as of now: the IMU moves on before a deferred insertion runs.
   const RotationPrior gyro =
       previous ? GyroRotationPrior(inertial.get(), options.imu, previous->timestamp_s, c.timestamp_s) : RotationPrior{};
-  return AddKeyframeToMap(mapper.get(), c, previous ? previous->frame_index : -1, gyro, frame_index, log.get());
+  const int previous_id = previous ? previous->frame_index : -1;
+  if (defer) {
+    pending_insertion = PendingInsertion{c, previous_id, gyro, frame_index};
+    return {};
+  }
+  return AddKeyframeToMap(mapper.get(), c, previous_id, gyro, frame_index, log.get());
+}
+
+MapInsertion TrackerState::InsertPending() {
+  if (!pending_insertion) return {};
+  const PendingInsertion p = std::move(*pending_insertion);
+  pending_insertion.reset();
+  return AddKeyframeToMap(mapper.get(), p.candidate, p.previous_id, p.gyro, p.frame_index, log.get());
 }
 
 void TrackerState::ApplyMapUpdate(const MapOptimisationUpdate& u) {
@@ -112,6 +126,7 @@ void TrackerState::CompensateShutter(const RgbdFrame& frame, FrameFeatures* feat
 }
 
 void TrackerState::ResetOrigin() {
+  pending_insertion.reset();
   keyframes.Clear();
   motion.Reset();
   if (mapper) mapper->Reset();      // a new origin starts an empty map
@@ -119,11 +134,11 @@ void TrackerState::ResetOrigin() {
   origin_id = -1;
 }
 
-MapInsertion TrackerState::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
+void TrackerState::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
   ResetOrigin();
   origin_id = next_origin_id++;
   T_output_origin = OutputAlignment(inertial.get(), options.imu, c.timestamp_s, c.frame_index, origin_id, log.get());
-  const MapInsertion times = SetKeyframe(c, -1, c.frame_index);
+  SetKeyframe(c, -1, c.frame_index, /*defer=*/true);
   keyframes.SetLastTracked(c);
   last_visual_s = c.timestamp_s;
   r->new_origin = true;
@@ -132,7 +147,6 @@ MapInsertion TrackerState::StartOrigin(const KeyframeCandidate& c, FrameResult* 
   r->keyframe_index = c.frame_index;
   log->info("frame {} (t={:.3f}): origin {} anchored with {} depth-valid features", c.frame_index, c.timestamp_s,
             origin_id, c.num_valid_points);
-  return times;
 }
 
 }  // namespace mmvo

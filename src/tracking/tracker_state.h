@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include "core/job_pool.h"
 #include "mmvo/core/camera.h"
@@ -41,8 +42,12 @@ struct TrackerState {
   Attempt TrackKeyframe(const RgbdFrame& frame, const FrameFeatures& features, bool imu_covered) const;
   // The keyframe's pose: the map's (refined by bundle adjustment) when there is one.
   Isometry3 CurrentKeyframePose() const;
-  // Makes the candidate the keyframe and hands it to the map (-1: it anchors a new origin).
-  MapInsertion SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index);
+  // Makes the candidate the keyframe and hands it to the map (-1: it anchors a new origin). With
+  // `defer`, the map's insertion waits for InsertPending() (the frame's pose goes out first).
+  MapInsertion SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index,
+                           bool defer = false);
+  // The deferred insertion of the last SetKeyframe(defer), if one waits (else nothing, zero times).
+  MapInsertion InsertPending();
   // A bundle adjustment result: the keyframe log takes the refined poses, and whatever was
   // tracked against the keyframe moves with it.
   void ApplyMapUpdate(const MapOptimisationUpdate& u);
@@ -55,8 +60,9 @@ struct TrackerState {
   // The one reset of an origin (a loss, a new origin, Tracker::Reset): no keyframe, motion
   // history, map or IMU state of it remains; the origin counter keeps counting.
   void ResetOrigin();
-  // Anchors a new origin at the candidate (its result's origin fields into `r`).
-  MapInsertion StartOrigin(const KeyframeCandidate& c, FrameResult* r);
+  // Anchors a new origin at the candidate (its result's origin fields into `r`); the map's
+  // insertion is deferred (InsertPending).
+  void StartOrigin(const KeyframeCandidate& c, FrameResult* r);
 
   TrackerOptions options;
   PinholeCamera camera;
@@ -75,6 +81,14 @@ struct TrackerState {
   int origin_id = -1;
   double last_visual_s = 0.0;
   Isometry3 T_output_origin = Isometry3::Identity();  // output origin <- this origin (gravity alignment)
+  // A keyframe the map has not taken in yet, with what its insertion needs as of SetKeyframe.
+  struct PendingInsertion {
+    KeyframeCandidate candidate;
+    int previous_id = -1;
+    RotationPrior gyro;
+    int frame_index = -1;
+  };
+  std::optional<PendingInsertion> pending_insertion;
 };
 
 }  // namespace mmvo

@@ -104,6 +104,9 @@ class FrameProcessor {
   virtual ~FrameProcessor() = default;
   virtual PreparedFrame Prepare(const RgbdFrame& frame) = 0;
   virtual FrameResult Process(PreparedFrame prepared) = 0;
+  // After Process() returned and its pose was taken: the work the frame leaves for before the next
+  // one (the tracker's keyframe insertion), its times added to *r. Optional: Process() does it first.
+  virtual void FinishFrame(FrameResult* r) {}
   // IMU samples, in time order, before the frame they lead up to (pipeline/imu_feed.h); ignored by default.
   virtual void AddImu(const ImuSample& sample) {}
   // IMU clock minus camera clock [s].

@@ -57,6 +57,11 @@ class Tracker final : public FrameProcessor {
   PreparedFrame Prepare(const RgbdFrame& frame) override;
   FrameResult Track(PreparedFrame prepared);
   FrameResult Process(PreparedFrame prepared) override { return Track(std::move(prepared)); }
+  // After Track() returned a frame that became a keyframe: its insertion into the local map (and a
+  // bundle adjustment inline), which Track leaves until its pose is out. Adds the times to r's
+  // "map", "ba" and "total" ("pose" stays the time to the pose). Not calling it changes no pose:
+  // the next Track() inserts first (and its time then counts in that frame's).
+  void FinishFrame(FrameResult* r) override;
   // Forgets keyframe, origin and motion history (the origin counter keeps counting).
   void Reset();
   // Runs the extraction stages once on a synthetic texture of the camera's size so that their
