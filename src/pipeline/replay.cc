@@ -252,8 +252,8 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   const TimingSummary pose = s.timings.Summary("pose");
   if (pose.count > 0 && pose.mean_ms < t.mean_ms) {
     // A keyframe's map insertion (and an inline BA) follow its pose: "time per frame" has them.
-    std::snprintf(buf, sizeof(buf), "time to pose: mean %.1f ms, p95 %.1f ms, max %.1f ms\n", pose.mean_ms,
-                  pose.p95_ms, pose.max_ms);
+    std::snprintf(buf, sizeof(buf), "time to pose: mean %.1f ms, p95 %.1f ms, max %.1f ms\n", pose.mean_ms, pose.p95_ms,
+                  pose.max_ms);
     os << buf;
   }
   const TimingSummary l = s.latency.Summary("latency");

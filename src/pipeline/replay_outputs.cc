@@ -12,8 +12,8 @@ namespace mmvo {
 namespace {
 // "map": tracking against the local map and keyframe insertion; "ba": bundle adjustment run inline;
 // "pose": the time to the frame's pose (total less the keyframe insertion and inline BA after it).
-const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe", "map",
-                         "ba",         "imu",      "pose",    "total"};
+const char* kStages[] = {"extraction", "matching", "scoring", "motion", "keyframe",
+                         "map",        "ba",       "imu",     "pose",   "total"};
 constexpr size_t kMeasuredColumns = 17;  // the columns after index,timestamp,state, before the stages
 }  // namespace
 

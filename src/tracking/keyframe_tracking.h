@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "mmvo/core/camera.h"
-#include "mmvo/core/jobs.h"
 #include "mmvo/core/frame.h"
+#include "mmvo/core/jobs.h"
 #include "mmvo/estimation/cme.h"
 #include "mmvo/estimation/rotation_prior.h"
 #include "mmvo/features/match_scorer.h"

@@ -59,8 +59,7 @@ TrackerState::Attempt TrackerState::TrackKeyframe(const RgbdFrame& frame, const 
   a.prior = FramePrior(inertial.get(), imu_covered, options.imu, motion.Predict(frame.timestamp_s), kf.timestamp_s,
                        a.T_origin_kf, frame.timestamp_s);
   const KeyframeTrackingInput in{
-      &kf,         a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation, mapper != nullptr,
-      &run_jobs};
+      &kf, a.T_origin_kf, &frame, &features, a.prior.T_origin_pred, a.prior.rotation, mapper != nullptr, &run_jobs};
   a.estimate = TrackAgainstKeyframe(in, options, camera, scorer.get(), log.get());
   return a;
 }

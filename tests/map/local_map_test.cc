@@ -280,3 +280,36 @@ TEST(ProjectionSearch, FindsEachLandmarkAtItsFeature) {
 
 }  // namespace
 }  // namespace mmvo
+
+namespace mmvo {
+namespace {
+
+// MarkVisible walks the map for ascending ids; any order, repeats and unknown ids count as lookups would.
+TEST(LocalMap, MarkVisibleCountsEveryListedLandmarkOnce) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(100);
+  const View v = MakeView(scene, Isometry3::Identity(), camera, 1);
+  LocalMap map(Options(), camera, PyramidScale{});
+  map.AddKeyframe(AsKeyframe(v, 0));
+  std::vector<int> ids;
+  for (const auto& [id, lm] : map.landmarks()) ids.push_back(id);
+  ASSERT_GT(ids.size(), 20u);
+  std::map<int, int> expected;
+  for (const int id : ids) expected[id] = map.FindLandmark(id)->visible;
+  // Ascending every other one, then descending, a repeat, ids that do not exist (below, between, above).
+  std::vector<int> marks;
+  for (size_t i = 0; i < ids.size(); i += 2) marks.push_back(ids[i]);
+  for (size_t i = ids.size(); i-- > 0;) marks.push_back(ids[i]);
+  marks.push_back(ids[3]);
+  marks.push_back(ids[3]);
+  marks.insert(marks.begin(), ids.front() - 5);
+  marks.push_back(ids.back() + 7);
+  for (const int id : marks) {
+    if (expected.count(id)) ++expected[id];
+  }
+  map.MarkVisible(marks);
+  for (const auto& [id, count] : expected) EXPECT_EQ(map.FindLandmark(id)->visible, count) << "landmark " << id;
+}
+
+}  // namespace
+}  // namespace mmvo

@@ -25,7 +25,7 @@ struct MapTrackingInput {
   Isometry3 T_origin_cam = Isometry3::Identity();              // the frame -> keyframe estimate
   PoseCovariance covariance = PoseCovariance::Zero();          // of T_cam_origin's left perturbation (CME's)
   int reference_keyframe = -1;
-  RotationPrior rotation_prior;  // on T_cam_origin's rotation (the IMU's), for the refinement
+  RotationPrior rotation_prior;       // on T_cam_origin's rotation (the IMU's), for the refinement
   const RunJobs* run_jobs = nullptr;  // threads for the projection search (null: the caller's)
 };
 
