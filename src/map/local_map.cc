@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <opencv2/core/hal/hal.hpp>
 
 namespace mmvo {
@@ -29,15 +28,9 @@ const MapKeyframe* LocalMap::FindKeyframe(int id) const {
 }
 
 void LocalMap::MarkVisible(const std::vector<int>& ids) {
-  // The ids come in the window's ascending order: one walk along the map instead of a lookup each
-  // (a few thousand a frame); an id out of order is looked up.
-  auto it = landmarks_.begin();
-  int previous = std::numeric_limits<int>::min();
   for (const int id : ids) {
-    if (id < previous) it = landmarks_.lower_bound(id);
-    previous = id;
-    while (it != landmarks_.end() && it->first < id) ++it;
-    if (it != landmarks_.end() && it->first == id) ++it->second.visible;
+    const auto it = landmarks_.find(id);
+    if (it != landmarks_.end()) ++it->second.visible;
   }
 }
 

@@ -284,7 +284,7 @@ TEST(ProjectionSearch, FindsEachLandmarkAtItsFeature) {
 namespace mmvo {
 namespace {
 
-// MarkVisible walks the map for ascending ids; any order, repeats and unknown ids count as lookups would.
+// MarkVisible counts each listed landmark once per listing, in any order, and ignores unknown ids.
 TEST(LocalMap, MarkVisibleCountsEveryListedLandmarkOnce) {
   const auto camera = test::SceneCamera();
   const auto scene = MakePointScene(100);
