@@ -310,5 +310,43 @@ TEST(TrackerWarmUp, ChangesNoResult) {
   }
 }
 
+// A keyframe's map insertion waits for FinishFrame: calling it after each frame or never (the next
+// Track inserts first) gives the same poses; FinishFrame adds the insertion to the frame's map and
+// total times and leaves its time to pose alone.
+TEST(TrackerFinishFrame, InsertionAfterThePoseChangesNoPose) {
+  SyntheticOptions o;
+  o.frames = 40;
+  SyntheticSequence a(o), b(o);
+  const TrackerOptions options = LoadPipelineConfig("full_map").tracker;
+  ASSERT_TRUE(options.map.enabled);
+  const std::vector<FrameResult> never = TrackAll(a, options);
+  Tracker tracker(options, b.camera());
+  RgbdFrame frame;
+  int keyframes = 0;
+  for (const FrameResult& n : never) {
+    ASSERT_EQ(b.Next(&frame).status, ReadStatus::kOk);
+    FrameResult r = tracker.Track(frame);
+    EXPECT_TRUE(r.T_origin_cam.matrix() == n.T_origin_cam.matrix()) << "frame " << n.frame_index;
+    EXPECT_EQ(r.num_map_matches, n.num_map_matches) << "frame " << n.frame_index;
+    const double pose_ms = r.stage_ms.at("pose"), total_ms = r.stage_ms.at("total");
+    EXPECT_EQ(pose_ms, total_ms) << "Track alone: its total is the time to pose";
+    const double map_ms = r.stage_ms.count("map") ? r.stage_ms.at("map") : 0.0;
+    tracker.FinishFrame(&r);
+    EXPECT_EQ(r.stage_ms.at("pose"), pose_ms);
+    if (r.new_keyframe_index >= 0) {
+      ++keyframes;
+      EXPECT_GT(r.stage_ms.at("total"), pose_ms) << "frame " << r.frame_index << ": the insertion's time";
+      EXPECT_GT(r.stage_ms.at("map"), map_ms) << "frame " << r.frame_index;
+    } else {
+      EXPECT_EQ(r.stage_ms.at("total"), total_ms) << "frame " << r.frame_index << ": nothing to insert";
+    }
+    tracker.FinishFrame(&r);  // a second call has nothing left to do
+  }
+  EXPECT_GE(keyframes, 2);
+  // The last frame's keyframe went in through FinishFrame; the other tracker's waits in FinishMapping.
+  tracker.FinishMapping();
+  EXPECT_EQ(tracker.KeyframePoses().size(), static_cast<size_t>(keyframes));
+}
+
 }  // namespace
 }  // namespace mmvo
