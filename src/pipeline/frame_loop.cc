@@ -79,6 +79,7 @@ LoopEnd RunFrameLoop(FrameSource& source, FrameProcessor& processor, bool stop_o
       FrameResult r = processor.Process(std::move(item.prepared));
       // Arrival to pose; then the work the frame leaves for after it (a keyframe's map insertion).
       const double latency_ms = source.NowMs() - item.arrival_ms;
+      if (hooks.on_pose) hooks.on_pose(item, r);
       processor.FinishFrame(&r);
       processor.ObserveLatency(latency_ms);
       if (hooks.keep_samples) summary->latency.Add("latency", latency_ms);

@@ -16,7 +16,12 @@ namespace mmvo {
 struct FrameLoopHooks {
   // Before a frame is processed (its camera stamp): the processor's IMU samples up to it.
   std::function<void(double t_s, FrameProcessor& processor)> imu;
-  // After each position, in order: `result` for a processed frame, null for a corrupt or dropped one.
+  // A processed frame's result as soon as its pose is out, before the work it leaves for after it
+  // (FrameProcessor::FinishFrame: a keyframe's map insertion), so that a live consumer gets the pose
+  // first; its stage times then lack that work.
+  std::function<void(const ReplayItem& item, const FrameResult& result)> on_pose;
+  // After each position, in order: `result` for a processed frame (complete: FinishFrame's times
+  // included), null for a corrupt or dropped one.
   std::function<void(const ReplayItem& item, const FrameResult* result, const ReplaySummary& so_far)> on_item;
   // Keep every frame's stage times and latency in the summary (a replay's report); a long-running
   // live feed counts only, so that its memory stays flat.

@@ -164,7 +164,9 @@ ReplaySummary LiveTracking::Run(const Callback& callback, const std::atomic<bool
   FrameLoopHooks hooks;
   hooks.keep_samples = m.options.keep_timings;
   hooks.imu = [&](double t_s, FrameProcessor& p) { m.imu.Until(t_s + p.ImuTimeOffsetS(), p, m.options.imu_wait_ms); };
-  hooks.on_item = [&](const ReplayItem& item, const FrameResult* r, const ReplaySummary&) {
+  // A tracked frame goes to the callback as soon as its pose is out (before a keyframe's map
+  // insertion), a dropped one when the loop passes it.
+  const auto deliver = [&](const ReplayItem& item, const FrameResult* r) {
     if (!callback) return;
     LiveFrameInfo info;
     info.position = item.position;
@@ -172,6 +174,10 @@ ReplaySummary LiveTracking::Run(const Callback& callback, const std::atomic<bool
     info.dropped = item.kind == ReplayItem::Kind::kDropped;
     if (r != nullptr) info.latency_ms = m.source->NowMs() - item.arrival_ms;
     callback(r, info);
+  };
+  hooks.on_pose = [&](const ReplayItem& item, const FrameResult& r) { deliver(item, &r); };
+  hooks.on_item = [&](const ReplayItem& item, const FrameResult* r, const ReplaySummary&) {
+    if (r == nullptr) deliver(item, nullptr);
   };
   RunFrameLoop(*m.source, m.processor, false, stop, hooks, &summary, nullptr);
   summary.sequence_frames = m.accepted;

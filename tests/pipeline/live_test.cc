@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -75,6 +76,7 @@ TEST(LiveTracking, QueuePolicyGivesTheSequentialReplaysPoses) {
   Tracker tracker(config.tracker, live_seq.camera());
   LiveOptions lo;
   lo.policy = "queue";
+  lo.keep_timings = true;
   LiveTracking live(tracker, lo);
   std::thread driver([&] {
     // The IMU ahead of the frames, as a driver delivers it; frames as fast as they are taken.
@@ -95,9 +97,15 @@ TEST(LiveTracking, QueuePolicyGivesTheSequentialReplaysPoses) {
     ASSERT_NE(r, nullptr);
     EXPECT_EQ(info.position, static_cast<int>(results.size()));
     EXPECT_GE(info.latency_ms, 0.0);
+    // Delivered with the pose, before a keyframe's map insertion: no insertion time in it yet.
+    EXPECT_EQ(r->stage_ms.at("total"), r->stage_ms.at("pose")) << "frame " << r->frame_index;
     results.push_back(*r);
   });
   driver.join();
+  EXPECT_GE(
+      std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.new_keyframe_index >= 0; }), 2);
+  // The summary counts the complete frames: the insertions' time is in its totals.
+  EXPECT_GT(s.timings.Summary("total").mean_ms, s.timings.Summary("pose").mean_ms);
   EXPECT_EQ(s.frames, 30);
   EXPECT_EQ(s.dropped_frames, 0);
   EXPECT_GT(s.imu_prior_frames, 0);

@@ -41,13 +41,15 @@ struct LiveOptions {
 struct LiveFrameInfo {
   int position = 0;  // pushes accepted before it
   double timestamp_s = 0.0;
-  double latency_ms = 0.0;  // PushFrame to the end of Process (processed frames)
+  double latency_ms = 0.0;  // PushFrame to the callback, the pose just out (processed frames)
   bool dropped = false;     // `latest` policy: replaced in the mailbox by a newer frame; no result
 };
 
 class LiveTracking {
  public:
-  // `result` is null for a dropped frame. Called on Run's thread, in position order.
+  // `result` is null for a dropped frame. Called on Run's thread, in position order; a processed
+  // frame's as soon as its pose is out, before a keyframe's map insertion (FrameProcessor::FinishFrame),
+  // whose time its stage times therefore lack.
   using Callback = std::function<void(const FrameResult* result, const LiveFrameInfo& info)>;
 
   LiveTracking(FrameProcessor& processor, const LiveOptions& options);  // validates; warms the processor up
