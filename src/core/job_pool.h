@@ -8,6 +8,7 @@
 // variable and wake within tens of microseconds.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -28,6 +29,11 @@ class JobPool {
   JobPool& operator=(const JobPool&) = delete;
 
   int Threads() const { return static_cast<int>(helpers_.size()) + 1; }
+  // The threads for `jobs` concurrent jobs: one per core, at most one per job, at least one.
+  static int ThreadsFor(int jobs) {
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 when unknown
+    return std::max(1, std::min(jobs, cores));
+  }
 
   // Runs fn(k) once for every k in [0, n): the caller and each helper that wakes in time take the
   // next index until none is left. Returns when every call has returned; then rethrows the

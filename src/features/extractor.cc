@@ -7,7 +7,6 @@
 #include <numeric>
 #include <opencv2/core/utility.hpp>
 #include <set>
-#include <thread>
 
 #include "core/job_pool.h"
 #include "features/job_schedule.h"
@@ -221,8 +220,7 @@ void FeatureExtractor::RunPointStages(const FrameImages& images, KeypointSizer* 
     // One thread per core, at most one per job (every detector and the line job). Independent of
     // OpenCV's own pool (cv::setNumThreads, --opencv-threads), whose loops run serially inside.
     const int jobs = static_cast<int>(detectors_.size()) + (line_detectors_.empty() ? 0 : 1);
-    const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 when unknown
-    pool_ = std::make_unique<internal::JobPool>(std::max(1, std::min(jobs, cores)));
+    pool_ = std::make_unique<internal::JobPool>(internal::JobPool::ThreadsFor(jobs));
   }
   std::vector<size_t> order(expected.size());
   std::iota(order.begin(), order.end(), size_t{0});

@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <thread>
 
 #include "mmvo/core/logging.h"
 #include "mmvo/tracking/scoring.h"
@@ -23,8 +22,7 @@ std::unique_ptr<LocalMapper> MakeMapper(const TrackerOptions& o, const PinholeCa
 // One thread per core, at most one per set (point detectors and line detectors).
 std::unique_ptr<internal::JobPool> MakeStagePool(const TrackerOptions& o) {
   const int sets = static_cast<int>(o.features.detectors.size() + o.features.line_detectors.size());
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 when unknown
-  const int threads = std::min(sets, cores);
+  const int threads = internal::JobPool::ThreadsFor(sets);
   if (!o.features.parallel || threads < 2) return nullptr;
   return std::make_unique<internal::JobPool>(threads);
 }
