@@ -3,8 +3,7 @@
 // when MMVO is built with its ROS adapter (ros/include/mmvo_ros/bag_writer.h).
 //
 // Settings apply in this order: layout defaults, then --config FILE.yaml (top-level `synthetic:`),
-// then the other flags. Exit codes: 0 done, 2 bad command line or configuration, 1 failure to
-// write.
+// then the other flags. Exit codes: 0 done, 2 bad command line or configuration, 1 failure to write.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
