@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-
 #include "mmvo/core/logging.h"
 #include "mmvo/tracking/scoring.h"
 #include "tracking/rolling_shutter.h"
