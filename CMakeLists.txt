@@ -59,7 +59,7 @@ find_package(nlohmann_json 3 REQUIRED)  # the JSON reports (header-only, inside 
 
 # Library sources are listed per module (no globbing) in src/<module>/sources.cmake.
 set(MMVO_SOURCES)
-foreach(module core config io eval synth features fef2 imu estimation map tracking baseline pipeline)
+foreach(module core config io eval synth features fef2 imu estimation map reloc tracking baseline pipeline)
   include(src/${module}/sources.cmake)
 endforeach()
 

@@ -57,7 +57,7 @@ function(mmvo_add_test module file)
   endif()
 endfunction()
 
-foreach(module core config io eval synth features fef2 imu estimation map tracking baseline pipeline fuzz)
+foreach(module core config io eval synth features fef2 imu estimation map reloc tracking baseline pipeline fuzz)
   add_subdirectory(${module})
 endforeach()
 if(MMVO_ROS_BUILT)
