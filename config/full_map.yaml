@@ -64,6 +64,12 @@ tracker:
   rolling_shutter: true
   loss:
     max_predicted_s: 0.5
+  # Beyond the thesis: a frame that cannot be tracked is located against every keyframe of the run
+  # (place thumbnails, then PnP-RANSAC and a depth check) and continues its origin; a new origin
+  # starts only after max_wait_s without success (thesis.yaml: at once).
+  reloc:
+    enabled: true
+    max_wait_s: 5.0
   map:
     enabled: true
     # Memory bound: the oldest keyframe leaves first (with the landmarks only it saw). 60 hold one

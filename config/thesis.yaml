@@ -65,3 +65,5 @@ tracker:
     max_depth_m: 6.0
   loss:
     max_predicted_s: 0.5
+  reloc:
+    enabled: false            # the thesis: a loss of tracking starts a new origin (SPEC §6)

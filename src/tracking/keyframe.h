@@ -67,6 +67,7 @@ struct KeyframeCandidate {
   int num_valid_points = 0;
   int correspondences = -1;                // with the keyframe it was tracked against (-1: none)
   std::vector<LandmarkMatch> map_matches;  // its landmark inliers when tracked against the local map
+  cv::Mat place;                           // its place descriptor (tracker.reloc; empty without)
 };
 
 std::shared_ptr<const Keyframe> MakeKeyframe(const KeyframeCandidate& candidate, const MatcherOptions& matcher,

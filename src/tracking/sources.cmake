@@ -10,6 +10,7 @@ list(APPEND MMVO_SOURCES
   src/tracking/keyframe_tracking.cc
   src/tracking/map_stage.cc
   src/tracking/motion_model.cc
+  src/tracking/relocalisation.cc
   src/tracking/rolling_shutter.cc
   src/tracking/scoring.cc
   src/tracking/tracker.cc

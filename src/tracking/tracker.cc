@@ -8,6 +8,7 @@
 #include "tracking/budget_controller.h"
 #include "tracking/budget_feedback.h"
 #include "tracking/frame_extraction.h"
+#include "tracking/relocalisation.h"
 #include "tracking/tracker_state.h"
 
 namespace mmvo {
@@ -100,7 +101,12 @@ FramePose TrackKeyframeStep(TrackerState* s, const RgbdFrame& frame, const Frame
   if (frame.timestamp_s - s->last_visual_s > max_predicted_s) {
     s->log->warn("frame {} (t={:.3f}): loss of tracking after {:.2f} s without a visual pose", frame.index,
                  frame.timestamp_s, frame.timestamp_s - s->last_visual_s);
-    s->ResetOrigin();
+    // With relocalisation the origin and its map wait for the camera to come back (relocalisation.h).
+    if (s->places) {
+      s->LoseTracking(frame.timestamp_s);
+    } else {
+      s->ResetOrigin();
+    }
     // No pose: should this frame anchor the next origin, it does so at that origin's identity.
     pose = FramePose{TrackingState::kLost};
     r->loss_event = true;
@@ -111,10 +117,12 @@ FramePose TrackKeyframeStep(TrackerState* s, const RgbdFrame& frame, const Frame
 // A frame that was tracked, or that may anchor a new origin: its depth back-projection, tracking
 // against the local map, then a new origin or the keyframe selection. Returns the time of the
 // map tracking [ms]; keyframe insertions into `inserted`.
-double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures* features,
+double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures* features, const cv::Mat& place,
                           const TrackerState::Attempt& a, FramePose* pose, MapInsertion* inserted, FrameResult* r) {
   double map_ms = 0.0;
+  if (s->Relocalising() && !r->relocalised) return map_ms;  // lost, waiting to relocalise
   KeyframeCandidate current;
+  current.place = place;
   current.frame_index = frame.index;
   current.timestamp_s = frame.timestamp_s;
   current.points = BackProjectFeatures(*features, frame, s->camera, s->options.depth,
@@ -147,8 +155,12 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
   current.features = std::move(*features);
   const bool can_anchor = current.num_valid_points >= s->options.loss.min_keyframe_points;
   if (!s->keyframes.keyframe()) {
-    // Start (or restart after a loss) a coordinate origin at this frame, if it can anchor one.
     if (!can_anchor) return map_ms;
+    if (s->Relocalising()) {
+      s->Resume(current, r);  // relocalised: the frame continues its origin as its keyframe
+      return map_ms;
+    }
+    // Start (or restart after a loss) a coordinate origin at this frame.
     s->StartOrigin(current, r);
     *pose = FramePose{TrackingState::kTracking};
     return map_ms;
@@ -247,24 +259,36 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   double imu_ms = s.inertial ? imu_sw.ElapsedMs() : 0.0;
   FramePose pose;
   TrackerState::Attempt attempt;
+  // The frame's place descriptor: the relocalisation query, and a keyframe's database entry.
+  cv::Mat place;
+  if (s.place) {
+    const Stopwatch place_sw;
+    place = s.place->Describe(frame.color);
+    r.stage_ms["reloc"] = place_sw.ElapsedMs();  // with the attempts below, if any
+  }
   if (s.keyframes.keyframe()) pose = TrackKeyframeStep(&s, frame, features, imu_covered, &attempt, &inserted, &r);
+  if (WantsRelocalisation(s, pose.state)) {
+    const RelocReport rr = RelocaliseFrame(&s, frame, features, place, &r);
+    if (rr.success) pose = FramePose{TrackingState::kTracking, rr.T_origin_cam, Isometry3::Identity()};
+  }
 
   const Stopwatch sw;
   double map_ms = 0.0;
   const MapInsertion before = inserted;
   if (!s.keyframes.keyframe() || pose.state == TrackingState::kTracking) {
-    map_ms = MapAndKeyframeStep(&s, frame, &features, attempt, &pose, &inserted, &r);
+    map_ms = MapAndKeyframeStep(&s, frame, &features, place, attempt, &pose, &inserted, &r);
   }
   // Map insertion and inline bundle adjustment are stages of their own, not keyframe selection.
   r.stage_ms["keyframe"] =
       sw.ElapsedMs() - map_ms - (inserted.insert_ms + inserted.ba_ms - before.insert_ms - before.ba_ms);
+  if (WantsOriginLink(s, r, pose.state)) LinkOrigin(&s, frame, place, pose.T_origin_cam, &r);
   if (s.mapper) {
     r.stage_ms["map"] = map_ms + inserted.insert_ms;
     if (inserted.ba_ms > 0.0) r.stage_ms["ba"] = inserted.ba_ms;
   }
 
   // The frame's pose into the motion model and the IMU, then out.
-  const bool has_pose = s.origin_id >= 0;
+  const bool has_pose = s.origin_id >= 0 && pose.state != TrackingState::kLost;
   if (has_pose) s.motion.Add(frame.timestamp_s, pose.T_origin_cam);
   if (has_pose && s.inertial) {
     imu_sw.Restart();
@@ -273,8 +297,12 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   }
   if (s.inertial) r.stage_ms["imu"] = imu_ms;
   if (s.mapper) r.ba_in_flight = s.mapper->SolveRunning();
+  if (s.places) {
+    r.reloc_database_keyframes = static_cast<int>(s.places->size());
+    r.reloc_database_mb = s.places->Bytes() / (1024.0 * 1024.0);
+  }
   r.state = pose.state;
-  r.origin_id = s.origin_id;
+  r.origin_id = has_pose ? s.origin_id : -1;
   r.T_keyframe_cam = pose.T_keyframe_cam;
   // Output in the gravity-aligned origin, if asked for (the tracker's own state stays unaligned).
   r.T_origin_cam = has_pose ? s.T_output_origin * pose.T_origin_cam : pose.T_origin_cam;

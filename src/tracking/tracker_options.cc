@@ -56,6 +56,7 @@ void TrackerOptions::Visit(OptionVisitor& v) {
           "move each observation to the frame's timestamp with the motion prior (cameras with readout_ms > 0)");
   v.Nested("loss", &loss);
   v.Nested("map", &map);
+  v.Nested("reloc", &reloc);
   v.Nested("imu", &imu);
   v.Field("budget_ms", &budget_ms,
           "time per frame for the dynamic feature composition [ms]; 0 off, -1 the frame period", Range::AtLeast(-1.0));
@@ -73,6 +74,7 @@ void TrackerOptions::Validate() const {
   depth.Validate();
   loss.Validate();
   map.Validate();
+  reloc.Validate();
   imu.Validate();
   budget.Validate();
   if (budget_ms < 0.0 && budget_ms != -1.0) {

@@ -4,6 +4,7 @@
 
 #include "mmvo/core/logging.h"
 #include "mmvo/tracking/scoring.h"
+#include "tracking/relocalisation.h"
 #include "tracking/rolling_shutter.h"
 
 namespace mmvo {
@@ -40,6 +41,8 @@ TrackerState::TrackerState(const TrackerOptions& o, const PinholeCamera& c, cons
       keyframes(o),
       mapper(MakeMapper(o, c, extracting)),
       inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr),
+      place(o.reloc.enabled ? CreatePlaceDescriptor(o.reloc.place) : nullptr),
+      places(o.reloc.enabled ? std::make_unique<KeyframeDatabase>(o.reloc.max_memory_mb) : nullptr),
       stage_pool(MakeStagePool(o)),
       log(Logger("tracker")) {
   if (stage_pool) {
@@ -70,6 +73,7 @@ MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspon
                                        bool defer) {
   const std::shared_ptr<const Keyframe> previous =
       keyframes.SetKeyframe(c, correspondences_to_previous, origin_id, T_output_origin);
+  if (places) places->Add(DatabaseKeyframeOf(c, origin_id));
   if (!mapper) return {};
   // The gyro prior as of now: the IMU moves on before a deferred insertion runs.
   const RotationPrior gyro =
@@ -92,6 +96,12 @@ MapInsertion TrackerState::InsertPending() {
 void TrackerState::ApplyMapUpdate(const MapOptimisationUpdate& u) {
   if (!u.applied) return;
   const auto pose_of = [&](int id, Isometry3* T) { return mapper->KeyframePose(id, T); };
+  if (places) {
+    for (const auto& [id, delta] : u.corrections) {
+      Isometry3 T;
+      if (pose_of(id, &T)) places->SetPose(origin_id, id, T);
+    }
+  }
   const std::optional<Isometry3> delta = keyframes.ApplyCorrections(u.corrections, pose_of, T_output_origin);
   if (!delta) return;
   motion.Transform(*delta);
@@ -129,10 +139,30 @@ void TrackerState::ResetOrigin() {
   origin_id = -1;
 }
 
+void TrackerState::LoseTracking(double timestamp_s) {
+  keyframes.Clear();
+  motion.Reset();
+  if (inertial) inertial->Reset();
+  lost_since_s = timestamp_s;
+}
+
+void TrackerState::Resume(const KeyframeCandidate& c, FrameResult* r) {
+  keyframes.Clear();
+  motion.Reset();
+  if (inertial) inertial->Reset();
+  SetKeyframe(c, -1, c.frame_index, /*defer=*/true);
+  keyframes.SetLastTracked(c);
+  last_visual_s = c.timestamp_s;
+  r->is_keyframe = true;
+  r->new_keyframe_index = c.frame_index;
+  r->keyframe_index = c.frame_index;
+}
+
 void TrackerState::StartOrigin(const KeyframeCandidate& c, FrameResult* r) {
   ResetOrigin();
   origin_id = next_origin_id++;
   T_output_origin = OutputAlignment(inertial.get(), options.imu, c.timestamp_s, c.frame_index, origin_id, log.get());
+  output_alignment[origin_id] = T_output_origin;
   SetKeyframe(c, -1, c.frame_index, /*defer=*/true);
   keyframes.SetLastTracked(c);
   last_visual_s = c.timestamp_s;

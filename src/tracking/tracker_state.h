@@ -8,8 +8,10 @@
 #include <spdlog/logger.h>
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "core/job_pool.h"
 #include "mmvo/core/camera.h"
@@ -17,6 +19,8 @@
 #include "mmvo/features/match_scorer.h"
 #include "mmvo/imu/inertial_estimator.h"
 #include "mmvo/map/local_mapper.h"
+#include "mmvo/reloc/keyframe_database.h"
+#include "mmvo/reloc/place_descriptor.h"
 #include "mmvo/tracking/frame_processor.h"
 #include "mmvo/tracking/motion_model.h"
 #include "mmvo/tracking/tracker_options.h"
@@ -63,6 +67,15 @@ struct TrackerState {
   // Anchors a new origin at the candidate (its result's origin fields into `r`); the map's
   // insertion is deferred (InsertPending).
   void StartOrigin(const KeyframeCandidate& c, FrameResult* r);
+  // A loss of tracking with relocalisation (tracker.reloc): the origin and its map stay, the
+  // keyframe, motion history and IMU state go; frames are lost until Resume (or until
+  // reloc.max_wait_s, then ResetOrigin).
+  void LoseTracking(double timestamp_s);
+  // Relocalising: an origin without a keyframe.
+  bool Relocalising() const { return origin_id >= 0 && !keyframes.keyframe(); }
+  // A relocalised frame (its candidate at the found pose) becomes the keyframe of the same origin;
+  // the map's insertion is deferred (InsertPending).
+  void Resume(const KeyframeCandidate& c, FrameResult* r);
 
   TrackerOptions options;
   PinholeCamera camera;
@@ -70,6 +83,10 @@ struct TrackerState {
   KeyframeHistory keyframes;
   std::unique_ptr<LocalMapper> mapper;          // null without tracker.map.enabled
   std::unique_ptr<InertialEstimator> inertial;  // null without tracker.imu.enabled
+  // Relocalisation (tracker.reloc.enabled; else null): the place descriptor, and the database of
+  // every keyframe of the run (all origins), which SetKeyframe feeds.
+  std::unique_ptr<PlaceDescriptor> place;
+  std::unique_ptr<KeyframeDatabase> places;
   // Threads for the stages' independent jobs, the per-set matching and the map's projection search
   // (tracker.features.parallel on a machine with more than one core; null: serial). Not the
   // extractor's: in pipelined mode the next frame is extracted meanwhile. run_jobs hands jobs to it.
@@ -80,6 +97,9 @@ struct TrackerState {
   int next_origin_id = 0;
   int origin_id = -1;
   double last_visual_s = 0.0;
+  double lost_since_s = 0.0;                          // the loss of tracking behind Relocalising()
+  std::map<int, Isometry3> output_alignment;          // per origin: T_output_origin (for origin links)
+  std::set<int> linked_origins;                       // origins already linked to an older one
   Isometry3 T_output_origin = Isometry3::Identity();  // output origin <- this origin (gravity alignment)
   // A keyframe the map has not taken in yet, with what its insertion needs as of SetKeyframe.
   struct PendingInsertion {

@@ -135,14 +135,16 @@ TEST(MapTracker, BackgroundBundleAdjustmentIsAppliedWhileFramesGoOn) {
   EXPECT_EQ(tracker.KeyframePoses().size(), keyframes.size());
 }
 
-// Frames 60-79 are black without depth: tracking is lost, origin 1 starts at frame 80 with an
-// empty map, and is tracked against its own landmarks.
+// Frames 60-79 are black without depth: tracking is lost, and without relocalisation origin 1
+// starts at frame 80 with an empty map, and is tracked against its own landmarks.
 TEST(MapTracker, ANewOriginStartsAnEmptyMap) {
   SyntheticOptions so = Handheld(120);
   so.black_frames = {"60-79"};
   so.black_frames_zero_depth = true;
   SyntheticSequence seq(so);
-  Tracker tracker(FullMap(), seq.camera());
+  TrackerOptions options = FullMap();
+  options.reloc.enabled = false;
+  Tracker tracker(options, seq.camera());
   RgbdFrame frame;
   std::vector<FrameResult> r;
   while (seq.Next(&frame).status == ReadStatus::kOk) r.push_back(tracker.Track(frame));

@@ -45,6 +45,7 @@ EvaluationResult Evaluate(const SequenceReader& seq, const std::vector<FrameResu
 
 // Frames 30-37 (0.27 s) and 60-79 (0.67 s) are black without depth; tracker.loss.max_predicted_s
 // is 0.5 s, so the first gap is bridged by prediction and the second is a loss of tracking.
+// Without relocalisation (tracker.reloc, relocalisation_test.cc) the loss starts a new origin.
 TEST(TrackerLossOfTracking, TrackingPredictedLostThenNewOrigin) {
   SyntheticOptions o;
   o.frames = 110;
@@ -52,6 +53,7 @@ TEST(TrackerLossOfTracking, TrackingPredictedLostThenNewOrigin) {
   o.black_frames_zero_depth = true;
   SyntheticSequence seq(o);
   TrackerOptions options = LoadPipelineConfig("full").tracker;
+  options.reloc.enabled = false;
   ASSERT_DOUBLE_EQ(options.loss.max_predicted_s, 0.5);
   const std::vector<FrameResult> r = TrackAll(seq, options);
   ASSERT_EQ(r.size(), 110u);
@@ -116,7 +118,9 @@ TEST(TrackerLossOfTracking, AnOriginAnchoredAtTheLossFrameStartsAtItsIdentity) {
   while (a.Next(&frame).status == ReadStatus::kOk) keep(frame);
   while (b.Next(&frame).status == ReadStatus::kOk) keep(frame);
   ASSERT_EQ(frames.size(), 110u);
-  Tracker tracker(LoadPipelineConfig("orb").tracker, a.camera());  // PnP alone: no line carries a frame across
+  TrackerOptions options = LoadPipelineConfig("orb").tracker;  // PnP alone: no line carries a frame across
+  options.reloc.max_wait_s = 0.0;  // the loss frame, not relocalised (nothing of this room is known), anchors
+  Tracker tracker(options, a.camera());
   std::vector<FrameResult> r;
   for (size_t i = 0; i < frames.size(); ++i) {
     frames[i].index = static_cast<int>(i);

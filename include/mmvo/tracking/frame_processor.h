@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,17 +20,43 @@ namespace mmvo {
 enum class TrackingState { kTracking, kPredicted, kLost };
 const char* ToString(TrackingState state);
 
+// A link between two coordinate origins (tracker.reloc): a keyframe of origin `from_origin` (B)
+// relocalised in the older origin `to_origin` (A). T_to_from = T_A_B maps B's coordinates into A's,
+// both as the trajectory writes them (gravity-aligned when the output is): A's pose of a B frame is
+// T_A_B * T_B_cam. Covariance of xi = (rho [m], phi [rad]) with the true T_A_B = T_A_B * exp(xi):
+// the relocalisation's (its inliers' reprojection); B's own drift since its start is not in it.
+struct OriginLink {
+  int from_origin = -1;
+  int to_origin = -1;
+  int frame_index = -1;  // the keyframe of B
+  double timestamp_s = 0.0;
+  int keyframe_index = -1;  // A's keyframe it was verified against (frame index)
+  int inliers = 0;
+  Isometry3 T_to_from = Isometry3::Identity();
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
 // Everything the tracker says about one frame.
 struct FrameResult {
   int frame_index = -1;
   double timestamp_s = 0.0;
   TrackingState state = TrackingState::kLost;
-  int origin_id = -1;           // -1 when the frame has no pose (lost, no origin yet)
-  bool new_origin = false;      // this frame anchors a new origin (first frame or after a loss)
-  bool loss_event = false;      // tracking was declared lost at this frame
-  bool is_keyframe = false;     // this frame became the matching source
-  int new_keyframe_index = -1;  // frame that became the keyframe at this step (this or an earlier one)
-  int keyframe_index = -1;      // frame index of the keyframe it was tracked against
+  int origin_id = -1;       // -1 when the frame has no pose (lost, no origin yet)
+  bool new_origin = false;  // this frame anchors a new origin (first frame or after a loss)
+  bool loss_event = false;  // tracking was declared lost at this frame
+  // Relocalisation (tracker.reloc): the frame was located against the keyframe database (it could
+  // not be tracked), with how many similar keyframes, and whether one verified and gave its pose
+  // (then `reloc_keyframe_index` is that keyframe's frame index, and the frame the new keyframe).
+  bool reloc_attempted = false;
+  bool relocalised = false;
+  int reloc_candidates = 0;
+  int reloc_keyframe_index = -1;
+  std::optional<OriginLink> link;    // this keyframe linked its origin to an older one
+  int reloc_database_keyframes = 0;  // the keyframe database after this frame: keyframes kept
+  double reloc_database_mb = 0.0;    // ... and their memory [MiB]
+  bool is_keyframe = false;          // this frame became the matching source
+  int new_keyframe_index = -1;       // frame that became the keyframe at this step (this or an earlier one)
+  int keyframe_index = -1;           // frame index of the keyframe it was tracked against
   Isometry3 T_origin_cam = Isometry3::Identity();
   Isometry3 T_keyframe_cam = Isometry3::Identity();
   // Covariance of the visual motion estimate behind the pose (CME's, of the frame -> keyframe motion;

@@ -8,6 +8,7 @@
 #include "mmvo/features/matcher.h"
 #include "mmvo/imu/imu_options.h"
 #include "mmvo/map/map_options.h"
+#include "mmvo/reloc/reloc_options.h"
 #include "mmvo/tracking/budget.h"
 #include "mmvo/tracking/keyframe_selector.h"
 #include "mmvo/tracking/scoring.h"
@@ -58,6 +59,7 @@ struct TrackerOptions {
   bool rolling_shutter = false;
   TrackingLossOptions loss;  // section `loss:` (loss of tracking)
   MapOptions map;            // section `map:` (local map and window bundle adjustment)
+  RelocOptions reloc;        // section `reloc:` (keyframe database, relocalisation)
   ImuOptions imu;            // section `imu:` (gyro / accelerometer, when the input has them)
   // Time per frame [ms] for the dynamic feature composition (budget.h): 0 = off, -1 = the frame
   // period; the controller's settings in section `budget:`.
