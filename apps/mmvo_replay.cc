@@ -19,8 +19,8 @@ constexpr const char* kUsage =
     "usage: mmvo_replay SEQUENCE_DIR|RECORDING.bag [--config NAME|FILE] [--set KEY=VALUE]... [--camera FILE|NAME]\n"
     "                   [--topics color=T,depth=T,info=T,imu=T] [--out TRAJ.txt]\n"
     "                   [--json STATS.json] [--frames-report FRAMES.csv] [--max-frames N]\n"
-    "                   [--keyframes-out KEYFRAMES.txt] [--pipelined | --realtime [--speed X] [--read-ahead N]\n"
-    "                   [--decoder-nice N]]\n"
+    "                   [--keyframes-out KEYFRAMES.txt] [--links-out LINKS.txt]\n"
+    "                   [--pipelined | --realtime [--speed X] [--read-ahead N] [--decoder-nice N]]\n"
     "                   [--log-level trace|debug|info|warn|error] [--no-progress] [--opencv-threads N]\n"
     "  --config   pipeline configuration (default: full_map); names are files in config/\n"
     "  --set      overrides one option of the configuration, KEY a dotted path and VALUE in YAML syntax\n"
@@ -33,6 +33,8 @@ constexpr const char* kUsage =
     "  --out      TUM trajectory (default: trajectory.txt); the per-frame report defaults to <out>.frames.csv\n"
     "  --keyframes-out  keyframe poses at the end of the run (TUM format), refined by the local map's bundle\n"
     "             adjustment when the configuration has one (full_map)\n"
+    "  --links-out  links between coordinate origins as they are found (tracker.reloc): a keyframe of a newer\n"
+    "             origin B relocalised in an older origin A gives T_A_B and its covariance, a line each\n"
     "  --pipelined  extract frame k+1 on a second thread while frame k is tracked (same poses as the default\n"
     "             sequential mode, less wall time; with a local map its bundle adjustment runs on its own thread,\n"
     "             so the poses then differ)\n"
@@ -49,6 +51,7 @@ constexpr const char* kUsage =
 
 struct Args : mmvo_cli::ReplayFlags {
   std::string keyframes;
+  std::string links;
   int opencv_threads = -1;  // -1: OpenCV's default
 };
 
@@ -58,6 +61,7 @@ Args Parse(int argc, char** argv) {
   CLI::App& app = parser.app();
   a.Add(app);
   app.add_option("--keyframes-out", a.keyframes);
+  app.add_option("--links-out", a.links);
   app.add_option("--opencv-threads", a.opencv_threads)->transform(mmvo_cli::IntegerIn(0, 1024));
   parser.Parse(argc, argv);
   a.Finish(parser);
@@ -79,6 +83,7 @@ int main(int argc, char** argv) {
     options->config_name = session.config.name;
     for (const std::string& o : args.overrides) options->config_name += " --set " + o;
     options->keyframes_path = args.keyframes;
+    options->links_path = args.links;
     return std::make_unique<mmvo::Tracker>(session.config.tracker, session.camera);
   };
   return mmvo_cli::RunReplayTool(args, tool);

@@ -50,6 +50,7 @@ inline int RunReplayTool(const ReplayFlags& args, const ReplayTool& tool) {
     if (tool.report) tool.report(*processor);
     args.PrintOutputs();
     if (!options.keyframes_path.empty()) std::cout << "keyframes: " << options.keyframes_path << "\n";
+    if (!options.links_path.empty()) std::cout << "origin links: " << options.links_path << "\n";
     if (summary.interrupted) {
       std::cerr << tool.name << ": interrupted by signal " << StopSignal() << " after " << summary.frames
                 << " frames; the outputs hold them\n";

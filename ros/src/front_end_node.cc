@@ -159,7 +159,7 @@ struct FrontEndNode::Impl {
   std::thread worker;
   std::unique_ptr<mmvo::TumTrajectoryWriter> trajectory;
 
-  ros::Publisher odom_pub, keyframe_pub, state_pub, diag_pub;
+  ros::Publisher odom_pub, keyframe_pub, state_pub, diag_pub, link_pub;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf;
   std::unique_ptr<message_filters::Subscriber<sensor_msgs::Image>> color_sub, depth_sub;
   std::unique_ptr<message_filters::Synchronizer<SyncPolicy>> sync;
@@ -259,6 +259,7 @@ struct FrontEndNode::Impl {
       frame_id = camera_frame;
     }
     const char* state_name = mmvo::ToString(r->state);
+    if (r->link) link_pub.publish(LinkMessage(*r->link, stamp, params.origin_frame));
     if (r->HasPose()) {
       odom_pub.publish(OdometryMessage(*r, stamp, params.origin_frame, frame_id));
       if (tf) tf->sendTransform(TransformMessage(r->T_origin_cam, stamp, params.origin_frame, frame_id));
@@ -429,6 +430,7 @@ FrontEndNode::FrontEndNode(ros::NodeHandle nh, ros::NodeHandle pnh, const FrontE
   m.odom_pub = pnh.advertise<nav_msgs::Odometry>("odometry", 20);
   m.keyframe_pub = pnh.advertise<geometry_msgs::PoseStamped>("keyframe", 20);
   m.state_pub = pnh.advertise<std_msgs::String>("state", 5, true);
+  m.link_pub = pnh.advertise<nav_msgs::Odometry>("origin_links", 20, true);  // latched: a late back-end gets the last
   m.diag_pub = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
   if (params.publish_tf) m.tf = std::make_unique<tf2_ros::TransformBroadcaster>();
 

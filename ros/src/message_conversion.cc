@@ -292,6 +292,18 @@ nav_msgs::Odometry OdometryMessage(const mmvo::FrameResult& r, const ros::Time& 
   return m;
 }
 
+nav_msgs::Odometry LinkMessage(const mmvo::OriginLink& link, const ros::Time& stamp, const std::string& origin_frame) {
+  nav_msgs::Odometry m;
+  m.header.stamp = stamp;
+  m.header.seq = static_cast<uint32_t>(link.frame_index);
+  m.header.frame_id = origin_frame + "_" + std::to_string(link.to_origin);
+  m.child_frame_id = origin_frame + "_" + std::to_string(link.from_origin);
+  FillPose(link.T_to_from, &m.pose.pose);
+  m.pose.covariance = OdometryCovariance(link.T_to_from, link.covariance);
+  m.twist.covariance[0] = -1.0;
+  return m;
+}
+
 geometry_msgs::TransformStamped TransformMessage(const mmvo::Isometry3& T_origin_cam, const ros::Time& stamp,
                                                  const std::string& origin_frame, const std::string& camera_frame) {
   geometry_msgs::TransformStamped m;

@@ -23,6 +23,11 @@ void CountFrame(const FrameResult& r, ReplaySummary* s, bool keep_samples) {
   }
   if (r.loss_event) ++s->lost_events;
   if (r.new_origin) ++s->origins;
+  if (r.reloc_attempted) ++s->reloc_attempts;
+  if (r.relocalised) ++s->relocalisations;
+  if (r.link) s->links.push_back(*r.link);
+  s->reloc_database_keyframes = r.reloc_database_keyframes;
+  s->reloc_database_mb = r.reloc_database_mb;
   if (r.new_keyframe_index >= 0) ++s->keyframes;
   if (r.imu_prior) ++s->imu_prior_frames;
   for (const std::string& stage : r.stages_run) ++s->stage_runs[stage];

@@ -74,7 +74,8 @@ std::vector<RolePath> ReplayOptions::Outputs() const {
   return {{trajectory_path, "--out"},
           {frames_path, "--frames-report"},
           {json_path, "--json"},
-          {keyframes_path, "--keyframes-out"}};
+          {keyframes_path, "--keyframes-out"},
+          {links_path, "--links-out"}};
 }
 
 void ReplayOptions::Validate() const {
@@ -115,7 +116,7 @@ ReplaySummary RunReplay(SequenceReader& reader, FrameProcessor& tracker, const R
   std::optional<TextFileOutput> keyframes_out;
   if (!options.keyframes_path.empty()) keyframes_out.emplace(options.keyframes_path);
   // The header does not name the mode: the trajectories of the modes compare byte for byte.
-  ReplayOutputs outputs(options.trajectory_path, options.frames_path,
+  ReplayOutputs outputs(options.trajectory_path, options.frames_path, options.links_path,
                         options.tool + " " + reader.Name() + " config=" + options.config_name +
                             " (T_origin_cam; '# origin N' starts a coordinate origin)");
   ProgressReporter progress(options.tool.rfind("mmvo_", 0) == 0 ? options.tool.substr(5) : options.tool, total, stderr,
@@ -188,6 +189,26 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
   j["lost_frames"] = s.lost_frames;
   j["lost_events"] = s.lost_events;
   j["origins"] = s.origins;
+  Json links = Json::array();
+  for (const OriginLink& l : s.links) {
+    const Quat q(l.T_to_from.rotation());
+    const Vec3 t = l.T_to_from.translation();
+    links.push_back(Json{{"from_origin", l.from_origin},
+                         {"to_origin", l.to_origin},
+                         {"frame", l.frame_index},
+                         {"timestamp", l.timestamp_s},
+                         {"keyframe", l.keyframe_index},
+                         {"inliers", l.inliers},
+                         {"t", Json::array({t.x(), t.y(), t.z()})},
+                         {"q_xyzw", Json::array({q.x(), q.y(), q.z(), q.w()})},
+                         {"sigma_m", std::sqrt(l.covariance.topLeftCorner<3, 3>().trace())},
+                         {"sigma_deg", std::sqrt(l.covariance.bottomRightCorner<3, 3>().trace()) * 180.0 / M_PI}});
+  }
+  j["links"] = links;
+  j["reloc"] = Json{{"attempts", s.reloc_attempts},
+                    {"successes", s.relocalisations},
+                    {"database_keyframes", s.reloc_database_keyframes},
+                    {"database_mb", s.reloc_database_mb}};
   j["keyframes"] = s.keyframes;
   j["corrupt_frames"] = s.corrupt_frames;
   j["dropped_frames"] = s.dropped_frames;
@@ -240,8 +261,9 @@ std::string ReplaySummaryText(const ReplaySummary& s) {
   const TimingSummary t = s.timings.Summary("total");
   os << "sequence " << s.sequence << ", config " << s.config << ", " << s.mode << ": " << s.frames << " frames — "
      << s.tracked_frames << " tracked, " << s.predicted_frames << " predicted, " << s.lost_frames << " lost; "
-     << s.lost_events << " loss-of-tracking events, " << s.origins << " origin(s), " << s.keyframes << " keyframes, "
-     << s.corrupt_frames << " corrupt frames skipped, " << s.dropped_frames << " dropped";
+     << s.lost_events << " loss-of-tracking events, " << s.relocalisations << " relocalised (" << s.reloc_attempts
+     << " attempts), " << s.links.size() << " origin link(s), " << s.origins << " origin(s), " << s.keyframes
+     << " keyframes, " << s.corrupt_frames << " corrupt frames skipped, " << s.dropped_frames << " dropped";
   if (s.late_arrivals > 0) os << " (" << s.late_arrivals << " late arrivals)";
   if (s.interrupted) os << " — interrupted";
   os << "\n";

@@ -13,7 +13,9 @@ namespace mmvo {
 
 class ReplayOutputs {
  public:
-  ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path, const std::string& header);
+  // `links_path`: the origin links file ("" = none).
+  ReplayOutputs(const std::string& trajectory_path, const std::string& frames_path, const std::string& links_path,
+                const std::string& header);
   void Write(const FrameResult& result);
   // A frame that was not tracked: a trajectory comment (corrupt) or nothing (dropped), and a CSV
   // line with its state and empty measurement columns, so that every frame appears in the report.
@@ -25,6 +27,7 @@ class ReplayOutputs {
 
   TumTrajectoryWriter trajectory_;
   std::optional<LineFileOutput> frames_;  // none without a report path
+  std::optional<LineFileOutput> links_;   // none without a links path
 };
 
 }  // namespace mmvo

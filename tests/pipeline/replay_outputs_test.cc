@@ -66,7 +66,7 @@ TEST(ReplayOutputs, AnOutputThatIsAnInputOrAnotherOutputWritesNothing) {
 
 TEST(ReplayOutputs, AFolderNameWithANewlineKeepsTheHeaderOneComment) {
   const std::string dir = test::MakeTempDir("replay_outputs");
-  { ReplayOutputs out(dir + "/t.txt", dir + "/f.csv", "mmvo_replay seq\nname config=orb"); }
+  { ReplayOutputs out(dir + "/t.txt", dir + "/f.csv", "", "mmvo_replay seq\nname config=orb"); }
   const std::string text = test::ReadFile(dir + "/t.txt");
   EXPECT_EQ(text, "# mmvo_replay seq name config=orb\n# timestamp tx ty tz qx qy qz qw\n");
 }
@@ -74,7 +74,7 @@ TEST(ReplayOutputs, AFolderNameWithANewlineKeepsTheHeaderOneComment) {
 TEST(ReplayOutputs, AbsurdStampsGiveWholeLines) {
   const std::string dir = test::MakeTempDir("replay_outputs");
   {
-    ReplayOutputs out(dir + "/t.txt", dir + "/f.csv", "h");
+    ReplayOutputs out(dir + "/t.txt", dir + "/f.csv", "", "h");
     FrameResult r;
     r.timestamp_s = 1e300;
     r.state = TrackingState::kTracking;

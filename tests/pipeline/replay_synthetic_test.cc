@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "common/test_support.h"
@@ -30,11 +31,14 @@ struct ReplayRun {
   std::string trajectory;
   std::string json;
   std::string gt;
+  std::string frames;  // the per-frame report
+  std::string links;   // the origin links ("" unless asked for)
 };
 
-// `imu`: whether the tracker uses the sequence's IMU (tracker.imu.enabled).
+// `imu`: whether the tracker uses the sequence's IMU (tracker.imu.enabled); `adjust` changes the
+// configuration's tracker options; `links`: also write the origin links.
 ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std::string& config, const std::string& tag,
-                 bool imu = true) {
+                 bool imu = true, const std::function<void(TrackerOptions*)>& adjust = {}, bool links = false) {
   const std::string dir = test::MakeTempDir(tag);
   ReplayRun run;
   run.trajectory = dir + "/traj.txt";
@@ -43,10 +47,16 @@ ReplayRun Replay(SequenceReader& reader, const PinholeCamera& camera, const std:
   WriteTumTrajectory(run.gt, reader.GroundTruth());
   TrackerOptions tracker_options = LoadPipelineConfig(config).tracker;
   tracker_options.imu.enabled = imu;
+  if (adjust) adjust(&tracker_options);
   Tracker tracker(tracker_options, camera);
   ReplayOptions options;
   options.trajectory_path = run.trajectory;
-  options.frames_path = dir + "/frames.csv";
+  run.frames = dir + "/frames.csv";
+  options.frames_path = run.frames;
+  if (links) {
+    run.links = dir + "/links.txt";
+    options.links_path = run.links;
+  }
   options.json_path = run.json;
   options.progress = false;
   options.config_name = config;
@@ -125,7 +135,7 @@ void RunRobustnessSequence(const RobustCase& c) {
 TEST(ReplaySynthetic, DefaultOnTheRobustnessSequence) { RunRobustnessSequence({kDefaultConfigName, 0.0094, 0.0082}); }
 TEST(ReplaySynthetic, FullOnTheRobustnessSequence) { RunRobustnessSequence({"full", 0.0071, 0.0096}); }
 
-TEST(ReplaySynthetic, BlackOutWithoutImuStartsNewOriginThenTracksAgain) {
+TEST(ReplaySynthetic, BlackOutWithoutImuIsLostThenRelocalisesInItsOrigin) {
   SyntheticOptions o;
   o.frames = 110;
   o.black_frames = {"40-64"};  // 25 frames = 0.83 s > tracker.loss.max_predicted_s (0.5 s)
@@ -133,17 +143,63 @@ TEST(ReplaySynthetic, BlackOutWithoutImuStartsNewOriginThenTracksAgain) {
   SyntheticSequence seq(o);
   const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-blackout", /*imu=*/false);
   EXPECT_EQ(run.summary.lost_events, 1);
-  EXPECT_EQ(run.summary.origins, 2);
+  EXPECT_EQ(run.summary.origins, 1) << "relocalised in origin 0 (tracker.reloc)";
+  EXPECT_EQ(run.summary.relocalisations, 1);
+  EXPECT_GE(run.summary.reloc_attempts, run.summary.lost_frames);  // every lost frame tried
   EXPECT_GT(run.summary.predicted_frames, 0);
   EXPECT_GT(run.summary.lost_frames, 0);
   const std::string traj = ReadAll(run.trajectory);
-  EXPECT_NE(traj.find("# origin 1\n"), std::string::npos);
+  EXPECT_EQ(traj.find("# origin 1\n"), std::string::npos);
   EXPECT_NE(traj.find("# lost "), std::string::npos);
-  // The frames after the black-out are tracked in the new origin: evaluate per origin.
+  const std::string frames = ReadAll(run.frames);
+  EXPECT_NE(frames.find(",succeeded,"), std::string::npos) << "the frames report's reloc column";
+  const std::string stats = ReadAll(run.json);
+  EXPECT_NE(stats.find("\"reloc\":{\"attempts\":"), std::string::npos) << stats;
+  // The frames after the black-out are tracked in the same origin.
   const EvaluationResult r = EvaluateFiles({run.gt, run.trajectory, ""}, EvalOptions{});
-  ASSERT_EQ(r.origins.size(), 2u);
-  EXPECT_GE(r.origins[1].poses, 110 - 65);
-  EXPECT_LT(r.origins[1].ate_m.rmse, 0.06);
+  ASSERT_EQ(r.origins.size(), 1u);
+  EXPECT_GE(r.origins[0].poses, 110 - 25);
+  EXPECT_LT(r.origins[0].ate_m.rmse, 0.06);
+}
+
+// The same black-out with reloc.max_wait_s shorter than it: origin 1 starts after it, at the place
+// origin 0 saw before it, and its first keyframe links it to origin 0 (the links file, the summary).
+TEST(ReplaySynthetic, ANewOriginAfterABlackOutIsLinkedToTheOldOne) {
+  SyntheticOptions o;
+  o.frames = 110;
+  o.black_frames = {"40-64"};
+  o.black_frames_zero_depth = true;
+  SyntheticSequence seq(o);
+  const auto short_wait = [](TrackerOptions* t) { t->reloc.max_wait_s = 0.1; };
+  const ReplayRun run = Replay(seq, seq.camera(), "orb", "replay-link", /*imu=*/false, short_wait, /*links=*/true);
+  EXPECT_EQ(run.summary.origins, 2);
+  ASSERT_EQ(run.summary.links.size(), 1u);
+  const OriginLink& l = run.summary.links[0];
+  EXPECT_EQ(l.from_origin, 1);
+  EXPECT_EQ(l.to_origin, 0);
+  EXPECT_EQ(l.frame_index, 65) << "origin 1's first frame";
+  // Ground truth: origin 1's identity is frame 65's camera, origin 0's frame 0's.
+  const Isometry3 truth = seq.GroundTruth()[0].T_world_cam.inverse() * seq.GroundTruth()[65].T_world_cam;
+  EXPECT_LT((truth.translation() - l.T_to_from.translation()).norm(), 0.03);
+  std::istringstream in(ReadAll(run.links));
+  std::string line;
+  int comments = 0, rows = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("#", 0) == 0) {
+      ++comments;
+      continue;
+    }
+    std::istringstream f(line);
+    double v;
+    int n = 0;
+    while (f >> v) ++n;
+    EXPECT_EQ(n, 1 + 2 + 7 + 21) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 1);
+  EXPECT_EQ(comments, 3);
+  const std::string stats = ReadAll(run.json);
+  EXPECT_NE(stats.find("\"links\":[{\"from_origin\":1,\"to_origin\":0,\"frame\":65,"), std::string::npos) << stats;
 }
 
 // The same kind of black-out, 1 s long (colour and depth), with the sequence's IMU and the default

@@ -200,5 +200,27 @@ TEST(ImuFromMessage, CovarianceMinusOneMeansNotProvided) {
   EXPECT_EQ(back.gyro_rad_s, s.gyro_rad_s);
 }
 
+TEST(LinkMessage, NamesBothOriginsAndCarriesThePoseAndCovariance) {
+  mmvo::OriginLink l;
+  l.from_origin = 2;
+  l.to_origin = 0;
+  l.frame_index = 640;
+  l.T_to_from = mmvo::Isometry3(Eigen::AngleAxisd(0.3, mmvo::Vec3::UnitZ()));
+  l.T_to_from.translation() = mmvo::Vec3(1.0, -2.0, 0.5);
+  l.covariance.diagonal() << 1e-4, 4e-4, 9e-4, 1e-6, 1e-6, 4e-6;
+  const nav_msgs::Odometry m = LinkMessage(l, ros::Time(12, 5), "mmvo_origin");
+  EXPECT_EQ(m.header.frame_id, "mmvo_origin_0");
+  EXPECT_EQ(m.child_frame_id, "mmvo_origin_2");
+  EXPECT_EQ(m.header.seq, 640u);
+  EXPECT_DOUBLE_EQ(m.pose.pose.position.x, 1.0);
+  EXPECT_DOUBLE_EQ(m.pose.pose.position.y, -2.0);
+  EXPECT_NEAR(m.pose.pose.orientation.z, std::sin(0.15), 1e-12);
+  // Rotated into A's axes: the trace (total variance) is kept, z is unchanged by a rotation about z.
+  EXPECT_NEAR(m.pose.covariance[0] + m.pose.covariance[7] + m.pose.covariance[14], 14e-4, 1e-12);
+  EXPECT_NEAR(m.pose.covariance[14], 9e-4, 1e-12);
+  EXPECT_NEAR(m.pose.covariance[35], 4e-6, 1e-15);
+  EXPECT_EQ(m.twist.covariance[0], -1.0);
+}
+
 }  // namespace
 }  // namespace mmvo_ros

@@ -49,6 +49,8 @@ struct ReplayOptions {
   // Keyframe poses at the end of the run (TUM format, `# origin N` before each origin's first),
   // refined by the local map's bundle adjustment where the configuration has one ("" = none).
   std::string keyframes_path;
+  // Links between coordinate origins (tracker.reloc), a line each as they are found ("" = none).
+  std::string links_path;
   int max_frames = 0;                // stop after this many frames (0 = all)
   bool progress = true;              // progress line on stderr
   bool stop_on_corrupt = false;      // a corrupt frame stops the run (otherwise it is skipped)
@@ -84,13 +86,18 @@ struct ReplaySummary {
   std::string sequence;
   std::string config;
   std::string mode = "sequential";
-  int frames = 0;            // frames given to the tracker
-  int sequence_frames = 0;   // frames the sequence lists
-  int tracked_frames = 0;    // visual pose
-  int predicted_frames = 0;  // motion-prior pose only
-  int lost_frames = 0;       // no pose
-  int lost_events = 0;       // loss-of-tracking events
-  int origins = 0;           // coordinate origins started
+  int frames = 0;                    // frames given to the tracker
+  int sequence_frames = 0;           // frames the sequence lists
+  int tracked_frames = 0;            // visual pose
+  int predicted_frames = 0;          // motion-prior pose only
+  int lost_frames = 0;               // no pose
+  int lost_events = 0;               // loss-of-tracking events
+  int origins = 0;                   // coordinate origins started
+  int reloc_attempts = 0;            // frames located against the keyframe database (tracker.reloc)
+  int relocalisations = 0;           // ... that it relocalised
+  std::vector<OriginLink> links;     // links between origins, in the order found
+  int reloc_database_keyframes = 0;  // the keyframe database at the end: keyframes kept
+  double reloc_database_mb = 0.0;    // ... and their memory [MiB]
   int keyframes = 0;
   int corrupt_frames = 0;    // skipped unreadable frames
   int dropped_frames = 0;    // realtime: frames replaced in the mailbox before extraction took them

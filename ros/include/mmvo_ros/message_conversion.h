@@ -71,6 +71,11 @@ boost::array<double, 36> OdometryCovariance(const mmvo::Isometry3& T_origin_cam,
 // and as a PoseStamped (keyframes: header.seq = the frame index).
 nav_msgs::Odometry OdometryMessage(const mmvo::FrameResult& r, const ros::Time& stamp, const std::string& origin_frame,
                                    const std::string& camera_frame);
+// A link between origins (FrameResult::link) as nav_msgs/Odometry: pose T_A_B with header.frame_id
+// `<origin_frame>_<A>` and child_frame_id `<origin_frame>_<B>`, header.seq the keyframe of B that
+// found it, covariance as OdometryCovariance of T_A_B (the link's is a perturbation in B's axes);
+// twist unknown (covariance[0] = -1).
+nav_msgs::Odometry LinkMessage(const mmvo::OriginLink& link, const ros::Time& stamp, const std::string& origin_frame);
 geometry_msgs::TransformStamped TransformMessage(const mmvo::Isometry3& T_origin_cam, const ros::Time& stamp,
                                                  const std::string& origin_frame, const std::string& camera_frame);
 geometry_msgs::PoseStamped PoseMessage(const mmvo::Isometry3& T, const ros::Time& stamp, const std::string& frame,
