@@ -202,7 +202,7 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
                          {"t", Json::array({t.x(), t.y(), t.z()})},
                          {"q_xyzw", Json::array({q.x(), q.y(), q.z(), q.w()})},
                          {"sigma_m", std::sqrt(l.covariance.topLeftCorner<3, 3>().trace())},
-                         {"sigma_deg", std::sqrt(l.covariance.bottomRightCorner<3, 3>().trace()) * 180.0 / M_PI}});
+                         {"sigma_deg", RadToDeg(std::sqrt(l.covariance.bottomRightCorner<3, 3>().trace()))}});
   }
   j["links"] = links;
   j["reloc"] = Json{{"attempts", s.reloc_attempts},

@@ -49,7 +49,7 @@ bool WantsRelocalisation(const TrackerState& s, TrackingState state) {
 }
 
 RelocReport RelocaliseFrame(TrackerState* s, const RgbdFrame& frame, const FrameFeatures& features,
-                            const cv::Mat& place, FrameResult* r) {
+                            const cv::Mat& place, const std::optional<Isometry3>& predicted, FrameResult* r) {
   RelocQuery q;
   q.features = &features;
   q.frame = &frame;
@@ -61,7 +61,18 @@ RelocReport RelocaliseFrame(TrackerState* s, const RgbdFrame& frame, const Frame
   r->stage_ms["reloc"] += rr.ms;
   if (rr.success) {
     s->places->CountUse(rr.entry);
-    s->LoseTracking(frame.timestamp_s);  // the frame becomes the keyframe (Resume)
+    // The frame becomes the keyframe (Resume). Near the prediction the motion history and the IMU
+    // stay (a short failure the prior bridged); after a jump they start again.
+    bool near = false;
+    if (predicted) {
+      const Isometry3 d = predicted->inverse() * rr.T_origin_cam;
+      near = d.translation().norm() < 0.1 && Eigen::AngleAxisd(d.rotation()).angle() < DegToRad(10.0);
+    }
+    if (near) {
+      s->keyframes.Clear();
+    } else {
+      s->LoseTracking(frame.timestamp_s);
+    }
     r->relocalised = true;
     r->reloc_keyframe_index = rr.keyframe_index;
     s->log->info("frame {} (t={:.3f}): relocalised in origin {} against keyframe {} ({} inliers, {} candidates)",

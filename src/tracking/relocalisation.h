@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "mmvo/core/frame.h"
 #include "mmvo/reloc/keyframe_database.h"
@@ -23,11 +24,13 @@ DatabaseKeyframe DatabaseKeyframeOf(const KeyframeCandidate& c, int origin);
 // reloc.while_predicted).
 bool WantsRelocalisation(const TrackerState& s, TrackingState state);
 
-// The attempt against the current origin's keyframes (counts and time into `r`). On success the
-// tracker loses its keyframe and motion history (the frame becomes the keyframe: Resume); on
-// failure of a lost frame reloc.max_wait_s after the loss, the origin is reset (a new one starts).
+// The attempt against the current origin's keyframes (counts and time into `r`); `predicted`: the
+// frame's predicted pose when it has one (not lost). On success the tracker drops its keyframe (the
+// frame becomes the keyframe: Resume), and its motion history and IMU state too unless the found
+// pose is within 10 cm and 10 degrees of the prediction (a short failure, not a jump); on failure of
+// a lost frame reloc.max_wait_s after the loss, the origin is reset (a new one starts).
 RelocReport RelocaliseFrame(TrackerState* s, const RgbdFrame& frame, const FrameFeatures& features,
-                            const cv::Mat& place, FrameResult* r);
+                            const cv::Mat& place, const std::optional<Isometry3>& predicted, FrameResult* r);
 
 // Whether this frame looks for an older origin: relocalisation on, the frame a new keyframe with a
 // visual pose (`state`) in an origin that is not the run's first and has no link yet.

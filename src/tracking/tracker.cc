@@ -268,7 +268,9 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
   }
   if (s.keyframes.keyframe()) pose = TrackKeyframeStep(&s, frame, features, imu_covered, &attempt, &inserted, &r);
   if (WantsRelocalisation(s, pose.state)) {
-    const RelocReport rr = RelocaliseFrame(&s, frame, features, place, &r);
+    const std::optional<Isometry3> predicted =
+        pose.state == TrackingState::kPredicted ? std::optional<Isometry3>(pose.T_origin_cam) : std::nullopt;
+    const RelocReport rr = RelocaliseFrame(&s, frame, features, place, predicted, &r);
     if (rr.success) pose = FramePose{TrackingState::kTracking, rr.T_origin_cam, Isometry3::Identity()};
   }
 

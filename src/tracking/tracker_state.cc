@@ -147,9 +147,6 @@ void TrackerState::LoseTracking(double timestamp_s) {
 }
 
 void TrackerState::Resume(const KeyframeCandidate& c, FrameResult* r) {
-  keyframes.Clear();
-  motion.Reset();
-  if (inertial) inertial->Reset();
   SetKeyframe(c, -1, c.frame_index, /*defer=*/true);
   keyframes.SetLastTracked(c);
   last_visual_s = c.timestamp_s;

@@ -73,8 +73,8 @@ struct TrackerState {
   void LoseTracking(double timestamp_s);
   // Relocalising: an origin without a keyframe.
   bool Relocalising() const { return origin_id >= 0 && !keyframes.keyframe(); }
-  // A relocalised frame (its candidate at the found pose) becomes the keyframe of the same origin;
-  // the map's insertion is deferred (InsertPending).
+  // A relocalised frame (its candidate at the found pose) becomes the keyframe of the same origin
+  // (which has none: RelocaliseFrame dropped it); the map's insertion is deferred (InsertPending).
   void Resume(const KeyframeCandidate& c, FrameResult* r);
 
   TrackerOptions options;
