@@ -5,25 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <opencv2/imgproc.hpp>
 
 #include "mmvo/features/extractor.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/reloc/relocalise.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "reloc/reloc_views.h"
 
 namespace mmvo {
 namespace {
 
-struct View {
-  RgbdFrame frame;
-  Isometry3 T_world_cam;
-  FrameFeatures features;
-};
-
-double AngleDeg(const Isometry3& a, const Isometry3& b) {
-  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle() * 180.0 / M_PI;
-}
+using test::AngleDeg;
 
 TEST(PlaceRecall, KeyframesOfTheStartFoundFromTheReturn) {
   SyntheticOptions o;
@@ -34,47 +26,23 @@ TEST(PlaceRecall, KeyframesOfTheStartFoundFromTheReturn) {
   const RelocOptions options;
   const std::unique_ptr<PlaceDescriptor> place = CreatePlaceDescriptor(options.place);
   KeyframeDatabase db(options.max_memory_mb);
-  std::vector<View> queries;
+  std::vector<test::RelocView> queries;
   RgbdFrame f;
   while (seq.Next(&f).status == ReadStatus::kOk) {
     const bool keyframe = f.index <= 300 && f.index % 10 == 0;
     const bool query = f.index >= 540 && f.index % 3 == 0;
     if (!keyframe && !query) continue;
-    View v;
-    v.frame = f;
-    v.frame.color = f.color.clone();
-    v.frame.depth_raw = f.depth_raw.clone();
-    v.T_world_cam = seq.GroundTruth()[f.index].T_world_cam;
-    cv::Mat gray;
-    cv::cvtColor(f.color, gray, cv::COLOR_BGR2GRAY);
-    v.features = extractor.Extract(gray);
+    test::RelocView v = test::MakeView(f, seq.GroundTruth()[f.index].T_world_cam, &extractor);
     if (query) {
       queries.push_back(std::move(v));
-      continue;
+    } else {
+      db.Add(test::EntryOf(v, *place, camera));
     }
-    DatabaseKeyframe e;
-    e.id = f.index;
-    e.origin = 0;
-    e.T_origin_kf = v.T_world_cam;
-    e.place = place->Describe(f.color);
-    std::vector<cv::Mat> rows;
-    for (const PointFeatures& set : v.features.points) {
-      for (size_t i = 0; i < set.keypoints.size(); ++i) {
-        const cv::Point2f& p = set.keypoints[i].pt;
-        const double d = f.DepthAt(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
-        if (d <= 0.0) continue;
-        rows.push_back(set.descriptors.row(static_cast<int>(i)));
-        e.points_kf.push_back(camera.BackProject(Vec2(p.x, p.y), d));
-        e.octaves.push_back(set.keypoints[i].octave);
-      }
-    }
-    cv::vconcat(rows, e.descriptors);
-    db.Add(std::move(e));
   }
   ASSERT_EQ(db.size(), 31u);
   int with_place = 0, recalled = 0, relocalised = 0, wrong = 0;
   double worst_m = 0.0, sum_ms = 0.0;
-  for (const View& q : queries) {
+  for (const test::RelocView& q : queries) {
     std::vector<int> relevant;
     for (const DatabaseKeyframe& e : db.entries()) {
       if ((e.T_origin_kf.translation() - q.T_world_cam.translation()).norm() < 0.5 &&

@@ -14,15 +14,12 @@
 #include "mmvo/features/extractor.h"
 #include "mmvo/pipeline/pipeline_config.h"
 #include "mmvo/synth/synthetic_sequence.h"
+#include "reloc/reloc_views.h"
 
 namespace mmvo {
 namespace {
 
-struct View {
-  RgbdFrame frame;
-  Isometry3 T_world_cam;
-  FrameFeatures features;
-};
+using View = test::RelocView;
 
 std::vector<View> Render(int frames, int seed, const std::vector<int>& keep, PinholeCamera* camera) {
   SyntheticOptions o;
@@ -35,40 +32,12 @@ std::vector<View> Render(int frames, int seed, const std::vector<int>& keep, Pin
   RgbdFrame f;
   while (seq.Next(&f).status == ReadStatus::kOk) {
     if (std::find(keep.begin(), keep.end(), f.index) == keep.end()) continue;
-    View v;
-    v.frame = f;
-    v.frame.color = f.color.clone();
-    v.frame.depth_raw = f.depth_raw.clone();
-    v.T_world_cam = seq.GroundTruth()[f.index].T_world_cam;
-    cv::Mat gray;
-    cv::cvtColor(f.color, gray, cv::COLOR_BGR2GRAY);
-    v.features = extractor.Extract(gray);
-    out.push_back(std::move(v));
+    out.push_back(test::MakeView(f, seq.GroundTruth()[f.index].T_world_cam, &extractor));
   }
   return out;
 }
 
-// A keyframe entry of a view at its true pose (origin 0 = the world).
-DatabaseKeyframe EntryOf(const View& v, const PlaceDescriptor& place, const PinholeCamera& camera) {
-  DatabaseKeyframe e;
-  e.id = v.frame.index;
-  e.origin = 0;
-  e.T_origin_kf = v.T_world_cam;
-  e.place = place.Describe(v.frame.color);
-  std::vector<cv::Mat> rows;
-  for (const PointFeatures& set : v.features.points) {
-    for (size_t i = 0; i < set.keypoints.size(); ++i) {
-      const cv::Point2f& p = set.keypoints[i].pt;
-      const double d = v.frame.DepthAt(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
-      if (d <= 0.0) continue;
-      rows.push_back(set.descriptors.row(static_cast<int>(i)));
-      e.points_kf.push_back(camera.BackProject(Vec2(p.x, p.y), d));
-      e.octaves.push_back(set.keypoints[i].octave);
-    }
-  }
-  cv::vconcat(rows, e.descriptors);
-  return e;
-}
+using test::EntryOf;
 
 class RelocaliseTest : public ::testing::Test {
  protected:
