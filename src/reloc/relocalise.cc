@@ -69,7 +69,7 @@ Eigen::Matrix<double, 6, 6> InlierCovariance(const std::vector<Vec3>& points, co
     du_dp << K(0, 0) * iz, 0.0, -K(0, 0) * p.x() * iz * iz, 0.0, K(1, 1) * iz, -K(1, 1) * p.y() * iz * iz;
     Eigen::Matrix<double, 3, 6> dp_dxi;
     dp_dxi.leftCols<3>().setIdentity();
-    dp_dxi.rightCols<3>() << 0.0, p.z(), -p.y(), -p.z(), 0.0, p.x(), p.y(), -p.x(), 0.0;  // -[p]x
+    dp_dxi.rightCols<3>() = -Skew(p);
     const Eigen::Matrix<double, 2, 6> J = du_dp * dp_dxi;
     H += J.transpose() * J;
   }
@@ -109,13 +109,20 @@ RelocReport Relocalise(const RelocOptions& options, const KeyframeDatabase& data
   po.seed = options.seed;
   po.use_prior_hypothesis = false;  // no prior worth scoring: the frame is lost
 
+  // The frame's targets, gathered again only for a candidate of another descriptor type or width.
+  Targets targets;
+  int targets_type = -1, targets_cols = -1;
   for (const PlaceCandidate& c : candidates) {
     const DatabaseKeyframe& kf = database.entries()[c.index];
     RelocCandidateReport cr;
     cr.id = kf.id;
     cr.origin = kf.origin;
     cr.similarity = c.similarity;
-    const Targets targets = GatherTargets(*query.features, kf.descriptors);
+    if (kf.descriptors.type() != targets_type || kf.descriptors.cols != targets_cols) {
+      targets = GatherTargets(*query.features, kf.descriptors);
+      targets_type = kf.descriptors.type();
+      targets_cols = kf.descriptors.cols;
+    }
     if (targets.pixels.empty() || kf.points_kf.empty()) {
       cr.failure = targets.pixels.empty() ? "the frame has no point features" : "the keyframe has no 3D points";
       report.tried.push_back(cr);

@@ -123,10 +123,8 @@ void LinkOrigin(TrackerState* s, const RgbdFrame& frame, const cv::Mat& place, c
   Eigen::Matrix<double, 6, 6> Ad = Eigen::Matrix<double, 6, 6>::Zero();
   const Eigen::Matrix3d R = T_outB_cam.rotation();
   const Vec3 t = T_outB_cam.translation();
-  Eigen::Matrix3d t_hat;
-  t_hat << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
   Ad.topLeftCorner<3, 3>() = R;
-  Ad.topRightCorner<3, 3>() = t_hat * R;
+  Ad.topRightCorner<3, 3>() = Skew(t) * R;
   Ad.bottomRightCorner<3, 3>() = R;
   link.covariance = Ad * rr.covariance_cam * Ad.transpose();
   r->link = link;
