@@ -6,7 +6,8 @@ namespace mmvo {
 
 size_t DatabaseKeyframe::Bytes() const {
   return sizeof(*this) + place.total() * place.elemSize() + descriptors.total() * descriptors.elemSize() +
-         points_kf.capacity() * sizeof(Vec3) + octaves.capacity() * sizeof(int);
+         points_kf.capacity() * sizeof(Vec3) + octaves.capacity() * sizeof(int) + sets.capacity() * sizeof(int) +
+         pixels.capacity() * sizeof(cv::Point2f);
 }
 
 KeyframeDatabase::KeyframeDatabase(double max_memory_mb)

@@ -15,17 +15,22 @@ namespace {
 struct Targets {
   cv::Mat descriptors;
   std::vector<Vec2> pixels;
+  std::vector<std::pair<int, int>> features;  // per row: (point set, feature)
 };
 
 Targets GatherTargets(const FrameFeatures& features, const cv::Mat& like) {
   Targets t;
   std::vector<cv::Mat> rows;
-  for (const PointFeatures& set : features.points) {
+  for (size_t s = 0; s < features.points.size(); ++s) {
+    const PointFeatures& set = features.points[s];
     if (set.descriptors.empty() || set.descriptors.type() != like.type() || set.descriptors.cols != like.cols) {
       continue;
     }
     rows.push_back(set.descriptors);
-    for (const cv::KeyPoint& k : set.keypoints) t.pixels.emplace_back(k.pt.x, k.pt.y);
+    for (size_t i = 0; i < set.keypoints.size(); ++i) {
+      t.pixels.emplace_back(set.keypoints[i].pt.x, set.keypoints[i].pt.y);
+      t.features.emplace_back(static_cast<int>(s), static_cast<int>(i));
+    }
   }
   if (!rows.empty()) cv::vconcat(rows, t.descriptors);
   return t;
@@ -88,6 +93,15 @@ RelocReport Relocalise(const RelocOptions& options, const KeyframeDatabase& data
   const auto similarity = [&](const cv::Mat& a, const cv::Mat& b) { return place.Similarity(a, b); };
   std::vector<PlaceCandidate> candidates =
       database.Query(query.place, query.origins, -1, options.min_similarity, similarity);
+  if (!query.skip_keyframes.empty()) {
+    const std::vector<int>& skip = query.skip_keyframes;
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                    [&](const PlaceCandidate& c) {
+                                      return std::binary_search(skip.begin(), skip.end(),
+                                                                database.entries()[c.index].id);
+                                    }),
+                     candidates.end());
+  }
   report.candidates = static_cast<int>(candidates.size());
   if (candidates.empty()) {
     report.failure = database.size() == 0 ? "empty keyframe database" : "no keyframe of a similar place";
@@ -166,6 +180,12 @@ RelocReport Relocalise(const RelocOptions& options, const KeyframeDatabase& data
     report.origin = kf.origin;
     report.T_origin_cam = kf.T_origin_kf * T_cam_kf.inverse();
     report.inliers = pnp.num_inliers;
+    report.inlier_matches.reserve(pnp.inliers.size());
+    for (const int i : pnp.inliers) {
+      const FeatureMatch& m = matches[static_cast<size_t>(i)];
+      const auto& [set, feature] = targets.features[m.target];
+      report.inlier_matches.push_back({set, feature, m.source});
+    }
     report.inlier_rmse_px = pnp.inlier_rmse_px;
     report.covariance_cam = InlierCovariance(points, pnp.inliers, T_cam_kf, camera, std::max(0.5, pnp.inlier_rmse_px));
     break;

@@ -29,6 +29,8 @@ DatabaseKeyframe DatabaseKeyframeOf(const KeyframeCandidate& c, int origin) {
   e.descriptors.create(rows, cols, type);
   e.points_kf.reserve(rows);
   e.octaves.reserve(rows);
+  e.sets.reserve(rows);
+  e.pixels.reserve(rows);
   int row = 0;
   for (size_t s = 0; s < c.features.points.size(); ++s) {
     const PointFeatures& set = c.features.points[s];
@@ -38,13 +40,15 @@ DatabaseKeyframe DatabaseKeyframeOf(const KeyframeCandidate& c, int origin) {
       set.descriptors.row(static_cast<int>(i)).copyTo(e.descriptors.row(row++));
       e.points_kf.push_back(c.points[s][i]);
       e.octaves.push_back(set.keypoints[i].octave);
+      e.sets.push_back(static_cast<int>(s));
+      e.pixels.push_back(set.keypoints[i].pt);
     }
   }
   return e;
 }
 
 bool WantsRelocalisation(const TrackerState& s, TrackingState state) {
-  if (!s.places || s.origin_id < 0 || state == TrackingState::kTracking) return false;
+  if (!s.options.reloc.enabled || !s.places || s.origin_id < 0 || state == TrackingState::kTracking) return false;
   return state == TrackingState::kLost || s.options.reloc.while_predicted;
 }
 
@@ -89,7 +93,10 @@ RelocReport RelocaliseFrame(TrackerState* s, const RgbdFrame& frame, const Frame
 }
 
 bool WantsOriginLink(const TrackerState& s, const FrameResult& r, TrackingState state) {
-  if (!s.places || state != TrackingState::kTracking || !r.is_keyframe || s.origin_id <= 0) return false;
+  if (!s.options.reloc.enabled || !s.places || state != TrackingState::kTracking || !r.is_keyframe ||
+      s.origin_id <= 0) {
+    return false;
+  }
   return !s.linked_origins.count(s.origin_id) && s.keyframes.keyframe() &&
          s.keyframes.keyframe()->frame_index == r.frame_index;
 }

@@ -20,8 +20,10 @@ struct DatabaseKeyframe {
   cv::Mat descriptors;                            // CV_8U, one row per point below
   std::vector<Vec3> points_kf;                    // [m], keyframe camera frame
   std::vector<int> octaves;
-  int uses = 0;     // successful relocalisations against it
-  long serial = 0;  // insertion order (the database's)
+  std::vector<int> sets;            // per point: its point set (detector) in the keyframe's features
+  std::vector<cv::Point2f> pixels;  // per point: its keypoint [px] (map reuse rebuilds the keyframe)
+  int uses = 0;                     // successful relocalisations against it
+  long serial = 0;                  // insertion order (the database's)
 
   size_t Bytes() const;  // its memory, approximately
 };

@@ -23,6 +23,16 @@ struct RelocQuery {
   const RgbdFrame* frame = nullptr;         // its depth image, for the depth check
   cv::Mat place;                            // its place descriptor
   OriginFilter origins;                     // the origins to relocalise in (default: any)
+  // Keyframes (frame indices, sorted) that are no candidates: map reuse skips those in its map.
+  std::vector<int> skip_keyframes;
+};
+
+// A PnP inlier of the verified candidate: feature `feature` of the frame's point set `set`, and
+// the candidate's point `point` (index into DatabaseKeyframe::points_kf).
+struct RelocInlier {
+  int set = -1;
+  int feature = -1;
+  int point = -1;
 };
 
 // One candidate's verification.
@@ -49,6 +59,7 @@ struct RelocReport {
   // xi = (rho [m], phi [rad]) with the true T_cam_origin = exp(xi) * estimate (as FrameResult's).
   Eigen::Matrix<double, 6, 6> covariance_cam = Eigen::Matrix<double, 6, 6>::Zero();
   int inliers = 0;
+  std::vector<RelocInlier> inlier_matches;  // the verified candidate's PnP inliers
   double inlier_rmse_px = 0.0;
   double ms = 0.0;
   std::string failure;  // why not, when !success
