@@ -275,7 +275,9 @@ void LocalMap::CreateLandmark(MapKeyframe* kf, const FeatureRef& f) {
 }
 
 void LocalMap::RemoveOldestKeyframe() {
-  const auto oldest = keyframes_.begin();
+  const auto oldest = std::min_element(keyframes_.begin(), keyframes_.end(), [](const auto& a, const auto& b) {
+    return a.second.inserted < b.second.inserted;
+  });
   const int kf_id = oldest->first;
   std::vector<int> ids;
   for (const auto& set : oldest->second.landmark_ids) {

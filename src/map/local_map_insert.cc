@@ -27,19 +27,17 @@ bool Consistent(const MapKeyframe& kf, const FeatureRef& f, const Vec3& p_kf, co
 
 }  // namespace
 
-KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
-  ++revision_;
-  KeyframeInsertionReport report;
-  const int previous_id = keyframes_.empty() ? -1 : keyframes_.rbegin()->first;
-  MapKeyframe& kf = keyframes_[nk.id];
+MapKeyframe* LocalMap::InsertKeyframe(int id, double timestamp_s, const Isometry3& T_origin_kf,
+                                      const std::vector<PointFeatures>& points,
+                                      const std::vector<std::vector<Vec3>>& points_kf) {
+  MapKeyframe& kf = keyframes_[id];
   kf = MapKeyframe{};
-  kf.id = nk.id;
-  kf.timestamp_s = nk.timestamp_s;
-  kf.T_origin_kf = nk.T_origin_kf;
-  kf.gyro_from = nk.gyro_from;
-  kf.gyro = nk.gyro;
-  kf.features.points = nk.features->points;  // lines are not mapped
-  kf.points_kf = *nk.points_kf;
+  kf.id = id;
+  kf.timestamp_s = timestamp_s;
+  kf.T_origin_kf = T_origin_kf;
+  kf.inserted = next_inserted_++;
+  kf.features.points = points;  // lines are not mapped
+  kf.points_kf = points_kf;
   kf.landmark_ids.resize(kf.features.points.size());
   kf.normalised.resize(kf.features.points.size());
   for (size_t s = 0; s < kf.features.points.size(); ++s) {
@@ -49,7 +47,54 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
     kf.normalised[s].reserve(keypoints.size());
     for (const cv::KeyPoint& k : keypoints) kf.normalised[s].push_back(camera_.Normalise(Vec2(k.pt.x, k.pt.y)));
   }
-  grids_[nk.id] = FeatureGrid(kf.features, camera_.width(), camera_.height());
+  grids_[id] = FeatureGrid(kf.features, camera_.width(), camera_.height());
+  return &kf;
+}
+
+bool LocalMap::Mapped(const MapKeyframe& kf, size_t set) const {
+  const auto& mapped = options_.detectors;
+  return mapped.empty() || std::find(mapped.begin(), mapped.end(), kf.features.points[set].detector) != mapped.end();
+}
+
+int LocalMap::CreateUnmatched(MapKeyframe* kf) {
+  int created = 0;
+  for (size_t s = 0; s < kf->points_kf.size(); ++s) {
+    if (!Mapped(*kf, s)) continue;
+    for (size_t i = 0; i < kf->points_kf[s].size(); ++i) {
+      if (kf->points_kf[s][i].z() <= 0.0 || kf->landmark_ids[s][i] >= 0) continue;
+      CreateLandmark(kf, {static_cast<int>(s), static_cast<int>(i)});
+      ++created;
+    }
+  }
+  return created;
+}
+
+void LocalMap::FuseWithNeighbours(MapKeyframe* kf, int also, KeyframeInsertionReport* report) {
+  std::vector<int> neighbours;
+  for (const auto& [id, shared] : Covisibility(kf->id)) {
+    if (static_cast<int>(neighbours.size()) >= options_.fuse_keyframes) break;
+    neighbours.push_back(id);
+  }
+  if (also >= 0 && also != kf->id && std::find(neighbours.begin(), neighbours.end(), also) == neighbours.end()) {
+    neighbours.push_back(also);
+  }
+  for (const int n : neighbours) {
+    Fuse(LandmarksOf({kf->id}), &keyframes_.at(n), report);
+  }
+  std::vector<const Landmark*> theirs;
+  for (const Landmark* lm : LandmarksOf(neighbours)) {
+    if (!lm->ObservedBy(kf->id)) theirs.push_back(lm);
+  }
+  Fuse(theirs, kf, report);
+}
+
+KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
+  ++revision_;
+  KeyframeInsertionReport report;
+  const int previous_id = keyframes_.empty() ? -1 : keyframes_.rbegin()->first;
+  MapKeyframe& kf = *InsertKeyframe(nk.id, nk.timestamp_s, nk.T_origin_kf, nk.features->points, *nk.points_kf);
+  kf.gyro_from = nk.gyro_from;
+  kf.gyro = nk.gyro;
 
   // 1. The landmarks its frame was tracked with.
   std::vector<int> touched;
@@ -65,37 +110,12 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
     UpdateGeometry(id);
   }
   // 2. New landmarks from the unmatched features with depth (of the mapped detectors).
-  for (size_t s = 0; s < kf.points_kf.size(); ++s) {
-    const auto& mapped = options_.detectors;
-    if (!mapped.empty() && std::find(mapped.begin(), mapped.end(), kf.features.points[s].detector) == mapped.end()) {
-      continue;
-    }
-    for (size_t i = 0; i < kf.points_kf[s].size(); ++i) {
-      if (kf.points_kf[s][i].z() <= 0.0 || kf.landmark_ids[s][i] >= 0) continue;
-      CreateLandmark(&kf, {static_cast<int>(s), static_cast<int>(i)});
-      ++report.created;
-    }
-  }
+  report.created += CreateUnmatched(&kf);
   // 3. Duplicates with the covisible keyframes (and the previous one, which tracking may have
   //    failed to connect): the new keyframe's landmarks into them, theirs into it.
-  std::vector<int> neighbours;
-  for (const auto& [id, shared] : Covisibility(kf.id)) {
-    if (static_cast<int>(neighbours.size()) >= options_.fuse_keyframes) break;
-    neighbours.push_back(id);
-  }
-  if (previous_id >= 0 && std::find(neighbours.begin(), neighbours.end(), previous_id) == neighbours.end()) {
-    neighbours.push_back(previous_id);
-  }
-  for (const int n : neighbours) {
-    Fuse(LandmarksOf({kf.id}), &keyframes_.at(n), &report);
-  }
-  std::vector<const Landmark*> theirs;
-  for (const Landmark* lm : LandmarksOf(neighbours)) {
-    if (!lm->ObservedBy(kf.id)) theirs.push_back(lm);
-  }
-  Fuse(theirs, &kf, &report);
+  FuseWithNeighbours(&kf, previous_id, &report);
 
-  // 4. Culling and the keyframe bound.
+  // 4. Culling and the keyframe bound (the first inserted leaves first).
   for (auto& [id, lm] : landmarks_) {
     if (lm.created_keyframe != kf.id) ++lm.keyframes_since_creation;
   }
@@ -104,6 +124,48 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
     RemoveOldestKeyframe();
     ++report.removed_keyframes;
   }
+  return report;
+}
+
+AnchorInsertionReport LocalMap::AddAnchor(const AnchorKeyframe& a) {
+  AnchorInsertionReport report;
+  const auto target_it = keyframes_.find(a.keyframe_id);
+  if (keyframes_.count(a.id) || target_it == keyframes_.end()) return report;
+  ++revision_;
+  report.added = true;
+  MapKeyframe& kf = *InsertKeyframe(a.id, a.timestamp_s, a.T_origin_kf, a.features.points, a.points_kf);
+  kf.anchor = true;
+  MapKeyframe& target = target_it->second;
+  // 1. The verified correspondences: the anchor's landmark, at its own position, takes over the
+  //    newest keyframe's (and that one's other observers).
+  for (const auto& [fa, fk] : a.matches) {
+    if (fa.set < 0 || fa.set >= static_cast<int>(kf.points_kf.size()) || fk.set < 0 ||
+        fk.set >= static_cast<int>(target.landmark_ids.size()) || fa.set != fk.set || !Mapped(kf, fa.set) ||
+        kf.LandmarkAt(fa) >= 0 || kf.points_kf[fa.set][fa.feature].z() <= 0.0) {
+      continue;
+    }
+    CreateLandmark(&kf, fa);
+    const int mine = kf.LandmarkAt(fa);
+    const int theirs = target.LandmarkAt(fk);
+    if (theirs >= 0) {
+      if (landmarks_.at(theirs).ObservedBy(kf.id)) continue;
+      Merge(mine, theirs);
+      ++report.merged;
+    } else {
+      Landmark& lm = landmarks_.at(mine);
+      AddObservation(&lm, &target, fk);
+      UpdateDescriptor(&lm);
+      UpdateGeometry(mine);
+      ++report.associated;
+    }
+  }
+  // 2. The rest of its depth-valid features (of the mapped detectors).
+  report.created += CreateUnmatched(&kf);
+  // 3. Duplicates with its covisible keyframes (the newest one among them, by the merges).
+  KeyframeInsertionReport fusion;
+  FuseWithNeighbours(&kf, a.keyframe_id, &fusion);
+  report.fused = fusion.fused + fusion.added_observations;
+  while (static_cast<int>(keyframes_.size()) > options_.max_keyframes) RemoveOldestKeyframe();
   return report;
 }
 

@@ -195,8 +195,13 @@ bool LocalMapper::Track(const MapTrackingInput& input, MapTrackingReport* report
   return ok;
 }
 
-double LocalMapper::AddKeyframe(const NewKeyframe& keyframe, KeyframeInsertionReport* report) {
+double LocalMapper::AddKeyframe(const NewKeyframe& keyframe, KeyframeInsertionReport* report,
+                                const AnchorKeyframe* anchor, AnchorInsertionReport* anchor_report) {
   *report = map_.AddKeyframe(keyframe);
+  if (anchor != nullptr) {
+    const AnchorInsertionReport a = map_.AddAnchor(*anchor);
+    if (anchor_report != nullptr) *anchor_report = a;
+  }
   if (!options_.ba.enabled || map_.keyframes().size() < 2) return 0.0;
   if (!background_) {
     inline_result_ = std::make_unique<BaResult>(SolveWindowBa(options_.ba, BuildWindowProblem(map_, camera_)));

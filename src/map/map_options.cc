@@ -45,6 +45,21 @@ void MapCullingOptions::Visit(OptionVisitor& v) {
           Range::Closed(1, 1000));
 }
 
+void MapReuseOptions::Visit(OptionVisitor& v) {
+  v.Field("enabled", &enabled,
+          "bring older keyframes at the same place back into the map (the database of tracker.reloc)");
+  v.Field("min_similarity", &min_similarity, "place similarity of a candidate keyframe", Range::Closed(-1.0, 1.0));
+  v.Field("max_candidates", &max_candidates, "candidates verified per new keyframe", Range::Closed(1, 100));
+  v.Field("min_inliers", &min_inliers, "PnP inliers a candidate needs", Range::AtLeast(6));
+  v.Field("max_correction_m", &max_correction_m, "largest position correction an anchor may imply [m]",
+          Range::Positive());
+  v.Field("max_correction_deg", &max_correction_deg, "largest rotation correction an anchor may imply [deg]",
+          Range::Closed(0.0, 180.0));
+  v.Field("anchored_share", &anchored_share,
+          "share of a new keyframe's map inliers observed by anchors from which it asks for none (1: always asks)",
+          Range::Fraction());
+}
+
 void MapOptions::Visit(OptionVisitor& v) {
   v.Field("enabled", &enabled, "track against a local map with window bundle adjustment");
   v.Field("max_keyframes", &max_keyframes, "keyframes the map keeps", Range::Closed(2, 1000));
@@ -68,6 +83,7 @@ void MapOptions::Visit(OptionVisitor& v) {
   v.Nested("search", &search);
   v.Nested("ba", &ba);
   v.Nested("culling", &culling);
+  v.Nested("reuse", &reuse);
 }
 
 void MapOptions::Validate() const {

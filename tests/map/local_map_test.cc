@@ -9,6 +9,7 @@
 
 #include "map/map_scenes.h"
 #include "mmvo/map/projection_search.h"
+#include "mmvo/map/window_ba.h"
 
 namespace mmvo {
 namespace {
@@ -194,6 +195,94 @@ TEST(LocalMap, KeepsAtMostMaxKeyframesAndTheirLandmarks) {
   map.Clear();
   EXPECT_TRUE(map.landmarks().empty());
   EXPECT_TRUE(map.keyframes().empty());
+}
+
+// Map reuse: keyframe 0 has left the map (the bound); a later keyframe at its place brings it back
+// as an anchor. Its landmarks hold their positions, take over the newest keyframe's duplicates (no
+// landmark of a point twice), make it covisible with the newest keyframe and stay fixed in the
+// window bundle adjustment; it leaves by insertion order, not by its old id.
+TEST(LocalMap, AnAnchorComesBackWithItsLandmarksAndStaysFixed) {
+  const auto camera = test::SceneCamera();
+  const auto scene = MakePointScene(300);
+  MapOptions o = Options();
+  o.max_keyframes = 3;
+  o.ba.window_keyframes = 2;
+  o.culling.after_keyframes = 100;
+  LocalMap map(o, camera, PyramidScale{});
+  const View v0 = MakeView(scene, Isometry3::Identity(), camera, 1);
+  map.AddKeyframe(AsKeyframe(v0, 0));
+  std::vector<View> away;
+  for (int k = 1; k <= 3; ++k) {
+    away.push_back(MakeView(scene, Translation(0.6 * k, 0.0, 0.0), camera, 10 + k));
+    map.AddKeyframe(AsKeyframe(away.back(), k));
+  }
+  ASSERT_EQ(map.FindKeyframe(0), nullptr);
+  // Keyframe 4 is back at keyframe 0's place, 2 cm off (drift); without tracking matches to the
+  // map its landmarks are new ones, duplicates of keyframe 0's points.
+  const View v4 = MakeView(scene, Translation(0.02, 0.0, 0.0), camera, 20);
+  map.AddKeyframe(AsKeyframe(v4, 4));
+  AnchorKeyframe a;
+  a.id = 0;
+  a.timestamp_s = 0.0;
+  a.T_origin_kf = Isometry3::Identity();
+  a.features = v0.features;
+  a.points_kf = v0.points_cam;
+  a.keyframe_id = 4;
+  std::map<int, int> feature_of_point;
+  for (size_t j = 0; j < v4.point_of.size(); ++j) feature_of_point[v4.point_of[j]] = static_cast<int>(j);
+  for (size_t i = 0; i < v0.point_of.size(); i += 2) {  // half of them verified
+    const auto it = feature_of_point.find(v0.point_of[i]);
+    if (it != feature_of_point.end()) a.matches.push_back({{0, static_cast<int>(i)}, {0, it->second}});
+  }
+  ASSERT_GT(a.matches.size(), 50u);
+  const AnchorInsertionReport r = map.AddAnchor(a);
+  EXPECT_TRUE(r.added);
+  EXPECT_EQ(r.merged, static_cast<int>(a.matches.size()));
+  EXPECT_EQ(r.created, static_cast<int>(v0.point_of.size() - a.matches.size()));
+  const MapKeyframe* anchor = map.FindKeyframe(0);
+  ASSERT_NE(anchor, nullptr);
+  EXPECT_TRUE(anchor->anchor);
+  const MapKeyframe* kf4 = map.FindKeyframe(4);
+  for (const auto& [fa, fk] : a.matches) {
+    const int id = anchor->LandmarkAt(fa);
+    ASSERT_GE(id, 0);
+    EXPECT_EQ(kf4->LandmarkAt(fk), id);
+    // The older map holds: the landmark is where keyframe 0 put it, not where keyframe 4 did.
+    EXPECT_LT((map.FindLandmark(id)->p_origin - scene.points[v0.point_of[fa.feature]]).norm(), 1e-9);
+  }
+  // Fusion merged the remaining duplicates too: each point of both views has one landmark.
+  std::map<int, std::vector<int>> landmarks_of_point;
+  for (size_t i = 0; i < v0.point_of.size(); ++i) {
+    const int id = anchor->landmark_ids[0][i];
+    if (id >= 0) landmarks_of_point[v0.point_of[i]].push_back(id);
+  }
+  int shared = 0;
+  for (size_t j = 0; j < v4.point_of.size(); ++j) {
+    const int id = kf4->landmark_ids[0][j];
+    auto& ids = landmarks_of_point[v4.point_of[j]];
+    if (std::find(ids.begin(), ids.end(), id) != ids.end()) ++shared;
+  }
+  EXPECT_GT(shared, static_cast<int>(0.9 * a.matches.size()) * 2);
+  const auto covisible = map.Covisibility(4);
+  ASSERT_FALSE(covisible.empty());
+  EXPECT_EQ(covisible.front().first, 0);
+  const BaProblem p = BuildWindowProblem(map, camera);
+  EXPECT_TRUE(p.IsFixed(0));
+  EXPECT_FALSE(p.IsFixed(4));
+  // Already in the map: nothing happens. The bound removes by insertion order: the anchor came
+  // in after keyframe 4 (2 left for it), so 3 and 4 leave before it does.
+  EXPECT_FALSE(map.AddAnchor(a).added);
+  EXPECT_EQ(map.keyframes().size(), 3u);
+  EXPECT_EQ(map.FindKeyframe(2), nullptr);
+  for (int k = 5; k <= 7; ++k) {
+    const View v = MakeView(scene, Translation(0.01 * k, 0.0, 0.0), camera, 16 + k);
+    map.AddKeyframe(AsKeyframe(v, k));
+    EXPECT_EQ(map.FindKeyframe(0) != nullptr, k < 7) << "keyframe " << k;
+  }
+  EXPECT_EQ(map.FindKeyframe(4), nullptr);
+  // An anchor whose newest keyframe is not in the map is refused.
+  a.keyframe_id = 99;
+  EXPECT_FALSE(map.AddAnchor(a).added);
 }
 
 // A landmark's descriptor: of its newest descriptor_observations observations, the one with the

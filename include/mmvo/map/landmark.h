@@ -62,6 +62,8 @@ struct MapKeyframe {
   // window BA: a prior on R_from_kf (this keyframe's camera in the earlier one's).
   int gyro_from = -1;
   RotationPrior gyro;
+  long inserted = 0;    // insertion order into the map: the first inserted leaves first
+  bool anchor = false;  // an older keyframe brought back by map reuse (LocalMap::AddAnchor)
 
   int LandmarkAt(const FeatureRef& f) const { return landmark_ids[f.set][f.feature]; }
   int NumLandmarks() const;

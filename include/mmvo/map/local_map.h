@@ -35,6 +35,27 @@ struct NewKeyframe {
   RotationPrior gyro;                                         // ... to this one (MapKeyframe::gyro)
 };
 
+// An older keyframe at the place of the newest one, brought back into the map (map reuse): its
+// features and depth points, laid out as the map's keyframes' (the same point sets), and the
+// verified correspondences between its features and the newest keyframe's.
+struct AnchorKeyframe {
+  int id = -1;  // its frame index
+  double timestamp_s = 0.0;
+  Isometry3 T_origin_kf = Isometry3::Identity();
+  FrameFeatures features;                                  // point sets only
+  std::vector<std::vector<Vec3>> points_kf;                // per feature, all with depth
+  int keyframe_id = -1;                                    // the newest keyframe it was verified against
+  std::vector<std::pair<FeatureRef, FeatureRef>> matches;  // (its feature, the newest keyframe's feature)
+};
+
+struct AnchorInsertionReport {
+  bool added = false;  // false: it is in the map already, or the keyframe it was verified against is not
+  int merged = 0;      // the newest keyframe's landmarks merged into the anchor's
+  int associated = 0;  // features of the newest keyframe without a landmark that observe the anchor's
+  int created = 0;     // landmarks from the anchor's features
+  int fused = 0;       // duplicates merged with the neighbours' landmarks
+};
+
 struct KeyframeInsertionReport {
   int associated = 0;          // features associated with existing landmarks from tracking
   int created = 0;             // new landmarks
@@ -56,6 +77,10 @@ class LocalMap {
 
   void Clear();
   KeyframeInsertionReport AddKeyframe(const NewKeyframe& keyframe);
+  // Map reuse: the anchor comes back into the map (it leaves it again as any keyframe does, by
+  // insertion order). Its landmarks keep their positions where they merge with the newest
+  // keyframe's: the older map holds. Culling waits for the next AddKeyframe.
+  AnchorInsertionReport AddAnchor(const AnchorKeyframe& anchor);
 
   // Quality record: landmarks predicted visible in a frame, and those found there as inliers.
   void MarkVisible(const std::vector<int>& landmark_ids);
@@ -98,6 +123,16 @@ class LocalMap {
   // How many of a landmark's `count` newest observations its descriptor is chosen from.
   size_t DescriptorWindow(size_t count) const;
   void CreateLandmark(MapKeyframe* kf, const FeatureRef& f);
+  // A new map keyframe `id` with its features (association tables empty) and fusion grid.
+  MapKeyframe* InsertKeyframe(int id, double timestamp_s, const Isometry3& T_origin_kf,
+                              const std::vector<PointFeatures>& points,
+                              const std::vector<std::vector<Vec3>>& points_kf);
+  bool Mapped(const MapKeyframe& kf, size_t set) const;  // whether the set's detector makes landmarks
+  // New landmarks from the keyframe's depth-valid features without one (of the mapped detectors).
+  int CreateUnmatched(MapKeyframe* kf);
+  // Duplicates between the keyframe and its most covisible ones (plus `also`, if >= 0): its
+  // landmarks into them, theirs into it.
+  void FuseWithNeighbours(MapKeyframe* kf, int also, KeyframeInsertionReport* report);
   int Fuse(const std::vector<const Landmark*>& landmarks, MapKeyframe* target, KeyframeInsertionReport* report);
   int Cull();
   void RemoveOldestKeyframe();
@@ -109,6 +144,7 @@ class LocalMap {
   std::map<int, FeatureGrid> grids_;  // per keyframe, for fusion
   std::map<int, Landmark> landmarks_;
   int next_landmark_id_ = 0;
+  long next_inserted_ = 0;
   long revision_ = 0;
   // UpdateDescriptor's scratch (reused: it runs for every landmark a keyframe touches).
   std::vector<const uchar*> descriptor_rows_;

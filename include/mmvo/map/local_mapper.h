@@ -58,8 +58,10 @@ class LocalMapper {
 
   // Tracks the frame against the map and updates the landmarks' quality record.
   bool Track(const MapTrackingInput& input, MapTrackingReport* report);
-  // Inserts the keyframe; returns the time spent in bundle adjustment inline [ms] (0 otherwise).
-  double AddKeyframe(const NewKeyframe& keyframe, KeyframeInsertionReport* report);
+  // Inserts the keyframe, then the anchor verified against it (map reuse), if one is given, before
+  // the bundle adjustment; returns the time spent in bundle adjustment inline [ms] (0 otherwise).
+  double AddKeyframe(const NewKeyframe& keyframe, KeyframeInsertionReport* report,
+                     const AnchorKeyframe* anchor = nullptr, AnchorInsertionReport* anchor_report = nullptr);
 
   // The map's current pose of a keyframe; false when it is not (or no longer) in the map.
   bool KeyframePose(int keyframe_id, Isometry3* T_origin_kf) const;

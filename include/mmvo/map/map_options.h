@@ -78,6 +78,37 @@ struct MapCullingOptions {
   void Visit(OptionVisitor& v);
 };
 
+// Map reuse (YAML section `tracker.map.reuse`): at each new keyframe, the keyframe database
+// (tracker.reloc) is asked for older keyframes of the origin that see the same place and have left
+// the map; the most similar one that verifies (descriptor matches, PnP-RANSAC, the depth check of
+// relocalisation) and whose pose agrees with the new keyframe's within the max_correction bounds
+// comes back into the map as an anchor: its depth-valid features become landmarks again (those it
+// shares with the new keyframe merged into its own), and the window bundle adjustment holds it fixed
+// (it is older than the window). A camera that comes back tracks against what it mapped there.
+// A new keyframe already tracked against anchors (anchored_share of its map inliers observed by
+// one) asks for none.
+struct MapReuseOptions {
+  // The keyframe database and place descriptor are tracker.reloc's (max_memory_mb, place, the
+  // matching and depth-check options); they exist with either enabled.
+  bool enabled = false;
+  // Place similarity a database keyframe needs to be a candidate (the place descriptor's measure;
+  // tracker.reloc.min_similarity is 0.2 for a lost frame, which has nothing better to try).
+  double min_similarity = 0.3;
+  int max_candidates = 2;  // verified per new keyframe, most similar first; one anchor at most comes back
+  // PnP inliers a candidate needs (tracker.reloc.min_inliers is 30 for a lost frame): its inliers
+  // become shared landmarks, and a weak consensus would merge wrong ones.
+  int min_inliers = 60;
+  // The anchor's verified pose of the new keyframe and its tracked pose differ by at most this
+  // much: the drift a revisit may undo. More is a wrong place, or a loop the back-end must close.
+  double max_correction_m = 0.3;
+  double max_correction_deg = 10.0;
+  // A new keyframe whose map inliers are this share or more landmarks an anchor observes is
+  // tracked against the older map already: it asks for no anchor (1: always asks).
+  double anchored_share = 0.8;
+
+  void Visit(OptionVisitor& v);
+};
+
 struct MapOptions {
   bool enabled = false;  // track against a local map and refine it by bundle adjustment
   // Keyframes the map keeps (memory bound); the oldest leaves first, and its landmarks with it
@@ -119,6 +150,7 @@ struct MapOptions {
   MapSearchOptions search;
   MapBaOptions ba;
   MapCullingOptions culling;
+  MapReuseOptions reuse;
 
   void Visit(OptionVisitor& v);
   void Validate() const;  // throws ConfigError naming tracker.map.<key>
