@@ -87,6 +87,18 @@ tracker:
     # the previous one: ~0.7 ms a keyframe each (6 and 10: experiments fuse_6, fuse_10).
     fuse_keyframes: 2
     min_matches: 30
+    # Map reuse: at each new keyframe an older keyframe of the same place that has left the map
+    # (found in the relocalisation database by its place thumbnail, verified by PnP-RANSAC and the
+    # depth check, within 0.3 m / 10 deg of the keyframe's pose) comes back as a fixed BA anchor
+    # (tracker.map.reuse in map_options.h; docs/benchmarks/relocalisation.md, "Map reuse").
+    reuse:
+      enabled: true
+      min_similarity: 0.3
+      max_candidates: 2
+      min_inliers: 60
+      max_correction_m: 0.3
+      max_correction_deg: 10.0
+      anchored_share: 0.8     # a keyframe tracked mostly against anchors already asks for none
     search:
       radius_px: 4.0          # ORB-SLAM2's, times 1.2^level, plus 3 sigma of the pose uncertainty
     ba:

@@ -28,6 +28,7 @@ void CountFrame(const FrameResult& r, ReplaySummary* s, bool keep_samples) {
   if (r.link) s->links.push_back(*r.link);
   s->reloc_database_keyframes = r.reloc_database_keyframes;
   s->reloc_database_mb = r.reloc_database_mb;
+  if (r.map_anchor_keyframe >= 0) ++s->map_anchors;
   if (r.new_keyframe_index >= 0) ++s->keyframes;
   if (r.imu_prior) ++s->imu_prior_frames;
   for (const std::string& stage : r.stages_run) ++s->stage_runs[stage];

@@ -226,7 +226,8 @@ std::string ReplaySummaryJson(const ReplaySummary& s) {
         {"ba_mean_ms", ba.mean_ms},
         {"ba_p95_ms", ba.p95_ms},
         {"ba_max_ms", ba.max_ms},
-        {"ba_cpu_s", s.ba_cpu_ms / 1000.0}};
+        {"ba_cpu_s", s.ba_cpu_ms / 1000.0},
+        {"reuse_anchors", s.map_anchors}};
   }
   const ImuStatus& imu = s.imu;
   const auto vec = [](const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); };

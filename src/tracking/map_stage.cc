@@ -49,7 +49,8 @@ MapTrackResult TrackAgainstMap(LocalMapper* mapper, const MapTrackInput& in, spd
 }
 
 MapInsertion AddKeyframeToMap(LocalMapper* mapper, const KeyframeCandidate& c, int previous_id,
-                              const RotationPrior& gyro, int frame_index, spdlog::logger* log) {
+                              const RotationPrior& gyro, int frame_index, spdlog::logger* log,
+                              const AnchorKeyframe* anchor) {
   const Stopwatch sw;
   NewKeyframe kf;
   kf.id = c.frame_index;
@@ -64,11 +65,19 @@ MapInsertion AddKeyframeToMap(LocalMapper* mapper, const KeyframeCandidate& c, i
   }
   KeyframeInsertionReport report;
   MapInsertion times;
-  times.ba_ms = mapper->AddKeyframe(kf, &report);
+  AnchorInsertionReport ar;
+  times.ba_ms = mapper->AddKeyframe(kf, &report, anchor, &ar);
   times.insert_ms = sw.ElapsedMs() - times.ba_ms;
   log->debug("frame {}: keyframe {} into the map: {} associated, {} new, {} fused, {} culled; {} landmarks",
              frame_index, c.frame_index, report.associated, report.created, report.fused, report.culled,
              mapper->map().landmarks().size());
+  if (ar.added) {
+    times.anchor_keyframe = anchor->id;
+    log->debug(
+        "frame {}: keyframe {} back into the map as an anchor: {} landmarks merged, {} associated, {} new, "
+        "{} fused",
+        frame_index, anchor->id, ar.merged, ar.associated, ar.created, ar.fused);
+  }
   return times;
 }
 

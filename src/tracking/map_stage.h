@@ -38,13 +38,16 @@ struct MapTrackResult {
 MapTrackResult TrackAgainstMap(LocalMapper* mapper, const MapTrackInput& input, spdlog::logger* log);
 
 struct MapInsertion {
-  double insert_ms = 0.0;  // association, creation, fusion, culling
-  double ba_ms = 0.0;      // an inline bundle adjustment (0 in the background)
+  double insert_ms = 0.0;    // association, creation, fusion, culling (and map reuse's search)
+  double ba_ms = 0.0;        // an inline bundle adjustment (0 in the background)
+  int anchor_keyframe = -1;  // map reuse: the older keyframe brought back with it, -1: none
 };
 
 // `previous_id`: the keyframe before it (-1 for an origin's first) and `gyro` the IMU's rotation
-// from it (a prior on R_previous_kf, or none), for the bundle adjustment's rotation term.
+// from it (a prior on R_previous_kf, or none), for the bundle adjustment's rotation term; `anchor`:
+// an older keyframe map reuse verified against it (map_reuse.h), inserted after it.
 MapInsertion AddKeyframeToMap(LocalMapper* mapper, const KeyframeCandidate& c, int previous_id,
-                              const RotationPrior& gyro, int frame_index, spdlog::logger* log);
+                              const RotationPrior& gyro, int frame_index, spdlog::logger* log,
+                              const AnchorKeyframe* anchor = nullptr);
 
 }  // namespace mmvo

@@ -8,6 +8,7 @@ list(APPEND MMVO_SOURCES
   src/tracking/keyframe_history.cc
   src/tracking/keyframe_selector.cc
   src/tracking/keyframe_tracking.cc
+  src/tracking/map_reuse.cc
   src/tracking/map_stage.cc
   src/tracking/motion_model.cc
   src/tracking/relocalisation.cc

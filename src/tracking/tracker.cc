@@ -102,7 +102,7 @@ FramePose TrackKeyframeStep(TrackerState* s, const RgbdFrame& frame, const Frame
     s->log->warn("frame {} (t={:.3f}): loss of tracking after {:.2f} s without a visual pose", frame.index,
                  frame.timestamp_s, frame.timestamp_s - s->last_visual_s);
     // With relocalisation the origin and its map wait for the camera to come back (relocalisation.h).
-    if (s->places) {
+    if (s->options.reloc.enabled) {
       s->LoseTracking(frame.timestamp_s);
     } else {
       s->ResetOrigin();
@@ -174,7 +174,7 @@ double MapAndKeyframeStep(TrackerState* s, const RgbdFrame& frame, FrameFeatures
                                 can_anchor};
   if (const auto choice = s->keyframes.Select(obs, current)) {
     const KeyframeCandidate& chosen = choice->is_current ? current : choice->earlier;
-    s->SetKeyframe(chosen, chosen.correspondences, frame.index, /*defer=*/true);
+    s->SetKeyframe(chosen, chosen.correspondences, frame.index, /*defer=*/true, choice->is_current ? &frame : nullptr);
     r->is_keyframe = choice->is_current;
     r->new_keyframe_index = choice->frame_index;
     s->log->debug("frame {}: frame {} becomes the keyframe ({})", frame.index, choice->frame_index, choice->reason);
@@ -227,6 +227,7 @@ void Tracker::FinishFrame(FrameResult* r) {
   if (!s.pending_insertion) return;
   const MapInsertion m = s.InsertPending();
   r->stage_ms["map"] += m.insert_ms;
+  if (m.anchor_keyframe >= 0) r->map_anchor_keyframe = m.anchor_keyframe;
   if (m.ba_ms > 0.0) r->stage_ms["ba"] += m.ba_ms;
   r->stage_ms["total"] += m.insert_ms + m.ba_ms;
   r->ba_in_flight = s.mapper->SolveRunning();
@@ -285,6 +286,7 @@ FrameResult Tracker::Track(PreparedFrame prepared) {
       sw.ElapsedMs() - map_ms - (inserted.insert_ms + inserted.ba_ms - before.insert_ms - before.ba_ms);
   if (WantsOriginLink(s, r, pose.state)) LinkOrigin(&s, frame, place, pose.T_origin_cam, &r);
   if (s.mapper) {
+    r.map_anchor_keyframe = inserted.anchor_keyframe;
     r.stage_ms["map"] = map_ms + inserted.insert_ms;
     if (inserted.ba_ms > 0.0) r.stage_ms["ba"] = inserted.ba_ms;
   }

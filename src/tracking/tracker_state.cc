@@ -3,7 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include "mmvo/core/logging.h"
+#include "mmvo/core/timing.h"
 #include "mmvo/tracking/scoring.h"
+#include "tracking/map_reuse.h"
 #include "tracking/relocalisation.h"
 #include "tracking/rolling_shutter.h"
 
@@ -28,9 +30,12 @@ std::unique_ptr<internal::JobPool> MakeStagePool(const TrackerOptions& o) {
 
 }  // namespace
 
+bool MapReuse(const TrackerOptions& o) { return o.map.enabled && o.map.reuse.enabled; }
+
 MapInsertion& operator+=(MapInsertion& a, const MapInsertion& b) {
   a.insert_ms += b.insert_ms;
   a.ba_ms += b.ba_ms;
+  if (b.anchor_keyframe >= 0) a.anchor_keyframe = b.anchor_keyframe;
   return a;
 }
 
@@ -41,8 +46,8 @@ TrackerState::TrackerState(const TrackerOptions& o, const PinholeCamera& c, cons
       keyframes(o),
       mapper(MakeMapper(o, c, extracting)),
       inertial(o.imu.enabled ? std::make_unique<InertialEstimator>(o.imu) : nullptr),
-      place(o.reloc.enabled ? CreatePlaceDescriptor(o.reloc.place) : nullptr),
-      places(o.reloc.enabled ? std::make_unique<KeyframeDatabase>(o.reloc.max_memory_mb) : nullptr),
+      place(o.reloc.enabled || MapReuse(o) ? CreatePlaceDescriptor(o.reloc.place) : nullptr),
+      places(o.reloc.enabled || MapReuse(o) ? std::make_unique<KeyframeDatabase>(o.reloc.max_memory_mb) : nullptr),
       stage_pool(MakeStagePool(o)),
       log(Logger("tracker")) {
   if (stage_pool) {
@@ -70,7 +75,7 @@ Isometry3 TrackerState::CurrentKeyframePose() const {
 }
 
 MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index,
-                                       bool defer) {
+                                       bool defer, const RgbdFrame* frame) {
   const std::shared_ptr<const Keyframe> previous =
       keyframes.SetKeyframe(c, correspondences_to_previous, origin_id, T_output_origin);
   if (places) places->Add(DatabaseKeyframeOf(c, origin_id));
@@ -80,7 +85,8 @@ MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspon
       previous ? GyroRotationPrior(inertial.get(), options.imu, previous->timestamp_s, c.timestamp_s) : RotationPrior{};
   const int previous_id = previous ? previous->frame_index : -1;
   if (defer) {
-    pending_insertion = PendingInsertion{c, previous_id, gyro, frame_index};
+    pending_insertion = PendingInsertion{c, previous_id, gyro, frame_index, std::nullopt};
+    if (frame != nullptr && options.map.reuse.enabled) pending_insertion->frame = *frame;
     return {};
   }
   return AddKeyframeToMap(mapper.get(), c, previous_id, gyro, frame_index, log.get());
@@ -90,7 +96,15 @@ MapInsertion TrackerState::InsertPending() {
   if (!pending_insertion) return {};
   const PendingInsertion p = std::move(*pending_insertion);
   pending_insertion.reset();
-  return AddKeyframeToMap(mapper.get(), p.candidate, p.previous_id, p.gyro, p.frame_index, log.get());
+  // Map reuse: an older keyframe at its place comes back with it (off the frame's pose path: the
+  // insertion runs once the frame's pose is out).
+  const Stopwatch sw;
+  const std::optional<AnchorKeyframe> anchor = p.frame ? FindAnchor(*this, p.candidate, *p.frame) : std::nullopt;
+  const double reuse_ms = sw.ElapsedMs();
+  MapInsertion m = AddKeyframeToMap(mapper.get(), p.candidate, p.previous_id, p.gyro, p.frame_index, log.get(),
+                                    anchor ? &*anchor : nullptr);
+  m.insert_ms += reuse_ms;
+  return m;
 }
 
 void TrackerState::ApplyMapUpdate(const MapOptimisationUpdate& u) {

@@ -33,6 +33,9 @@ namespace mmvo {
 
 MapInsertion& operator+=(MapInsertion& a, const MapInsertion& b);
 
+// Whether the configuration reuses older keyframes in its local map (tracker.map.reuse).
+bool MapReuse(const TrackerOptions& o);
+
 struct TrackerState {
   // `extracting`: the extraction half's count of frames being extracted (for the map's BA thread).
   TrackerState(const TrackerOptions& o, const PinholeCamera& c, const std::atomic<int>* extracting);
@@ -48,8 +51,10 @@ struct TrackerState {
   Isometry3 CurrentKeyframePose() const;
   // Makes the candidate the keyframe and hands it to the map (-1: it anchors a new origin). With
   // `defer`, the map's insertion waits for InsertPending() (the frame's pose goes out first).
+  // `frame`: the candidate's own frame when it is the current one (map reuse verifies against its
+  // depth; tracker.map.reuse).
   MapInsertion SetKeyframe(const KeyframeCandidate& c, int correspondences_to_previous, int frame_index,
-                           bool defer = false);
+                           bool defer = false, const RgbdFrame* frame = nullptr);
   // The deferred insertion of the last SetKeyframe(defer), if one waits (else nothing, zero times).
   MapInsertion InsertPending();
   // A bundle adjustment result: the keyframe log takes the refined poses, and whatever was
@@ -83,8 +88,8 @@ struct TrackerState {
   KeyframeHistory keyframes;
   std::unique_ptr<LocalMapper> mapper;          // null without tracker.map.enabled
   std::unique_ptr<InertialEstimator> inertial;  // null without tracker.imu.enabled
-  // Relocalisation (tracker.reloc.enabled; else null): the place descriptor, and the database of
-  // every keyframe of the run (all origins), which SetKeyframe feeds.
+  // The place descriptor and the database of every keyframe of the run (all origins), which
+  // SetKeyframe feeds: for relocalisation (tracker.reloc.enabled) and map reuse (MapReuse); else null.
   std::unique_ptr<PlaceDescriptor> place;
   std::unique_ptr<KeyframeDatabase> places;
   // Threads for the stages' independent jobs, the per-set matching and the map's projection search
@@ -107,6 +112,7 @@ struct TrackerState {
     int previous_id = -1;
     RotationPrior gyro;
     int frame_index = -1;
+    std::optional<RgbdFrame> frame;  // the candidate's frame, for map reuse (tracker.map.reuse)
   };
   std::optional<PendingInsertion> pending_insertion;
 };

@@ -1,7 +1,8 @@
 // Relocalisation end to end on rendered sequences (tracker.reloc, default `full_map`): a black-out
 // the motion prior cannot bridge ends in the same origin; a kidnapped camera (a jump cut to a
 // place seen 20 s earlier) relocalises within a few frames; a jump to unmapped ground gives no
-// relocalisation and, after reloc.max_wait_s, a new origin.
+// relocalisation and, after reloc.max_wait_s, a new origin. Map reuse (tracker.map.reuse): with a
+// map too small to hold the loop, a camera that comes back finds the keyframes of its start.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -215,6 +216,53 @@ TEST(Relocalisation, UnmappedGroundIsNotRelocalisedAndANewOriginFollows) {
   ASSERT_GE(new_origin_at, loss_at);
   EXPECT_NEAR(r[new_origin_at].timestamp_s - r[loss_at].timestamp_s, 1.0, 0.05);
   EXPECT_EQ(r[new_origin_at].origin_id, 1);
+}
+
+// A map of 12 keyframes forgets the start long before the path comes back over it (~19 s): map
+// reuse brings keyframes of the first seconds back as anchors then, only keyframes that had left
+// the map, and the poses are no worse for it (the rendered scene barely drifts: the gain shows on
+// recorded revisits, docs/benchmarks/relocalisation.md).
+TEST(Relocalisation, MapReuseBringsBackTheStartWhenTheCameraReturns) {
+  const Frames f = Read(Scene());
+  TrackerOptions o = FullMap(true);
+  o.map.max_keyframes = 12;
+  TrackerOptions off = o;
+  off.map.reuse.enabled = false;
+  const std::vector<FrameResult> r = TrackAll(f, o);
+  int origins = 0, losses = 0, anchors = 0, start_anchors = 0;
+  for (const FrameResult& x : r) {
+    origins += x.new_origin ? 1 : 0;
+    losses += x.loss_event ? 1 : 0;
+    if (x.map_anchor_keyframe < 0) continue;
+    ++anchors;
+    // Older than the map's 12 keyframes (a keyframe every ~16 frames here).
+    EXPECT_LT(x.map_anchor_keyframe, x.frame_index - 100) << "frame " << x.frame_index;
+    if (x.frame_index >= 540 && x.map_anchor_keyframe < 90) ++start_anchors;
+  }
+  const double ate = AteOrigin0(f, r);
+  const double ate_off = AteOrigin0(f, TrackAll(f, off));
+  std::printf("map reuse: %d anchors (%d of the first 3 s on the return); ATE %.4f m (without reuse %.4f m)\n", anchors,
+              start_anchors, ate, ate_off);
+  EXPECT_EQ(origins, 1);
+  EXPECT_EQ(losses, 0);
+  EXPECT_GE(start_anchors, 1);
+  EXPECT_LT(ate, 1.2 * ate_off + 0.001);
+}
+
+// Map reuse keeps the keyframe database without relocalisation: a loss then starts a new origin
+// at once (the thesis's rule) while the map still brings its start back.
+TEST(Relocalisation, MapReuseWorksWithRelocalisationOff) {
+  const Frames f = Read(Scene());
+  TrackerOptions o = FullMap(false);
+  o.map.max_keyframes = 12;
+  ASSERT_TRUE(o.map.reuse.enabled);
+  int anchors = 0, attempts = 0;
+  for (const FrameResult& x : TrackAll(f, o)) {
+    anchors += x.map_anchor_keyframe >= 0 ? 1 : 0;
+    attempts += x.reloc_attempted ? 1 : 0;
+  }
+  EXPECT_GE(anchors, 1);
+  EXPECT_EQ(attempts, 0);
 }
 
 }  // namespace

@@ -98,6 +98,7 @@ struct ReplaySummary {
   std::vector<OriginLink> links;     // links between origins, in the order found
   int reloc_database_keyframes = 0;  // the keyframe database at the end: keyframes kept
   double reloc_database_mb = 0.0;    // ... and their memory [MiB]
+  int map_anchors = 0;               // older keyframes map reuse brought back (tracker.map.reuse)
   int keyframes = 0;
   int corrupt_frames = 0;    // skipped unreadable frames
   int dropped_frames = 0;    // realtime: frames replaced in the mailbox before extraction took them

@@ -51,7 +51,10 @@ struct FrameResult {
   bool relocalised = false;
   int reloc_candidates = 0;
   int reloc_keyframe_index = -1;
-  std::optional<OriginLink> link;    // this keyframe linked its origin to an older one
+  std::optional<OriginLink> link;  // this keyframe linked its origin to an older one
+  // Map reuse (tracker.map.reuse): the older keyframe (frame index) that the keyframe insertion at
+  // this frame brought back into the local map as an anchor, -1 when none.
+  int map_anchor_keyframe = -1;
   int reloc_database_keyframes = 0;  // the keyframe database after this frame: keyframes kept
   double reloc_database_mb = 0.0;    // ... and their memory [MiB]
   bool is_keyframe = false;          // this frame became the matching source
