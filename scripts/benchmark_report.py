@@ -848,8 +848,10 @@ def main():
         j = md.index("", i)
         md[i:j] = targets_section(entries, special, real_seqs, mem)
     # The last speed change's before / after table (scripts/speed_ab.sh, kept beside the plots: it
-    # needs the older build, so the benchmark does not rerun it).
-    for extra in (args.imu, args.load, os.path.join(args.plots, "speed_ab.md")):
+    # needs the older build, so the benchmark does not rerun it) ...
+    # ... and the relocalisation / map reuse measurements (their own commands, in the file).
+    for extra in (args.imu, args.load, os.path.join(args.plots, "speed_ab.md"),
+                  os.path.join(args.plots, "relocalisation.md")):
         if extra and os.path.exists(extra):
             with open(extra) as f:
                 md += [f.read().rstrip(), ""]

@@ -75,6 +75,11 @@ add_test(NAME tools/check_modules
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_modules_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools/check_modules PROPERTIES LABELS "unit;tools" TIMEOUT 120)
 
+# scripts/bounce_sequence.sh (the recorded-revisit benchmark's input) on a made-up folder.
+add_test(NAME tools/bounce_sequence
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/bounce_sequence_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools/bounce_sequence PROPERTIES LABELS "unit;tools" TIMEOUT 60)
+
 # The sources are formatted as .clang-format says (scripts/check_format.sh, clang-format 14).
 add_test(NAME tools/check_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools/check_format PROPERTIES LABELS "unit;tools" TIMEOUT 300)
