@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mmvo/core/error.h"
 #include "mmvo/estimation/observation.h"
 #include "mmvo/map/local_map.h"
 
@@ -129,6 +130,15 @@ KeyframeInsertionReport LocalMap::AddKeyframe(const NewKeyframe& nk) {
 
 AnchorInsertionReport LocalMap::AddAnchor(const AnchorKeyframe& a) {
   AnchorInsertionReport report;
+  bool shaped = a.points_kf.size() == a.features.points.size();
+  for (size_t s = 0; shaped && s < a.points_kf.size(); ++s) {
+    shaped = a.points_kf[s].size() == a.features.points[s].keypoints.size() &&
+             a.features.points[s].descriptors.rows == static_cast<int>(a.points_kf[s].size());
+  }
+  if (!shaped) {
+    throw InvalidInput("LocalMap::AddAnchor: keyframe " + std::to_string(a.id) +
+                       ": its point sets, 3D points and descriptors differ in count");
+  }
   const auto target_it = keyframes_.find(a.keyframe_id);
   if (keyframes_.count(a.id) || target_it == keyframes_.end()) return report;
   ++revision_;
@@ -138,10 +148,13 @@ AnchorInsertionReport LocalMap::AddAnchor(const AnchorKeyframe& a) {
   MapKeyframe& target = target_it->second;
   // 1. The verified correspondences: the anchor's landmark, at its own position, takes over the
   //    newest keyframe's (and that one's other observers).
+  const auto valid = [](const MapKeyframe& k, const FeatureRef& f) {
+    return f.set >= 0 && f.set < static_cast<int>(k.landmark_ids.size()) && f.feature >= 0 &&
+           f.feature < static_cast<int>(k.landmark_ids[f.set].size());
+  };
   for (const auto& [fa, fk] : a.matches) {
-    if (fa.set < 0 || fa.set >= static_cast<int>(kf.points_kf.size()) || fk.set < 0 ||
-        fk.set >= static_cast<int>(target.landmark_ids.size()) || fa.set != fk.set || !Mapped(kf, fa.set) ||
-        kf.LandmarkAt(fa) >= 0 || kf.points_kf[fa.set][fa.feature].z() <= 0.0) {
+    if (!valid(kf, fa) || !valid(target, fk) || fa.set != fk.set || !Mapped(kf, fa.set) || kf.LandmarkAt(fa) >= 0 ||
+        kf.points_kf[fa.set][fa.feature].z() <= 0.0) {
       continue;
     }
     CreateLandmark(&kf, fa);

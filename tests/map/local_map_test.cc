@@ -8,6 +8,7 @@
 #include <map>
 
 #include "map/map_scenes.h"
+#include "mmvo/core/error.h"
 #include "mmvo/map/projection_search.h"
 #include "mmvo/map/window_ba.h"
 
@@ -283,6 +284,17 @@ TEST(LocalMap, AnAnchorComesBackWithItsLandmarksAndStaysFixed) {
   // An anchor whose newest keyframe is not in the map is refused.
   a.keyframe_id = 99;
   EXPECT_FALSE(map.AddAnchor(a).added);
+  // Matches out of range are skipped; a malformed anchor is an error that names it.
+  a.keyframe_id = 7;
+  a.id = 1;
+  a.matches = {{{0, 100000}, {0, 0}}, {{0, 0}, {3, 0}}, {{-1, 0}, {0, 0}}};
+  const AnchorInsertionReport skipped = map.AddAnchor(a);
+  EXPECT_TRUE(skipped.added);
+  EXPECT_EQ(skipped.merged + skipped.associated, 0);
+  a.id = 2;
+  a.points_kf[0].pop_back();
+  EXPECT_THROW(map.AddAnchor(a), InvalidInput);
+  EXPECT_EQ(map.FindKeyframe(2), nullptr);
 }
 
 // A landmark's descriptor: of its newest descriptor_observations observations, the one with the

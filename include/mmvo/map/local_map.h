@@ -79,7 +79,9 @@ class LocalMap {
   KeyframeInsertionReport AddKeyframe(const NewKeyframe& keyframe);
   // Map reuse: the anchor comes back into the map (it leaves it again as any keyframe does, by
   // insertion order). Its landmarks keep their positions where they merge with the newest
-  // keyframe's: the older map holds. Culling waits for the next AddKeyframe.
+  // keyframe's: the older map holds. Culling waits for the next AddKeyframe. Throws InvalidInput
+  // when its features, points and descriptors differ in count; matches naming features it or the
+  // newest keyframe does not have are skipped.
   AnchorInsertionReport AddAnchor(const AnchorKeyframe& anchor);
 
   // Quality record: landmarks predicted visible in a frame, and those found there as inliers.
