@@ -86,7 +86,7 @@ std::optional<AnchorKeyframe> FindAnchor(const TrackerState& s, const KeyframeCa
   }
   const Isometry3 d = c.T_origin_cam.inverse() * rr.T_origin_cam;
   const double moved_m = d.translation().norm();
-  const double turned_deg = RadToDeg(Eigen::AngleAxisd(d.rotation()).angle());
+  const double turned_deg = RadToDeg(RotationAngle(d));
   if (moved_m > o.max_correction_m || turned_deg > o.max_correction_deg) {
     s.log->debug("keyframe {}: keyframe {} verified at {:.3f} m, {:.2f} deg from its pose: not an anchor",
                  c.frame_index, rr.keyframe_index, moved_m, turned_deg);

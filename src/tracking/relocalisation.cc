@@ -70,7 +70,7 @@ RelocReport RelocaliseFrame(TrackerState* s, const RgbdFrame& frame, const Frame
     bool near = false;
     if (predicted) {
       const Isometry3 d = predicted->inverse() * rr.T_origin_cam;
-      near = d.translation().norm() < 0.1 && Eigen::AngleAxisd(d.rotation()).angle() < DegToRad(10.0);
+      near = d.translation().norm() < 0.1 && RotationAngle(d) < DegToRad(10.0);
     }
     if (near) {
       s->keyframes.Clear();

@@ -86,7 +86,7 @@ MapInsertion TrackerState::SetKeyframe(const KeyframeCandidate& c, int correspon
   const int previous_id = previous ? previous->frame_index : -1;
   if (defer) {
     pending_insertion = PendingInsertion{c, previous_id, gyro, frame_index, std::nullopt};
-    if (frame != nullptr && options.map.reuse.enabled) pending_insertion->frame = *frame;
+    if (frame != nullptr && MapReuse(options)) pending_insertion->frame = *frame;
     return {};
   }
   return AddKeyframeToMap(mapper.get(), c, previous_id, gyro, frame_index, log.get());
